@@ -1,0 +1,44 @@
+# asymgear: `make pipeline` runs the paper case study, `make test` runs the tests.
+# Both install into .venv first when it is missing.
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+CASE   ?= cases/paper_asymmetric_25.toml
+CLI    := $(VENV)/bin/asymgear
+
+.PHONY: install test pipeline bench geometry mesh fem ltca stiffness impact dynamics clean
+
+install: $(STAMP)
+
+$(STAMP): pyproject.toml
+	python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+pipeline: $(STAMP)
+	$(CLI) pipeline
+
+bench: $(STAMP)
+	for b in benchmarks/bench_*.py; do $(PY) $$b || exit 1; done
+
+geometry: $(STAMP)
+	$(CLI) geometry $(CASE)
+mesh: $(STAMP)
+	$(CLI) mesh $(CASE)
+fem: $(STAMP)
+	$(CLI) fem $(CASE)
+ltca: $(STAMP)
+	$(CLI) ltca $(CASE)
+stiffness: $(STAMP)
+	$(CLI) stiffness $(CASE)
+impact: $(STAMP)
+	$(CLI) impact $(CASE)
+dynamics: $(STAMP)
+	$(CLI) dynamics $(CASE)
+
+clean:
+	rm -rf runs .asymgear

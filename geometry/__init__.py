@@ -1,0 +1,1 @@
+"""Asymmetric involute helical gear geometry: rack generation, profiles, solids, contact ratios."""

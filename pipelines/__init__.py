@@ -1,0 +1,1 @@
+"""CLI, case loader, cache and orchestration: the only package that touches files."""

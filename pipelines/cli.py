@@ -1,0 +1,54 @@
+"""``asymgear`` command line: one subcommand per stage, discovered in ``pipelines.commands``.
+
+``main(argv)`` runs in-process (tests call it directly) and returns the exit code:
+0 success, 2 bad input (one line on stderr, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+from typing import Sequence
+
+from geometry.errors import InputError
+from pipelines import commands
+from pipelines.cache import CacheError
+from pipelines.config import CaseError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser with every command module's subcommands registered."""
+    parser = argparse.ArgumentParser(
+        prog="asymgear",
+        description="Asymmetric helical gear pairs: geometry, FE compliance, LTCA, mesh stiffness, "
+        "meshing-in impact and nonlinear dynamics.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        if info.name.startswith("_") or info.name == "common":
+            continue
+        module = importlib.import_module(f"pipelines.commands.{info.name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except CaseError as exc:
+        print(f"asymgear: error: {exc}", file=sys.stderr)
+    except CacheError as exc:
+        print(f"asymgear: error: {getattr(args, 'cache', 'cache')}: {exc}", file=sys.stderr)
+    except InputError as exc:
+        where = getattr(args, "case", None) or args.command
+        print(f"asymgear: error: {where}: {exc}", file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,83 @@
+"""Helpers shared by the subcommands: case arguments, run folders, JSON output."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pipelines.config import Case, load_case
+
+DEFAULT_RUNS = "runs"
+DEFAULT_CACHE = os.path.join(".asymgear", "cache.sqlite")
+
+
+def add_case_arguments(parser: argparse.ArgumentParser, *, json_flag: bool = True) -> None:
+    """CASE, ``--set``, ``--runs``, ``--cache`` and (optionally) ``--json``."""
+    parser.add_argument("case", metavar="CASE", help="case file (TOML)")
+    parser.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
+        help="override a case key (validated like the file); repeatable",
+    )
+    parser.add_argument("--runs", default=DEFAULT_RUNS, metavar="DIR", help="run folder root (default: runs)")
+    parser.add_argument(
+        "--cache", default=os.environ.get("ASYMGEAR_CACHE", DEFAULT_CACHE), metavar="PATH",
+        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
+    )
+    if json_flag:
+        parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+
+
+def load(args: argparse.Namespace) -> Case:
+    """The validated case named by ``args.case`` with ``args.overrides`` applied."""
+    return load_case(args.case, args.overrides)
+
+
+def _jsonable(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, np.integer, np.bool_)):
+        return obj.item()
+    return obj
+
+
+def emit_json(obj: Any) -> None:
+    """Print ``obj`` (numpy values allowed) as JSON on stdout."""
+    json.dump(_jsonable(obj), sys.stdout, indent=2, sort_keys=True)
+    sys.stdout.write("\n")
+
+
+def to_jsonable(obj: Any) -> Any:
+    """``obj`` with numpy arrays and scalars turned into lists and Python numbers."""
+    return _jsonable(obj)
+
+
+class StageContext:
+    """Where a stage reads and writes: the run folder root and the cache file.
+
+    runs : root of run folders; a stage writes ``<runs>/<case>/<stage>/``
+    cache : path of the SQLite stiffness database
+    """
+
+    def __init__(self, runs: str | Path = DEFAULT_RUNS, cache: str | Path = DEFAULT_CACHE) -> None:
+        self.runs = Path(runs)
+        self.cache = Path(cache)
+
+    @classmethod
+    def from_args(cls, args: argparse.Namespace) -> "StageContext":
+        return cls(args.runs, args.cache)
+
+    def stage_dir(self, case: Case, stage: str) -> Path:
+        """``<runs>/<case name>/<stage>/``, created."""
+        path = self.runs / case.name / stage
+        path.mkdir(parents=True, exist_ok=True)
+        return path

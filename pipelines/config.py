@@ -1,0 +1,274 @@
+"""Case files: TOML with the unit in every key, validated once, converted to SI once.
+
+A case file has sections (``[pair]``, ``[rack]`` ...). Every key is declared by a
+:class:`Field` in a section schema (``pipelines/schema.py`` and ``pipelines/sections/``).
+A key's name ends with its unit (``normal_module_mm``); the loader converts the value to SI
+and exposes it without the suffix (``case.pair.normal_module`` in m). Keys without a unit
+(counts, ratios, coefficients, names) end in no unit suffix and are declared ``unit=""``.
+
+Any problem raises :class:`CaseError`, which the CLI prints as one line
+``asymgear: error: <file>: <key>: <reason>`` and exit code 2.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+#: Factor from the unit named in a key suffix to SI.
+UNITS: dict[str, float] = {
+    "": 1.0,
+    "m": 1.0,
+    "mm": 1e-3,
+    "um": 1e-6,
+    "deg": math.pi / 180.0,
+    "rad": 1.0,
+    "GPa": 1e9,
+    "Pa": 1.0,
+    "rpm": 2.0 * math.pi / 60.0,
+    "Nm": 1.0,
+    "N": 1.0,
+    "N_per_m": 1.0,
+    "N_s_per_m": 1.0,
+    "kg": 1.0,
+    "kg_per_m3": 1.0,
+    "s": 1.0,
+    "Hz": 1.0,
+    "J": 1.0,
+    "arcsec": math.pi / (180.0 * 3600.0),
+}
+
+_REQUIRED = object()
+
+
+class CaseError(ValueError):
+    """Invalid case input: ``file``, dotted ``key`` and a one-line ``reason``."""
+
+    def __init__(self, file: str, key: str, reason: str) -> None:
+        super().__init__(f"{file}: {key}: {reason}")
+        self.file, self.key, self.reason = file, key, reason
+
+
+@dataclass(frozen=True)
+class Field:
+    """Declaration of one case-file key.
+
+    kind : float, int, str, bool or list (a list of floats)
+    unit : suffix of the key name, a key of :data:`UNITS` ('' for dimensionless)
+    default : value in the file's units; omitted means the key is required
+    gt, ge, lt, le : bounds in the file's units (exclusive / inclusive)
+    choices : allowed values for str keys
+    doc : one line for README and ``asymgear case --help-keys``
+    """
+
+    kind: type
+    unit: str = ""
+    default: Any = _REQUIRED
+    gt: float | None = None
+    ge: float | None = None
+    lt: float | None = None
+    le: float | None = None
+    choices: tuple[str, ...] | None = None
+    doc: str = ""
+    length: int | None = None
+
+    @property
+    def required(self) -> bool:
+        return self.default is _REQUIRED
+
+
+Schema = Mapping[str, Mapping[str, Field]]
+
+
+def si_name(key: str, unit: str) -> str:
+    """Attribute name without the unit suffix: ``normal_module_mm`` -> ``normal_module``."""
+    return key[: -len(unit) - 1] if unit else key
+
+
+class Section:
+    """SI values of one section as attributes (read-only)."""
+
+    def __init__(self, name: str, values: Mapping[str, Any]) -> None:
+        object.__setattr__(self, "_name", name)
+        object.__setattr__(self, "_values", dict(values))
+
+    def __getattr__(self, item: str) -> Any:
+        try:
+            return self._values[item]
+        except KeyError:
+            raise AttributeError(f"[{self._name}] has no key {item!r}") from None
+
+    def __setattr__(self, key: str, value: Any) -> None:
+        raise AttributeError("case sections are read-only")
+
+    def as_dict(self) -> dict[str, Any]:
+        """SI values by attribute name."""
+        return dict(self._values)
+
+    def __repr__(self) -> str:
+        return f"Section({self._name!r}, {self._values!r})"
+
+
+@dataclass(frozen=True)
+class Case:
+    """A validated case.
+
+    path : the case file
+    name : its stem (used for run folders)
+    raw : section -> key -> value in the file's units, defaults filled in
+    sections : section -> :class:`Section` of SI values
+    """
+
+    path: str
+    name: str
+    raw: dict[str, dict[str, Any]]
+    sections: dict[str, Section] = field(repr=False)
+
+    def __getattr__(self, item: str) -> Section:
+        sections = self.__dict__.get("sections", {})
+        if item in sections:
+            return sections[item]
+        raise AttributeError(item)
+
+    def fingerprint(self, *names: str) -> str:
+        """SHA-256 of the raw values of the named sections (all when none given)."""
+        chosen = {n: self.raw[n] for n in (names or tuple(self.raw))}
+        text = json.dumps(chosen, sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _check_value(file: str, dotted: str, spec: Field, value: Any) -> Any:
+    kind = spec.kind
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise CaseError(file, dotted, f"expected a number, got {type(value).__name__} {value!r}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise CaseError(file, dotted, f"must be finite, got {value!r}")
+    elif kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise CaseError(file, dotted, f"expected an integer, got {type(value).__name__} {value!r}")
+    elif kind is bool:
+        if not isinstance(value, bool):
+            raise CaseError(file, dotted, f"expected true or false, got {value!r}")
+        return value
+    elif kind is str:
+        if not isinstance(value, str):
+            raise CaseError(file, dotted, f"expected a string, got {type(value).__name__} {value!r}")
+        if spec.choices is not None and value not in spec.choices:
+            raise CaseError(file, dotted, f"must be one of {', '.join(spec.choices)}, got {value!r}")
+        return value
+    elif kind is list:
+        if not isinstance(value, list):
+            raise CaseError(file, dotted, f"expected a list of numbers, got {type(value).__name__}")
+        out = []
+        for v in value:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise CaseError(file, dotted, f"expected a list of finite numbers, got {v!r} inside")
+            out.append(float(v))
+        if spec.length is not None and len(out) != spec.length:
+            raise CaseError(file, dotted, f"expected {spec.length} numbers, got {len(out)}")
+        return out
+    else:  # pragma: no cover - schema bug
+        raise TypeError(f"unsupported kind {kind}")
+    if spec.gt is not None and not value > spec.gt:
+        raise CaseError(file, dotted, f"must be > {spec.gt:g}, got {value:g}")
+    if spec.ge is not None and not value >= spec.ge:
+        raise CaseError(file, dotted, f"must be >= {spec.ge:g}, got {value:g}")
+    if spec.lt is not None and not value < spec.lt:
+        raise CaseError(file, dotted, f"must be < {spec.lt:g}, got {value:g}")
+    if spec.le is not None and not value <= spec.le:
+        raise CaseError(file, dotted, f"must be <= {spec.le:g}, got {value:g}")
+    return value
+
+
+def _to_si(spec: Field, value: Any) -> Any:
+    factor = UNITS[spec.unit]
+    if spec.kind is float:
+        return value * factor
+    if spec.kind is list:
+        return [v * factor for v in value]
+    return value
+
+
+def parse_override(text: str) -> tuple[str, str, Any]:
+    """``section.key=value`` -> (section, key, value); value parsed as a TOML literal.
+
+    A value that is not a TOML literal is taken as a string, so ``--set x.y=abc`` works.
+    """
+    if "=" not in text:
+        raise CaseError("--set", text, "expected section.key=value")
+    dotted, _, literal = text.partition("=")
+    if dotted.count(".") != 1:
+        raise CaseError("--set", dotted, "expected section.key")
+    section, key = dotted.strip().split(".")
+    try:
+        value = tomllib.loads(f"v = {literal.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = literal.strip()
+    return section, key, value
+
+
+def validate(data: Mapping[str, Any], schema: Schema, file: str) -> Case:
+    """Validate a parsed TOML mapping against ``schema``; return the :class:`Case`."""
+    for name, content in data.items():
+        if name not in schema:
+            raise CaseError(file, name, f"unknown section (known: {', '.join(schema)})")
+        if not isinstance(content, dict):
+            raise CaseError(file, name, "expected a [section] table")
+    raw: dict[str, dict[str, Any]] = {}
+    sections: dict[str, Section] = {}
+    for name, fields in schema.items():
+        given = dict(data.get(name, {}))
+        for key in given:
+            if key not in fields:
+                raise CaseError(file, f"{name}.{key}", "unknown key")
+        values: dict[str, Any] = {}
+        si: dict[str, Any] = {}
+        for key, spec in fields.items():
+            dotted = f"{name}.{key}"
+            if key in given:
+                value = _check_value(file, dotted, spec, given[key])
+            elif spec.required:
+                raise CaseError(file, dotted, "missing required key")
+            else:
+                value = spec.default
+            values[key] = value
+            si[si_name(key, spec.unit)] = _to_si(spec, value)
+        raw[name] = values
+        sections[name] = Section(name, si)
+    stem = Path(file).stem
+    return Case(path=file, name=stem, raw=raw, sections=sections)
+
+
+def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = (), schema: Schema | None = None) -> Case:
+    """Read, override (``section.key=value`` strings) and validate a case file."""
+    from pipelines.schema import SCHEMA, cross_check
+
+    file = str(path)
+    p = Path(path)
+    if not p.is_file():
+        raise CaseError(file, "file", "no such case file")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(file, "toml", f"malformed TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise CaseError(file, "file", "not a UTF-8 text file") from None
+    active = schema if schema is not None else SCHEMA
+    for text in overrides:
+        section, key, value = parse_override(text)
+        if section not in active:
+            raise CaseError("--set", section, f"unknown section (known: {', '.join(active)})")
+        if key not in active[section]:
+            raise CaseError("--set", f"{section}.{key}", "unknown key")
+        data.setdefault(section, {})[key] = value
+    case = validate(data, active, file)
+    if schema is None:
+        cross_check(case)
+    return case

@@ -1,0 +1,79 @@
+"""The case-file schema: base sections here, one module per later stage in ``sections/``."""
+
+from __future__ import annotations
+
+from pipelines.config import Case, CaseError, Field
+from pipelines.sections import dynamics, fem, impact, ltca
+
+PAIR = {
+    "pinion_teeth": Field(int, ge=5, doc="number of pinion teeth z1"),
+    "gear_teeth": Field(int, ge=5, doc="number of gear teeth z2"),
+    "normal_module_mm": Field(float, "mm", gt=0.0, doc="normal module m_n"),
+    "helix_angle_deg": Field(float, "deg", ge=0.0, lt=45.0, doc="reference helix angle beta"),
+    "face_width_mm": Field(float, "mm", gt=0.0, doc="face width b"),
+    "pinion_hand": Field(str, default="right", choices=("right", "left"), doc="pinion helix hand; the gear has the other"),
+}
+
+RACK = {
+    "pressure_angle_drive_deg": Field(float, "deg", gt=5.0, lt=50.0, doc="normal pressure angle of the drive flank alpha_d"),
+    "pressure_angle_coast_deg": Field(float, "deg", gt=5.0, lt=50.0, doc="normal pressure angle of the coast flank alpha_c"),
+    "addendum_coefficient": Field(float, default=1.0, gt=0.0, le=2.0, doc="tooth addendum h_a* (x m_n)"),
+    "dedendum_coefficient": Field(float, default=1.25, gt=0.0, le=2.5, doc="tooth dedendum h_f* = h_a* + c* (x m_n)"),
+    "tip_radius_coefficient_drive": Field(float, default=0.38, ge=0.0, le=1.0, doc="rack tip round radius on the drive side (x m_n)"),
+    "tip_radius_coefficient_coast": Field(float, default=0.38, ge=0.0, le=1.0, doc="rack tip round radius on the coast side (x m_n)"),
+    "pinion_profile_shift_coefficient": Field(float, default=0.0, ge=-1.0, le=1.5, doc="pinion profile shift x1 (x m_n)"),
+    "gear_profile_shift_coefficient": Field(float, default=0.0, ge=-1.0, le=1.5, doc="gear profile shift x2 (x m_n)"),
+}
+
+MATERIAL = {
+    "youngs_modulus_GPa": Field(float, "GPa", default=206.0, gt=0.0, doc="Young's modulus E (both gears)"),
+    "poisson_ratio": Field(float, default=0.3, gt=-1.0, lt=0.5, doc="Poisson's ratio nu"),
+    "density_kg_per_m3": Field(float, "kg_per_m3", default=7850.0, gt=0.0, doc="density rho"),
+}
+
+OPERATING = {
+    "pinion_torque_Nm": Field(float, "Nm", default=100.0, gt=0.0, doc="pinion (input) torque T_M"),
+    "pinion_speed_rpm": Field(float, "rpm", default=10000.0, gt=0.0, doc="pinion speed n"),
+}
+
+BODIES = {
+    "pinion_hub_radius_mm": Field(float, "mm", gt=0.0, doc="pinion bore/hub radius r_h1: FE support and Eq. 4"),
+    "gear_hub_radius_mm": Field(float, "mm", gt=0.0, doc="gear bore/hub radius r_h2: FE support and Eq. 4"),
+    "pinion_rim_thickness_mm": Field(float, "mm", default=0.0, ge=0.0, doc="rim below the root circle; 0 = solid body down to the hub"),
+    "gear_rim_thickness_mm": Field(float, "mm", default=0.0, ge=0.0, doc="rim below the root circle; 0 = solid body down to the hub"),
+}
+
+SUPPORTS = {
+    "pinion_radial_stiffness_N_per_m": Field(float, "N_per_m", default=1.831e9, gt=0.0, doc="K_x1 = K_y1 (Table 1)"),
+    "pinion_axial_stiffness_N_per_m": Field(float, "N_per_m", default=3.662e8, gt=0.0, doc="K_z1 (Table 1)"),
+    "gear_radial_stiffness_N_per_m": Field(float, "N_per_m", default=2.458e9, gt=0.0, doc="K_x2 = K_y2 (Table 1)"),
+    "gear_axial_stiffness_N_per_m": Field(float, "N_per_m", default=4.085e8, gt=0.0, doc="K_z2 (Table 1)"),
+    "damping_ratio": Field(float, default=0.1, ge=0.0, lt=1.0, doc="support damping ratio, c = 2 xi sqrt(k m)"),
+}
+
+GEOMETRY = {
+    "min_tip_thickness_coefficient": Field(float, default=0.2, ge=0.0, doc="smallest allowed transverse tip land (x m_n)"),
+    "profile_points": Field(int, default=120, ge=10, le=5000, doc="points per involute flank in generated profiles"),
+    "fillet_points": Field(int, default=40, ge=5, le=2000, doc="points per trochoid fillet in generated profiles"),
+}
+
+SCHEMA = {
+    "pair": PAIR,
+    "rack": RACK,
+    "material": MATERIAL,
+    "operating": OPERATING,
+    "bodies": BODIES,
+    "supports": SUPPORTS,
+    "geometry": GEOMETRY,
+    "fem": fem.SECTION,
+    "ltca": ltca.SECTION,
+    "impact": impact.SECTION,
+    "dynamics": dynamics.SECTION,
+}
+
+
+def cross_check(case: Case) -> None:
+    """Checks that involve several keys (the geometry stage checks the rest)."""
+    r = case.raw["rack"]
+    if r["dedendum_coefficient"] <= r["addendum_coefficient"]:
+        raise CaseError(case.path, "rack.dedendum_coefficient", "must exceed rack.addendum_coefficient (no root clearance)")
