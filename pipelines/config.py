@@ -63,7 +63,7 @@ class Field:
     default : value in the file's units; omitted means the key is required
     gt, ge, lt, le : bounds in the file's units (exclusive / inclusive)
     choices : allowed values for str keys
-    doc : one line for README and ``asymgear case --help-keys``
+    doc : one line for README and ``asymgear keys``
     """
 
     kind: type
