@@ -1,0 +1,380 @@
+"""Run cases through the stages: resumable, timed, serial or on a Dask cluster.
+
+A stage is a command module of ``pipelines.commands`` with ``run_stage(case, ctx) -> dict``.
+After a stage returns, a stamp ``.stage.json`` is written atomically into its stage folder:
+the fingerprint of its inputs (every case value and the source of every stage module), its
+summary, and the size of every file it wrote. A later run skips a stage whose stamp matches
+and whose files are all there, so an interrupted pipeline resumes at the stage it was in;
+the expensive results also come from the SQLite cache (``pipelines.cache``).
+
+Cases are independent. :func:`run_cases` runs them one after the other, or on a Dask
+``distributed.Client``; a case that fails (bad geometry, a crash) is recorded in its
+:class:`CaseRun` and never stops the others.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+import time
+import traceback
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Callable, Iterable, Sequence
+
+from geometry.errors import InputError
+from pipelines.commands.common import StageContext, to_jsonable
+from pipelines.config import Case, CaseError, load_case
+from pipelines.io import atomic_write_json
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One pipeline stage.
+
+    name : stage name (CLI subcommand and run sub-folder)
+    module : dotted module exposing ``run_stage(case, ctx) -> dict``
+    """
+
+    name: str
+    module: str
+
+    def run(self, case: Case, ctx: StageContext) -> dict[str, Any]:
+        """The stage's JSON summary; its files go to ``ctx.stage_dir(case, name)``."""
+        return importlib.import_module(self.module).run_stage(case, ctx)
+
+
+#: The stages in pipeline order (each reads its predecessors via their cached results).
+STAGES: tuple[Stage, ...] = ()
+
+STAMP = ".stage.json"
+
+#: Files of ``pipelines`` that cannot change what a stage writes (orchestration, report).
+_NOT_STAGE_SOURCE = frozenset(
+    {"orchestrate.py", "report.py", "study.py", "paper.py", "cli.py", "run.py", "pipeline.py", "keys.py"}
+)
+_ROOT = Path(__file__).resolve().parents[1]
+_STAGE_PACKAGES = ("geometry", "fem", "ltca", "dynamics", "pipelines")
+
+
+@lru_cache(maxsize=1)
+def source_fingerprint() -> str:
+    """SHA-256 of the source of every stage package (orchestration and report files excluded)."""
+    digest = hashlib.sha256()
+    for package in _STAGE_PACKAGES:
+        for path in sorted((_ROOT / package).rglob("*.py")):
+            if package == "pipelines" and path.name in _NOT_STAGE_SOURCE:
+                continue
+            digest.update(str(path.relative_to(_ROOT)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def stage_fingerprint(case: Case, stage: Stage) -> str:
+    """SHA-256 of what a stage's output depends on: its name, every case value, the source."""
+    text = json.dumps({"stage": stage.name, "case": case.raw, "source": source_fingerprint()}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _files(folder: Path) -> dict[str, int]:
+    """Relative path -> size in bytes of every file below ``folder`` except the stamp."""
+    return {
+        str(p.relative_to(folder)): p.stat().st_size
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and p.name != STAMP and not p.name.endswith(".tmp")
+    }
+
+
+def read_stamp(folder: Path, fingerprint: str) -> dict[str, Any] | None:
+    """The stored summary when ``folder`` holds a complete output for ``fingerprint``, else None."""
+    try:
+        stamp = json.loads((folder / STAMP).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(stamp, dict) or stamp.get("fingerprint") != fingerprint:
+        return None
+    files = stamp.get("files", {})
+    for name, size in files.items():
+        path = folder / name
+        if not path.is_file() or path.stat().st_size != size:
+            return None
+    return stamp.get("summary")
+
+
+@dataclass(frozen=True)
+class CaseSpec:
+    """How to build a case anywhere (a worker reloads it; Case objects are not shipped).
+
+    path : case file
+    overrides : ``section.key=value`` strings applied on load
+    name : run-folder name; the file's stem when None
+    """
+
+    path: str
+    overrides: tuple[str, ...] = ()
+    name: str | None = None
+
+    def load(self) -> Case:
+        case = load_case(self.path, list(self.overrides))
+        return case if self.name is None else replace(case, name=self.name)
+
+    @property
+    def label(self) -> str:
+        return self.name or Path(self.path).stem
+
+
+@dataclass(frozen=True)
+class StageRun:
+    """What happened to one stage of one case.
+
+    status : "ran", "skipped" (stamp matched) or "failed"
+    seconds : wall time, s
+    summary : the stage's JSON summary (empty when failed)
+    error : one line when failed
+    """
+
+    stage: str
+    status: str
+    seconds: float
+    summary: dict[str, Any] = field(default_factory=dict)
+    error: str | None = None
+
+
+@dataclass(frozen=True)
+class CaseRun:
+    """One case through the stages.
+
+    error : None when every stage ran; else "<stage>: <reason>" of the first failure
+    input_error : True when the failure is bad input (InputError/CaseError: an infeasible
+        design or a wrong case file), False for a crash (traceback in ``detail``)
+    metrics : what the ``collect`` function returned (empty when a stage failed)
+    """
+
+    name: str
+    path: str
+    stages: tuple[StageRun, ...]
+    error: str | None = None
+    input_error: bool = False
+    failed_field: str | None = None
+    detail: str | None = None
+    metrics: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None
+
+    @property
+    def seconds(self) -> float:
+        """Total wall time of the stages, s."""
+        return sum(s.seconds for s in self.stages)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON form."""
+        return to_jsonable(
+            {
+                "name": self.name,
+                "path": self.path,
+                "ok": self.ok,
+                "error": self.error,
+                "input_error": self.input_error,
+                "failed_field": self.failed_field,
+                "seconds": self.seconds,
+                "stages": {s.stage: {"status": s.status, "seconds": s.seconds, "summary": s.summary, "error": s.error} for s in self.stages},
+                "metrics": self.metrics,
+            }
+        )
+
+
+Collect = Callable[[Case, StageContext], dict[str, Any]]
+Progress = Callable[[str, str], None]
+
+
+def _failure(exc: BaseException) -> tuple[str, bool, str | None, str | None]:
+    """(one line, is-bad-input, failed field, traceback or None)."""
+    if isinstance(exc, InputError):
+        return str(exc), True, getattr(exc, "field", None), None
+    if isinstance(exc, CaseError):
+        return str(exc), True, exc.key, None
+    return f"{type(exc).__name__}: {exc}", False, None, traceback.format_exc()
+
+
+def run_case(
+    spec: CaseSpec,
+    runs: str | Path,
+    cache: str | Path,
+    stages: Sequence[Stage] = STAGES,
+    *,
+    collect: Collect | None = None,
+    force: bool = False,
+    progress: Progress | None = None,
+    after: Any = None,
+) -> CaseRun:
+    """Run one case through ``stages``; never raises for a failing stage or case.
+
+    runs : run folder root (the stage files go to ``<runs>/<case>/<stage>/``)
+    cache : SQLite cache file
+    collect : called with (case, ctx) after the last stage; its dict becomes ``metrics``
+    force : ignore stamps and re-run every stage (the cache still answers)
+    progress : called with (case name, stage name) after each stage
+    after : ignored; lets a Dask task wait for another one (see :func:`run_cases`)
+    """
+    ctx = StageContext(runs, cache)
+    done: list[StageRun] = []
+    rerun = False  # once a stage runs, the stages after it run too (their inputs may have changed)
+    try:
+        case = spec.load()
+    except (CaseError, InputError) as exc:
+        line, bad, key, detail = _failure(exc)
+        return CaseRun(spec.label, spec.path, (), f"load: {line}", bad, key, detail)
+    for stage in stages:
+        start = time.perf_counter()
+        fingerprint = stage_fingerprint(case, stage)
+        folder = ctx.stage_dir(case, stage.name)
+        summary = None if force or rerun else read_stamp(folder, fingerprint)
+        try:
+            if summary is not None:
+                status = "skipped"
+            else:
+                status, rerun = "ran", True
+                summary = to_jsonable(stage.run(case, ctx))
+                atomic_write_json(folder / STAMP, {"fingerprint": fingerprint, "summary": summary, "files": _files(folder)})
+        except Exception as exc:  # noqa: BLE001 - one case's failure must not stop a study
+            line, bad, key, detail = _failure(exc)
+            done.append(StageRun(stage.name, "failed", time.perf_counter() - start, {}, line))
+            if progress:
+                progress(case.name, stage.name)
+            return CaseRun(case.name, case.path, tuple(done), f"{stage.name}: {line}", bad, key, detail)
+        done.append(StageRun(stage.name, status, time.perf_counter() - start, summary))
+        if progress:
+            progress(case.name, stage.name)
+    metrics: dict[str, Any] = {}
+    if collect is not None:
+        try:
+            metrics = to_jsonable(collect(case, ctx))
+        except Exception as exc:  # noqa: BLE001
+            line, bad, key, detail = _failure(exc)
+            return CaseRun(case.name, case.path, tuple(done), f"collect: {line}", bad, key, detail)
+    return CaseRun(case.name, case.path, tuple(done), metrics=metrics)
+
+
+def share_key(spec: CaseSpec, sections: Iterable[str]) -> str:
+    """Fingerprint of the named sections: cases that agree on it share cached upstream work."""
+    return spec.load().fingerprint(*sections)
+
+
+#: Sections that the FE compliance depends on; cases equal on these reuse its cache entry.
+FE_SECTIONS = ("pair", "rack", "material", "bodies", "geometry", "fem")
+
+
+def _leaders(specs: Sequence[CaseSpec]) -> list[int | None]:
+    """For each spec, the index of an earlier spec with the same FE inputs (or None)."""
+    first: dict[str, int] = {}
+    out: list[int | None] = []
+    for i, spec in enumerate(specs):
+        try:
+            key = share_key(spec, FE_SECTIONS)
+        except (CaseError, InputError):
+            out.append(None)
+            continue
+        out.append(first.get(key))
+        first.setdefault(key, i)
+    return out
+
+
+def run_cases(
+    specs: Sequence[CaseSpec],
+    runs: str | Path,
+    cache: str | Path,
+    stages: Sequence[Stage] = STAGES,
+    *,
+    client: Any = None,
+    collect: Collect | None = None,
+    force: bool = False,
+    progress: Progress | None = None,
+) -> list[CaseRun]:
+    """Run every case; results in the order of ``specs``.
+
+    client : a ``distributed.Client``; None runs the cases serially in this process.
+        On a cluster, a case whose FE inputs equal an earlier case's waits for that case
+        (so the FE compliance is computed once and then read from the cache); the others
+        run in parallel. Paths are made absolute: workers must share this file system.
+    progress : called with (case name, stage name) after each stage (serial), or
+        (case name, "") when a case finishes (cluster)
+    """
+    runs, cache = Path(runs).resolve(), Path(cache).resolve()
+    if client is None:
+        return [run_case(s, runs, cache, stages, collect=collect, force=force, progress=progress) for s in specs]
+    from distributed import as_completed
+
+    futures: list[Any] = []
+    for spec, leader in zip(specs, _leaders(specs)):
+        after = futures[leader] if leader is not None else None
+        futures.append(
+            client.submit(
+                run_case, spec, runs, cache, tuple(stages), collect=collect, force=force, after=after,
+                key=f"asymgear-{spec.label}-{hashlib.sha1(repr(spec).encode()).hexdigest()[:10]}", pure=False,
+            )
+        )
+    index = {f.key: i for i, f in enumerate(futures)}
+    results: list[CaseRun | None] = [None] * len(specs)
+    for future in as_completed(futures):
+        run = future.result()
+        results[index[future.key]] = run
+        if progress:
+            progress(run.name, "")
+    return [r for r in results if r is not None]
+
+
+def client_for(address: str | None) -> Any:
+    """A Dask client: None -> None (serial); ``local:N`` -> a new N-process LocalCluster; else connect."""
+    if not address:
+        return None
+    from distributed import Client, LocalCluster
+
+    if address.startswith("local:"):
+        try:
+            workers = int(address.split(":", 1)[1])
+        except ValueError:
+            raise CaseError("--dask", address, "expected local:N with an integer N") from None
+        if workers < 1:
+            raise CaseError("--dask", address, "N must be >= 1")
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        return Client(cluster)
+    return Client(address)
+
+
+def close_client(client: Any) -> None:
+    """Close a client from :func:`client_for` and the local cluster it started."""
+    if client is None:
+        return
+    cluster = getattr(client, "cluster", None)
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
+def time_table(runs: Sequence[CaseRun]) -> str:
+    """Plain-text table: one row per case, one column per stage (seconds; s = skipped, ! = failed)."""
+    names: list[str] = []
+    for run in runs:
+        for s in run.stages:
+            if s.stage not in names:
+                names.append(s.stage)
+    width = max([len("case"), *(len(r.name) for r in runs)])
+    head = f"{'case':<{width}}  " + "  ".join(f"{n:>9}" for n in names) + f"  {'total':>9}"
+    lines = [head, "-" * len(head)]
+    for run in runs:
+        by = {s.stage: s for s in run.stages}
+        cells = []
+        for n in names:
+            s = by.get(n)
+            mark = "" if s is None else {"ran": "", "skipped": "s", "failed": "!"}[s.status]
+            cells.append(f"{'-' if s is None else f'{s.seconds:.2f}{mark}':>9}")
+        lines.append(f"{run.name:<{width}}  " + "  ".join(cells) + f"  {run.seconds:>9.2f}")
+    totals = [sum(s.seconds for r in runs for s in r.stages if s.stage == n) for n in names]
+    lines.append("-" * len(head))
+    lines.append(f"{'total':<{width}}  " + "  ".join(f"{t:>9.2f}" for t in totals) + f"  {sum(totals):>9.2f}")
+    lines.append("seconds per stage; s = skipped (output up to date), ! = failed")
+    return "\n".join(lines)
