@@ -13,7 +13,7 @@ import html
 import io
 import math
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import matplotlib
 
@@ -119,3 +119,177 @@ def page(title: str, intro: Sequence[str], sections: Sequence[str]) -> str:
         f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
         f"<style>{_CSS}</style></head><body><h1>{html.escape(title)}</h1>{paras}{''.join(sections)}</body></html>\n"
     )
+
+
+# --- study report ----------------------------------------------------------------------------
+
+#: (title, metrics drawn together); a metric name is a paper quantity, "_impact" = with impact.
+STUDY_FIGURES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("Vibration amplitude with and without meshing-in impact (Fig. 15 style)", ("pp_displacement", "pp_displacement_impact")),
+    ("Mean mesh stiffness", ("mean_stiffness",)),
+    ("Mesh stiffness fluctuation (peak to peak)", ("stiffness_fluctuation",)),
+    ("Contact ratio (drive flank)", ("transverse_contact_ratio", "total_contact_ratio")),
+    ("Meshing-in impact force", ("peak_impact_load",)),
+    ("Poincare spread", ("poincare_spread", "poincare_spread_impact")),
+)
+
+_DRIVE_ANGLE = "rack.pressure_angle_drive_deg"
+
+
+def _quantity(metric: str) -> tuple[str, bool]:
+    """(paper quantity, with impact) of a study metric name."""
+    if metric.endswith("_impact"):
+        return metric[: -len("_impact")], True
+    return metric, metric == "peak_impact_load"
+
+
+def _study_figure(title: str, metrics: Sequence[str], groups: dict[str, list[dict[str, Any]]], axis: str) -> tuple[Figure, list[Row]]:
+    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    rows: list[Row] = []
+    unit = paper.QUANTITIES[_quantity(metrics[0])[0]][0]
+    scale = paper.QUANTITIES[_quantity(metrics[0])[0]][1]
+    for series, group in groups.items():
+        for metric in metrics:
+            pts = [(r["axis"], r["metrics"][metric]) for r in group if r["ok"] and metric in r["metrics"]]
+            if not pts:
+                continue
+            quantity, impact = _quantity(metric)
+            label = f"{metric.replace('_', ' ')}" + ("" if len(groups) == 1 else f" [{series}]")
+            ax.plot([p[0] for p in pts], [p[1] * scale for p in pts], "o-", ms=3, label=label)
+            for x, y in pts:
+                ref = paper.value(quantity, x, impact) if axis == _DRIVE_ANGLE else None
+                if ref is not None or len(pts) <= 12:
+                    rows.append(Row(f"{metric.replace('_', ' ')}, {x:g} [{series}]", quantity, y,
+                                    None if ref is None else ref.value, "" if ref is None else ref.source))
+    if axis == _DRIVE_ANGLE:
+        for metric in metrics:
+            quantity, impact = _quantity(metric)
+            refs = [v for v in paper.VALUES if v.quantity == quantity and v.impact == impact]
+            if refs:
+                ax.plot([v.angle_deg for v in refs], [v.value * scale for v in refs], "kx", ms=7, label=f"paper: {metric.replace('_', ' ')}")
+    for group in groups.values():
+        for r in group:
+            if r["limit"] and r["axis"] is not None:
+                ax.axvline(r["axis"], color="r", alpha=0.25, lw=4)
+    ax.set_xlabel(axis)
+    ax.set_ylabel(unit)
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return fig, rows
+
+
+def study_report(spec: Any, rows: Sequence[dict[str, Any]], optima: dict[str, dict[str, Any]]) -> str:
+    """The study's HTML: the optimum, each comparison figure with its table, the failures.
+
+    spec : :class:`pipelines.study.Study`; rows and optima as from :mod:`pipelines.study`
+    """
+    from pipelines.study import by_series
+
+    groups = by_series(rows)
+    present = {m for r in rows for m in r["metrics"]}
+    parts = [section("Least vibration within the geometric limits", None, plain_table(
+        ["series", "metric", f"best {spec.axis}", "value (SI)", "feasible range", "binding limit"],
+        [[s, b["metric"] or "-", "-" if b["axis"] is None else f"{b['axis']:g}", "-" if b["value"] is None else f"{b['value']:.4g}",
+          "-" if not b["feasible"] else f"{b['feasible'][0]:g} .. {b['feasible'][1]:g}", b["binds"]] for s, b in optima.items()],
+    ))]
+    for title, metrics in STUDY_FIGURES:
+        drawn = tuple(m for m in metrics if m in present)
+        if drawn:
+            fig, table_rows = _study_figure(title, drawn, groups, spec.axis)
+            parts.append(section(title, fig, table(table_rows), ["red bands: infeasible variants (geometric limit)"]))
+    failed = [[r["name"], f"{r['axis']:g}" if isinstance(r["axis"], (int, float)) else "-", r["limit"] or "crash", r["error"]] for r in rows if not r["ok"]]
+    if failed:
+        parts.append(section("Variants that did not run through", None, plain_table(["variant", spec.axis, "limit", "reason"], failed)))
+    intro = [f"Study file {spec.path}; {len(rows)} variants over {', '.join(spec.grid_keys) or 'the listed cases'}; "
+             f"x axis {spec.axis}. Values in SI in study.json / study.csv."]
+    return page(f"asymgear study: {spec.name}", intro, parts)
+
+
+# --- paper report ----------------------------------------------------------------------------
+
+#: Decisions of DESIGN.md (and of this report) that the paper leaves open; each is stated.
+DECISIONS: tuple[str, ...] = (
+    "SI units inside the code; case files carry the unit in each key name and are converted once on load.",
+    "Tooth geometry is generated by an asymmetric basic rack (drive/coast flank angles, addendum, dedendum, "
+    "tip round per side, profile shift); the fillet is the trochoid cut by the rack tip round, not an arc.",
+    "Table 3 is recomputed from the stated geometry with the standard contact-ratio formulas and shown beside the "
+    "paper's values; the geometry is never tuned to match (the paper's 30-40 deg transverse rows are not reproduced "
+    "by the formula).",
+    "One right-handed frame; the axial component of the mesh force acts on the axial DOF with the axial support "
+    "stiffness (the paper's Eq. 11 puts it on x while Table 1 names K_z axial).",
+    "The normal mesh force is decomposed with the base helix angle beta_b, not beta as written in Eqs. 11-13; "
+    "'beta is the normal pressure angle' in the text of Eqs. 12-13 is read as the helix angle.",
+    "Eq. 9's q_p is Eq. 6's q_q (the compliance of the other engaged pairs).",
+    "Mesh damping from Eq. 14 with xi = 0.1; each support's damping c = 2 xi sqrt(k m) with its own stiffness and mass.",
+    "Transmission error (Eq. 1) is held in metres along the line of action; arc-seconds are shown beside it.",
+    "The meshing-in impact is a pulse once per mesh period at the meshing-in instant, amplitude from Eq. 9, "
+    "duration the half period of the equivalent mass on the contact compliance.",
+    "Inputs the paper does not give (torque, Young's modulus, density, hub radii, rack tip radius, numerical "
+    "resolution) are case-file values listed below; the paper's numbers are therefore compared as trends and orders "
+    "of magnitude.",
+    "Report measures: 'vibration amplitude' and 'displacement fluctuation range' are both the peak-to-peak steady-state "
+    "relative displacement along the line of action; the Poincare section samples it once per mesh period and its "
+    "spread is max - min; the paper's 'peak meshing impact' is compared with the meshing-in impact force F_s of Eq. 9.",
+    "The paper's 20 deg row of Table 3 and Figs. 3-4 is the symmetric 20/20 pair; 25-40 deg are asymmetric with a 20 deg coast side.",
+)
+
+
+def assumptions(cases: Sequence[Any]) -> str:
+    """Table of every case-file value the paper does not give (one value or one per case)."""
+    body = []
+    for section_name, values in cases[0].raw.items():
+        for key in values:
+            dotted = f"{section_name}.{key}"
+            if dotted in paper.GIVEN:
+                continue
+            seen = {c.name: c.raw[section_name][key] for c in cases}
+            distinct = {repr(v) for v in seen.values()}
+            shown = next(iter(seen.values())) if len(distinct) == 1 else "; ".join(f"{n}: {v}" for n, v in seen.items())
+            body.append([dotted, shown])
+    given = [[k, src] for k, src in paper.GIVEN.items()]
+    return (
+        "<h3>Case-file values the paper does not give (our assumptions)</h3>" + plain_table(["key", "value"], body)
+        + "<h3>Case-file values taken from the paper</h3>" + plain_table(["key", "source"], given)
+        + "<h3>Modelling decisions</h3><ul>" + "".join(f"<li>{html.escape(d)}</li>" for d in DECISIONS) + "</ul>"
+    )
+
+
+def run_table(runs: Sequence[Any]) -> str:
+    """Per case and stage: status and seconds."""
+    names: list[str] = []
+    for r in runs:
+        names += [s.stage for s in r.stages if s.stage not in names]
+    rows = []
+    for r in runs:
+        by = {s.stage: s for s in r.stages}
+        rows.append([r.name, *(f"{by[n].seconds:.2f} s {by[n].status}" if n in by else "-" for n in names), r.error or "ok"])
+    return plain_table(["case", *names, "result"], rows)
+
+
+def drive_angle_deg(case: Any) -> float:
+    """Drive-side normal pressure angle of a case, deg (file units)."""
+    return float(case.raw["rack"]["pressure_angle_drive_deg"])
+
+
+#: Section builders of the paper report, in the paper's order: (cases by drive angle, ctx) -> HTML.
+PAPER_SECTIONS: tuple[Callable[[dict[float, Any], Any], str], ...] = ()
+
+
+def paper_report(cases: Sequence[Any], runs: Sequence[Any], ctx: Any) -> str:
+    """The paper case-study report (HTML) for the cases that ran through.
+
+    cases : loaded cases; runs : their :class:`pipelines.orchestrate.CaseRun`; ctx : StageContext
+    """
+    ok = {drive_angle_deg(c): c for c, r in zip(cases, runs) if r.ok}
+    failed = [r for r in runs if not r.ok]
+    intro = [
+        "Reproduction of the case study of 'Influence of Pressure Angle on the Dynamic Characteristics of Asymmetric "
+        "Helical Gear Transmissions': every figure carries a table of the quantities the paper states, ours beside "
+        "them, and ratio = ours / paper. Nothing is tuned to the paper's numbers.",
+        f"Cases: {', '.join(c.name for c in cases)}." + (f" Failed: {', '.join(f'{r.name} ({r.error})' for r in failed)}." if failed else ""),
+    ]
+    parts = [builder(ok, ctx) for builder in PAPER_SECTIONS]
+    parts.append(section("Assumptions", None, assumptions(cases)))
+    parts.append(section("Run", None, run_table(runs)))
+    return page("asymgear: paper case study", intro, parts)

@@ -1,0 +1,105 @@
+"""``asymgear pipeline``: the paper's case study end to end, and its report.
+
+Every case goes through every stage (cache and stamps make a second run cheap); the run
+folders land in ``--out`` (default ``runs/paper``) together with ``report.html``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+import sys
+import time
+from pathlib import Path
+
+from tqdm import tqdm
+
+from pipelines import orchestrate, report
+from pipelines.commands import common
+from pipelines.commands.run import add_run_options, report_failure, stages_until
+from pipelines.config import CaseError
+from pipelines.io import atomic_write_json, atomic_write_text
+
+PAPER_CASES = "cases/paper_*.toml"
+
+
+def case_files(patterns: list[str]) -> list[str]:
+    """Files matching the glob patterns, sorted, each once."""
+    found: list[str] = []
+    for pattern in patterns:
+        hits = sorted(glob.glob(pattern)) or ([pattern] if os.path.isfile(pattern) else [])
+        if not hits:
+            raise CaseError(pattern, "file", "no case file matches")
+        found += [h for h in hits if h not in found]
+    return found
+
+
+def add_cluster_argument(parser: argparse.ArgumentParser) -> None:
+    """``--dask ADDRESS|local:N``."""
+    parser.add_argument(
+        "--dask", metavar="ADDRESS", default=None,
+        help="run the cases on a Dask cluster: a scheduler address, or local:N for N local worker processes",
+    )
+
+
+def run_specs(specs: list[orchestrate.CaseSpec], args: argparse.Namespace, collect=None) -> list[orchestrate.CaseRun]:
+    """Run the specs serially or on ``args.dask``, with a tqdm bar on stderr."""
+    stages = stages_until(args.until)
+    client = orchestrate.client_for(args.dask)
+    per_case = 1 if client is not None else len(stages)
+    try:
+        with tqdm(total=len(specs) * per_case, unit="case" if client else "stage", file=sys.stderr, disable=args.json) as bar:
+            def progress(case: str, stage: str) -> None:
+                bar.set_postfix_str(f"{case} {stage}".strip())
+                bar.update()
+
+            return orchestrate.run_cases(
+                specs, args.out, args.cache, stages, client=client, collect=collect, force=args.force, progress=progress
+            )
+    finally:
+        orchestrate.close_client(client)
+
+
+def _run(args: argparse.Namespace) -> int:
+    specs = [orchestrate.CaseSpec(path, tuple(args.overrides)) for path in case_files(args.cases)]
+    cases = [s.load() for s in specs]  # bad case file: one line, exit 2, before any work
+    start = time.perf_counter()
+    runs = run_specs(specs, args)
+    stage_seconds = time.perf_counter() - start
+    out = Path(args.out)
+    start = time.perf_counter()
+    ctx = common.StageContext(out, args.cache)
+    text = report.paper_report(cases, runs, ctx)
+    atomic_write_text(out / "report.html", text)
+    report_seconds = time.perf_counter() - start
+    summary = {
+        "cases": [r.as_dict() for r in runs],
+        "report": str(out / "report.html"),
+        "seconds": {"stages": stage_seconds, "report": report_seconds},
+    }
+    atomic_write_json(out / "pipeline.json", common.to_jsonable(summary))
+    if args.json:
+        common.emit_json(summary)
+    else:
+        print(orchestrate.time_table(runs))
+        print(f"wall time: stages {stage_seconds:.2f} s, report {report_seconds:.2f} s -> {out / 'report.html'}")
+    return max([0, *(report_failure(r) for r in runs if not r.ok)])
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("pipeline", help="the paper case study through every stage, and report.html")
+    p.add_argument("--cases", nargs="+", default=[PAPER_CASES], metavar="GLOB", help=f"case files (default: {PAPER_CASES})")
+    p.add_argument("--out", default=os.path.join(common.DEFAULT_RUNS, "paper"), metavar="DIR", help="run folder root and report (default: runs/paper)")
+    p.add_argument(
+        "--cache", default=os.environ.get("ASYMGEAR_CACHE", common.DEFAULT_CACHE), metavar="PATH",
+        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
+    )
+    p.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
+        help="override a key in every case (validated like the file); repeatable",
+    )
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    add_cluster_argument(p)
+    add_run_options(p)
+    p.set_defaults(func=_run)

@@ -1,0 +1,262 @@
+"""Parameter studies: a list of cases or a grid over case keys, compared along one axis.
+
+A study file (TOML)::
+
+    [study]
+    name = "pressure_angle"                      # output folder name (default: file stem)
+    cases = ["../cases/paper_asymmetric_25.toml"]  # relative to the study file
+    axis = "rack.pressure_angle_drive_deg"       # x axis of the comparison (default)
+
+    [grid]                                       # optional: every combination of these
+    "rack.pressure_angle_drive_deg" = { start = 20.0, stop = 40.0, step = 1.0 }
+    "operating.pinion_torque_Nm" = [50.0, 100.0, 200.0]
+
+    [set]                                        # optional: fixed overrides of every variant
+    "fem.some_key" = 3
+
+Each variant is a case (base file plus overrides) run through the pipeline; its metrics
+come from the stages' typed results. Variants along the axis form one series per value of
+the other grid keys. A variant whose geometry check fails is infeasible and marks a
+geometric limit; :func:`optimum` picks the least vibration among the feasible ones and
+says which limit, if any, binds.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from pipelines.commands.common import StageContext
+from pipelines.config import Case, CaseError
+from pipelines.orchestrate import CaseRun, CaseSpec
+from pipelines.schema import SCHEMA
+
+DEFAULT_AXIS = "rack.pressure_angle_drive_deg"
+
+
+@dataclass(frozen=True)
+class Study:
+    """A parsed study file.
+
+    axis : dotted case key on the x axis
+    grid_keys : dotted keys varied by the grid (in file order)
+    variants : one CaseSpec per case x grid point
+    series : per variant, the label of its series (values of the non-axis grid keys)
+    """
+
+    name: str
+    path: str
+    axis: str
+    grid_keys: tuple[str, ...]
+    variants: tuple[CaseSpec, ...]
+    series: tuple[str, ...]
+
+
+def _literal(value: Any) -> str:
+    """A value as a TOML literal for ``--set`` strings."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(_literal(v) for v in value) + "]"
+    return repr(value)
+
+
+def _check_key(file: str, where: str, dotted: str) -> None:
+    section, _, key = dotted.partition(".")
+    if section not in SCHEMA or key not in SCHEMA[section]:
+        raise CaseError(file, f"{where}.{dotted}", "not a case key (see asymgear keys)")
+
+
+def _axis_values(file: str, key: str, spec: Any) -> list[Any]:
+    """A grid axis: a non-empty list, or {start, stop, step} (stop included)."""
+    if isinstance(spec, list):
+        if not spec:
+            raise CaseError(file, f"grid.{key}", "empty list")
+        return spec
+    if isinstance(spec, dict) and set(spec) == {"start", "stop", "step"}:
+        start, stop, step = (spec[k] for k in ("start", "stop", "step"))
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (start, stop, step)):
+            raise CaseError(file, f"grid.{key}", "start, stop and step must be numbers")
+        if step <= 0 or stop < start:
+            raise CaseError(file, f"grid.{key}", "needs step > 0 and stop >= start")
+        n = int(math.floor((stop - start) / step + 1e-9)) + 1
+        return [round(start + i * step, 10) for i in range(n)]
+    raise CaseError(file, f"grid.{key}", "expected a list of values or {start, stop, step}")
+
+
+def _leaf(dotted: str) -> str:
+    return dotted.split(".", 1)[1]
+
+
+def load_study(path: str | Path) -> Study:
+    """Parse and check a study file; raises CaseError with the file and key."""
+    file = str(path)
+    p = Path(path)
+    if not p.is_file():
+        raise CaseError(file, "file", "no such study file")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(file, "toml", f"malformed TOML: {exc}") from None
+    unknown = set(data) - {"study", "grid", "set"}
+    if unknown:
+        raise CaseError(file, sorted(unknown)[0], "unknown section (known: study, grid, set)")
+    head = data.get("study", {})
+    extra = set(head) - {"name", "cases", "axis"}
+    if extra:
+        raise CaseError(file, f"study.{sorted(extra)[0]}", "unknown key (known: name, cases, axis)")
+    cases = head.get("cases")
+    if not isinstance(cases, list) or not cases or not all(isinstance(c, str) for c in cases):
+        raise CaseError(file, "study.cases", "expected a non-empty list of case files")
+    axis = head.get("axis", DEFAULT_AXIS)
+    _check_key(file, "study.axis", axis)
+    fixed = data.get("set", {})
+    for key in fixed:
+        _check_key(file, "set", key)
+    grid = data.get("grid", {})
+    axes = []
+    for key, spec in grid.items():
+        _check_key(file, "grid", key)
+        axes.append((key, _axis_values(file, key, spec)))
+    others = [k for k, _ in axes if k != axis]
+    base = [str((p.parent / c).resolve()) if not Path(c).is_absolute() else c for c in cases]
+    variants: list[CaseSpec] = []
+    series: list[str] = []
+    names: set[str] = set()
+    for case_file in base:
+        stem = Path(case_file).stem
+        for point in itertools.product(*(values for _, values in axes)):
+            chosen = dict(zip((k for k, _ in axes), point))
+            overrides = tuple(f"{k}={_literal(v)}" for k, v in {**fixed, **chosen}.items())
+            name = stem + "".join(f"__{_leaf(k)}_{v:g}" if isinstance(v, (int, float)) else f"__{_leaf(k)}_{v}" for k, v in chosen.items())
+            while name in names:
+                name += "_"
+            names.add(name)
+            variants.append(CaseSpec(case_file, overrides, name))
+            label = ", ".join(f"{_leaf(k)}={chosen[k]:g}" if isinstance(chosen[k], (int, float)) else f"{_leaf(k)}={chosen[k]}" for k in others)
+            series.append(" / ".join(s for s in ((stem if len(base) > 1 and axes else ""), label) if s) or "all")
+    return Study(str(head.get("name", p.stem)), file, axis, tuple(k for k, _ in axes), tuple(variants), tuple(series))
+
+
+def axis_value(case: Case, axis: str) -> Any:
+    """The raw (file-unit) value of the dotted axis key in a case."""
+    section, key = axis.split(".", 1)
+    return case.raw[section][key]
+
+
+# --- metrics: one function per stage, each (case, ctx) -> {name: SI float} ---------------
+
+MetricFn = Callable[[Case, StageContext], dict[str, float]]
+
+#: stage name -> metric function; :class:`Collector` calls those of the stages that ran.
+METRICS: dict[str, MetricFn] = {}
+
+
+@dataclass(frozen=True)
+class Collector:
+    """The metrics of a variant whose stages all ran (picklable, so it runs on workers).
+
+    stages : names of the stages that ran
+    axis : dotted key whose value is recorded as ``axis``
+    """
+
+    stages: tuple[str, ...]
+    axis: str
+
+    def __call__(self, case: Case, ctx: StageContext) -> dict[str, Any]:
+        out: dict[str, Any] = {"axis": axis_value(case, self.axis)}
+        for name in self.stages:
+            if name in METRICS:
+                out.update(METRICS[name](case, ctx))
+        return out
+
+
+# --- limits and the optimum ----------------------------------------------------------------
+
+def limit_of(run: CaseRun) -> str | None:
+    """The geometric limit a failed variant hit: 'tip thickness', 'contact ratio', ... or None.
+
+    Only bad-input failures (the geometry check) count; a crash is not a limit.
+    """
+    if run.ok or not run.input_error:
+        return None
+    text = f"{run.failed_field or ''} {run.error or ''}".lower()
+    for needle, name in (("tip", "tip thickness"), ("pointed", "tip thickness"), ("contact ratio", "contact ratio"),
+                         ("contact_ratio", "contact ratio"), ("undercut", "undercut")):
+        if needle in text:
+            return name
+    return run.failed_field or "input check"
+
+
+def vibration_metric(rows: Sequence[dict[str, Any]]) -> str | None:
+    """The vibration measure to minimise: with impact when present, else without, else None."""
+    for key in ("pp_displacement_impact", "pp_displacement"):
+        if any(key in r.get("metrics", {}) for r in rows):
+            return key
+    return None
+
+
+def optimum(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """Least vibration along the axis among feasible rows of one series, and what binds.
+
+    rows : study rows of one series (``axis``, ``ok``, ``limit``, ``metrics``)
+    returns : {"metric", "axis", "name", "value", "feasible": [lo, hi], "binds": text}
+    """
+    metric = vibration_metric(rows)
+    feasible = [r for r in rows if r["ok"]]
+    if metric is None or not feasible:
+        return {"metric": metric, "axis": None, "name": None, "value": None, "feasible": None,
+                "binds": "no feasible variant" if not feasible else "no vibration result"}
+    best = min((r for r in feasible if metric in r["metrics"]), key=lambda r: r["metrics"][metric])
+    xs = sorted(r["axis"] for r in feasible)
+    lo, hi = xs[0], xs[-1]
+    x = best["axis"]
+    binds = "none: the minimum lies inside the feasible range"
+    if x in (lo, hi):
+        beyond = [r for r in rows if r["limit"] and ((x == hi and r["axis"] > hi) or (x == lo and r["axis"] < lo))]
+        if beyond:
+            nearest = min(beyond, key=lambda r: abs(r["axis"] - x))
+            binds = f"{nearest['limit']} (first infeasible at {nearest['axis']:g}: {nearest['error']})"
+        else:
+            binds = "the edge of the grid (extend the grid)"
+    return {"metric": metric, "axis": x, "name": best["name"], "value": best["metrics"][metric], "feasible": [lo, hi], "binds": binds}
+
+
+def rows_of(study: Study, runs: Sequence[CaseRun]) -> list[dict[str, Any]]:
+    """One JSON row per variant: name, series, axis value, ok, error, limit, metrics."""
+    rows = []
+    for spec, series, run in zip(study.variants, study.series, runs):
+        x = run.metrics.get("axis")
+        if x is None:  # failed variants: the axis value from the overrides or the base file
+            x = next((float(o.split("=", 1)[1]) for o in spec.overrides if o.startswith(study.axis + "=")), None)
+            if x is None:
+                x = _base_axis(spec.path, study.axis)
+        rows.append({
+            "name": run.name, "series": series, "axis": x, "ok": run.ok, "error": run.error,
+            "limit": limit_of(run), "crash": None if run.ok or run.input_error else run.detail,
+            "seconds": run.seconds, "metrics": {k: v for k, v in run.metrics.items() if k != "axis"},
+        })
+    return rows
+
+
+def _base_axis(path: str, axis: str) -> Any:
+    section, key = axis.split(".", 1)
+    try:
+        return tomllib.loads(Path(path).read_text(encoding="utf-8")).get(section, {}).get(key)
+    except (OSError, tomllib.TOMLDecodeError):
+        return None
+
+
+def by_series(rows: Sequence[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
+    """Rows grouped by series, each sorted along the axis."""
+    groups: dict[str, list[dict[str, Any]]] = {}
+    for r in rows:
+        groups.setdefault(r["series"], []).append(r)
+    return {k: sorted(v, key=lambda r: (r["axis"] is None, r["axis"] or 0.0)) for k, v in groups.items()}

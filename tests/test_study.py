@@ -1,0 +1,109 @@
+"""Study files, the optimum along the axis and which geometric limit binds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from pipelines import study
+from pipelines.cli import main
+from pipelines.config import CaseError
+from pipelines.orchestrate import CaseRun
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "s.toml"
+    path.write_text(text.replace("BASE", str(ROOT / "cases" / "paper_asymmetric_25.toml")))
+    return path
+
+
+def test_grid_expands_every_combination(tmp_path: Path) -> None:
+    path = _write(tmp_path, """
+[study]
+cases = ["BASE"]
+[grid]
+"rack.pressure_angle_drive_deg" = { start = 20.0, stop = 40.0, step = 2.5 }
+"operating.pinion_torque_Nm" = [50.0, 100.0]
+[set]
+"operating.pinion_speed_rpm" = 5000.0
+""")
+    s = study.load_study(path)
+    assert s.name == "s" and s.axis == study.DEFAULT_AXIS
+    assert len(s.variants) == 9 * 2  # stop included
+    assert len({v.name for v in s.variants}) == 18
+    assert sorted(set(s.series)) == ["pinion_torque_Nm=100", "pinion_torque_Nm=50"]
+    case = s.variants[-1].load()
+    assert case.raw["rack"]["pressure_angle_drive_deg"] == 40.0
+    assert case.raw["operating"]["pinion_torque_Nm"] == 100.0
+    assert case.raw["operating"]["pinion_speed_rpm"] == 5000.0
+
+
+def test_shipped_study_is_the_paper_range() -> None:
+    s = study.load_study(ROOT / "studies" / "pressure_angle.toml")
+    angles = sorted({v.load().raw["rack"]["pressure_angle_drive_deg"] for v in s.variants})
+    assert angles == [float(a) for a in range(20, 41)]
+
+
+def test_case_list_without_grid(tmp_path: Path) -> None:
+    cases = sorted(str(p) for p in (ROOT / "cases").glob("paper_*.toml"))
+    path = tmp_path / "list.toml"
+    path.write_text("[study]\ncases = [" + ", ".join(f'"{c}"' for c in cases) + "]\n")
+    s = study.load_study(path)
+    assert [v.label for v in s.variants] == [Path(c).stem for c in cases]
+    assert set(s.series) == {"all"}
+
+
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        ('[study]\ncases = []\n', "study.cases: expected a non-empty list"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"rack.bogus_deg" = [1.0]\n', "grid.rack.bogus_deg: not a case key"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = { start = 30.0, stop = 20.0, step = 1.0 }\n', "needs step > 0"),
+        ('[study]\ncases = ["BASE"]\nspeed = 3\n', "study.speed: unknown key"),
+        ('[study]\ncases = ["BASE"]\n[sweep]\n', "sweep: unknown section"),
+    ],
+)
+def test_bad_study_file_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, needle: str) -> None:
+    path = _write(tmp_path, text)
+    with pytest.raises(CaseError):
+        study.load_study(path)
+    assert main(["study", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and needle in err
+
+
+def _row(x: float, value: float | None, limit: str | None = None) -> dict:
+    ok = value is not None
+    return {"name": f"v{x:g}", "series": "all", "axis": x, "ok": ok, "limit": limit,
+            "error": None if ok else f"{limit} fails", "metrics": {"pp_displacement": value} if ok else {}}
+
+
+def test_optimum_interior_edge_and_binding_limit() -> None:
+    interior = study.optimum([_row(20, 3.0), _row(25, 1.0), _row(30, 2.0)])
+    assert interior["axis"] == 25 and interior["binds"].startswith("none")
+    bound = study.optimum([_row(20, 3.0), _row(25, 2.0), _row(30, 1.0), _row(35, None, "tip thickness"), _row(40, None, "tip thickness")])
+    assert bound["axis"] == 30 and bound["binds"].startswith("tip thickness (first infeasible at 35")
+    assert bound["feasible"] == [20, 30]
+    edge = study.optimum([_row(20, 3.0), _row(25, 2.0), _row(30, 1.0)])
+    assert edge["binds"].startswith("the edge of the grid")
+    low = study.optimum([_row(15, None, "contact ratio"), _row(20, 1.0), _row(25, 2.0)])
+    assert low["axis"] == 20 and low["binds"].startswith("contact ratio")
+    # the impact amplitude is preferred when the rows have it
+    rows = [_row(20, 1.0), _row(25, 2.0)]
+    rows[0]["metrics"]["pp_displacement_impact"] = 5.0
+    rows[1]["metrics"]["pp_displacement_impact"] = 4.0
+    assert study.optimum(rows)["axis"] == 25
+    assert study.optimum([_row(20, None, "tip thickness")])["binds"] == "no feasible variant"
+
+
+def test_limit_classification() -> None:
+    def failed(field: str, reason: str, bad: bool = True) -> CaseRun:
+        return CaseRun("v", "p", (), f"geometry: {field}: {reason}", bad, field)
+
+    assert study.limit_of(failed("geometry.min_tip_thickness_coefficient", "tip land 0.1 mm below 0.4 mm")) == "tip thickness"
+    assert study.limit_of(failed("rack.pressure_angle_drive_deg", "transverse contact ratio 0.95 < 1")) == "contact ratio"
+    assert study.limit_of(failed("x", "RuntimeError: boom", bad=False)) is None
+    assert study.limit_of(CaseRun("v", "p", ())) is None
