@@ -1,5 +1,34 @@
-"""The [ltca] section of a case file (owned by the ltca stage)."""
+"""The [ltca] section of a case file (owned by the ltca stage).
+
+Flank deviations are amounts of material removed, measured in the transverse section along
+the line of action (as profile and helix charts give them); relief lengths are along the
+line of action. Zero defaults: perfect involute helicoids, as the paper assumes.
+"""
 
 from pipelines.config import Field
 
-SECTION: dict[str, Field] = {}
+_RELIEFS = {
+    f"{gear}_{where}_relief{suffix}": Field(
+        float, unit, default=0.0, ge=0.0,
+        doc=f"{gear} {where} relief {what}" + (" along the line of action" if unit == "mm" else ""),
+    )
+    for gear in ("pinion", "gear")
+    for where in ("tip", "root")
+    for suffix, unit, what in (("_um", "um", "amount"), ("_length_mm", "mm", "length"))
+}
+
+SECTION: dict[str, Field] = {
+    "positions": Field(int, default=8, ge=2, le=4096, doc="mesh positions over one mesh period (8 as in the paper; >= 64 for a dense LTCA)"),
+    "dense_positions": Field(int, default=64, ge=64, le=4096, doc="positions of the dense LTCA the fit error is measured against"),
+    "axial_points": Field(int, default=40, ge=4, le=1000, doc="contact points across the face width per contact line"),
+    "harmonics": Field(int, default=3, ge=0, le=64, doc="Fourier harmonics of the stiffness fit (capped at (positions - 1) // 2)"),
+    "hertz": Field(bool, default=True, doc="add the Hertzian (Weber) local contact compliance to the FE compliance"),
+    "relief_shape": Field(str, default="linear", choices=("linear", "parabolic"), doc="shape of tip and root reliefs"),
+    **_RELIEFS,
+    "crowning_um": Field(float, "um", default=0.0, ge=0.0, doc="lead crowning C_beta: (2 z / b)^2 C_beta"),
+    "helix_slope_um": Field(float, "um", default=0.0, doc="helix slope deviation / misalignment f_Hbeta: f z / b"),
+    "pitch_deviation_um": Field(
+        list, "um", default=[],
+        doc="extra gap of engaged pair k (k = 0 the pair entering mesh, then older pairs); missing entries 0",
+    ),
+}

@@ -1,0 +1,91 @@
+"""Initial gaps from flank modifications and pitch deviations (unloaded TCA).
+
+Every amount is a flank deviation (material removed, m) measured in the transverse section
+along the line of action, as profile and helix charts give it; the gap normal to the flank
+is that times cos(beta_b). Perfect involutes give zero gaps.
+
+- Tip relief of a gear: removed over ``length`` (m, along the line of action) ending at
+  its tip: the pinion tip is at the end of contact, the gear tip at the start.
+- Root relief of a gear: over ``length`` from the start of its active profile: the pinion
+  root at the start of contact, the gear root at the end.
+  Shape: "linear" (C x) or "parabolic" (C x^2), x = 0 where the relief begins, 1 at the end.
+- Crowning (lead): C_beta (2 z / b)^2, total for the pair.
+- Helix slope (also misalignment): f_Hbeta z / b, total for the pair: +f/2 at z = +b/2.
+- Pitch deviation: extra gap of pair k (k = 0 the pair entering mesh at tau = 0, see
+  ltca.plane); pairs beyond the list have none. It models a base-pitch deviation of a
+  tooth relative to its neighbours within one mesh period.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from geometry.errors import InputError
+from ltca.plane import ContactPoints, PlaneOfAction
+
+SHAPES = ("linear", "parabolic")
+
+
+@dataclass(frozen=True)
+class Relief:
+    """A tip or root relief: amount (m) at the end of the profile, over length (m)."""
+
+    amount: float = 0.0
+    length: float = 0.0
+
+
+@dataclass(frozen=True)
+class Modifications:
+    """All deviations of the pair (m). Defaults: perfect involute helicoids."""
+
+    pinion_tip: Relief = Relief()
+    gear_tip: Relief = Relief()
+    pinion_root: Relief = Relief()
+    gear_root: Relief = Relief()
+    shape: str = "linear"
+    crowning: float = 0.0
+    helix_slope: float = 0.0
+    pitch_deviation: tuple[float, ...] = field(default_factory=tuple)
+
+    def __post_init__(self) -> None:
+        if self.shape not in SHAPES:
+            raise InputError("ltca.relief_shape", f"must be one of {', '.join(SHAPES)}, got {self.shape!r}")
+        for name in ("pinion_tip", "gear_tip", "pinion_root", "gear_root"):
+            r: Relief = getattr(self, name)
+            if r.amount < 0.0 or r.length < 0.0:
+                raise InputError(f"ltca.{name}_relief", "amount and length must be >= 0")
+            if r.amount > 0.0 and r.length == 0.0:
+                raise InputError(f"ltca.{name}_relief_length_mm", "a relief with an amount needs a length > 0")
+
+
+def _relief(into: np.ndarray, relief: Relief, shape: str) -> np.ndarray:
+    """Deviation (m) of a relief at distance ``into`` (m) past where it begins (<= 0: none)."""
+    if relief.amount == 0.0:
+        return np.zeros_like(into)
+    x = np.clip(into / relief.length, 0.0, None)
+    return relief.amount * (x if shape == "linear" else x * x)
+
+
+def transverse_deviation(plane: PlaneOfAction, points: ContactPoints, mods: Modifications) -> np.ndarray:
+    """(n,) float, m: total flank deviation of the pair at each point, transverse."""
+    s, z, b = points.s, points.z, plane.face_width
+    dev = (
+        _relief(s - (plane.end - mods.pinion_tip.length), mods.pinion_tip, mods.shape)
+        + _relief(s - (plane.end - mods.gear_root.length), mods.gear_root, mods.shape)
+        + _relief(plane.start + mods.gear_tip.length - s, mods.gear_tip, mods.shape)
+        + _relief(plane.start + mods.pinion_root.length - s, mods.pinion_root, mods.shape)
+        + mods.crowning * (2.0 * z / b) ** 2
+        + mods.helix_slope * z / b
+    )
+    pitch = np.zeros(plane.pairs)
+    given = np.asarray(mods.pitch_deviation[: plane.pairs], dtype=float)
+    pitch[: given.size] = given
+    return dev + pitch[points.pair]
+
+
+def gaps(plane: PlaneOfAction, points: ContactPoints, mods: Modifications) -> np.ndarray:
+    """(n,) float, m: initial separation normal to the flanks at each point."""
+    return transverse_deviation(plane, points, mods) * math.cos(plane.base_helix_angle)

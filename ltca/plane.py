@@ -1,0 +1,173 @@
+"""Contact lines on the plane of action of the drive flanks (unloaded kinematics).
+
+Coordinates on the plane of action:
+- ``s``: transverse roll distance (m) from the pinion's base-circle tangent point T1 along
+  the drive line of action; contact runs from ``start`` (gear tip) to ``end`` (pinion tip).
+- ``z``: axial position (m), z = 0 at mid face, z in [-b/2, b/2] (the gear frames' z).
+
+A contact line is straight, inclined at the base helix angle: ``s = c_k + sign * z * tan(beta_b)``.
+
+Mesh phase ``tau`` in [0, 1) (mesh periods). Pair index k = 0, 1, ...: pair k entered the
+mesh k periods before pair 0, and pair 0 starts contact at tau = 0 (its line touches the
+start of the zone of action at one corner). So the phase at which a new pair starts
+contact, ``tau_mesh_in``, is 0 by construction. Over one period the pinion turns
+2*pi/z1 and every line advances by one transverse base pitch.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from geometry.errors import InputError
+
+#: Segments shorter than this fraction of the face width carry no point.
+MIN_SEGMENT = 1e-9
+
+
+@dataclass(frozen=True)
+class PlaneOfAction:
+    """The drive-side plane of action of a pair.
+
+    pinion_base_radius, gear_base_radius : m (drive flanks)
+    length : m, T1T2 = a_w sin(alpha_wt), transverse
+    start, end : m, roll distances from T1 where contact starts (gear tip) and ends (pinion tip)
+    base_pitch : m, transverse base pitch p_bt
+    base_helix_angle : rad, beta_b (0 for spur)
+    face_width : m
+    pinion_teeth : z1
+    helix_sign : +1 (right-hand pinion) or -1: a line's z = +b/2 end is its most advanced
+        point for +1, its least advanced for -1
+    depth_s : (m,) m, roll distances at which the Weber datum depths are given
+    pinion_depth, gear_depth : (m,) m, Weber datum depth of each tooth (distance from the
+        flank to the tooth centre line) at ``depth_s``
+    """
+
+    pinion_base_radius: float
+    gear_base_radius: float
+    length: float
+    start: float
+    end: float
+    base_pitch: float
+    base_helix_angle: float
+    face_width: float
+    pinion_teeth: int
+    helix_sign: int
+    depth_s: np.ndarray
+    pinion_depth: np.ndarray
+    gear_depth: np.ndarray
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.start < self.end < self.length:
+            raise InputError("ltca.plane", f"need 0 < start < end < T1T2, got {self.start:g}, {self.end:g}, {self.length:g} m")
+        if self.base_pitch <= 0.0 or self.face_width <= 0.0:
+            raise InputError("ltca.plane", "base pitch and face width must be > 0")
+        if self.helix_sign not in (1, -1):
+            raise InputError("ltca.plane", f"helix_sign must be +1 or -1, got {self.helix_sign}")
+
+    @property
+    def transverse_contact_ratio(self) -> float:
+        """epsilon_alpha = path of contact / p_bt."""
+        return (self.end - self.start) / self.base_pitch
+
+    @property
+    def overlap_ratio(self) -> float:
+        """epsilon_beta = b tan(beta_b) / p_bt."""
+        return self.face_width * math.tan(self.base_helix_angle) / self.base_pitch
+
+    @property
+    def pairs(self) -> int:
+        """Number of pair indices that can be in contact during one period: ceil(eps_gamma)."""
+        return math.ceil(self.transverse_contact_ratio + self.overlap_ratio - 1e-12)
+
+    @property
+    def mesh_angle(self) -> float:
+        """Pinion rotation over one mesh period, rad."""
+        return 2.0 * math.pi / self.pinion_teeth
+
+    def line_offset(self, tau: float, pair: int) -> float:
+        """c_k (m): roll distance of pair ``pair``'s line at z = 0, at phase ``tau``."""
+        spread = 0.5 * self.face_width * math.tan(self.base_helix_angle)
+        return self.start - spread + (tau + pair) * self.base_pitch
+
+    def pinion_roll(self, s: np.ndarray) -> np.ndarray:
+        """Roll angle (rad) on the pinion drive flank: s / r_b1."""
+        return np.asarray(s) / self.pinion_base_radius
+
+    def gear_roll(self, s: np.ndarray) -> np.ndarray:
+        """Roll angle (rad) on the gear drive flank: (T1T2 - s) / r_b2."""
+        return (self.length - np.asarray(s)) / self.gear_base_radius
+
+    def depths(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Weber datum depths (m) of pinion and gear tooth at roll distances ``s``."""
+        return np.interp(s, self.depth_s, self.pinion_depth), np.interp(s, self.depth_s, self.gear_depth)
+
+    def curvature_radii(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Flank curvature radii (m) of pinion and gear in the normal section across the line.
+
+        The transverse involute radius is the roll distance (s, T1T2 - s); across a helical
+        contact line it is that divided by cos(beta_b).
+        """
+        c = math.cos(self.base_helix_angle)
+        s = np.asarray(s)
+        return s / c, (self.length - s) / c
+
+
+@dataclass(frozen=True)
+class ContactPoints:
+    """Discretized contact lines at one mesh phase.
+
+    s : (n,) float, m, roll distance of each point
+    z : (n,) float, m, axial position
+    length : (n,) float, m, length of line each point stands for (along the line)
+    pair : (n,) int, pair index (see module docstring)
+    """
+
+    s: np.ndarray
+    z: np.ndarray
+    length: np.ndarray
+    pair: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.s.size)
+
+
+def _segment(plane: PlaneOfAction, c: float) -> tuple[float, float]:
+    """Axial interval (z_lo, z_hi) of the line s = c + sign z tan(beta_b) inside the zone."""
+    half = 0.5 * plane.face_width
+    slope = plane.helix_sign * math.tan(plane.base_helix_angle)
+    if abs(slope) < 1e-15:
+        return (-half, half) if plane.start <= c <= plane.end else (0.0, 0.0)
+    a, b = (plane.start - c) / slope, (plane.end - c) / slope
+    lo, hi = max(min(a, b), -half), min(max(a, b), half)
+    return (lo, hi) if hi > lo else (0.0, 0.0)
+
+
+def contact_points(plane: PlaneOfAction, tau: float, axial_points: int) -> ContactPoints:
+    """Points on every contact line at phase ``tau``.
+
+    Each line is clipped to the zone of action (start <= s <= end, |z| <= b/2) and cut into
+    ceil(axial extent / (b / axial_points)) equal pieces, one point at the middle of each.
+    axial_points : points across the full face width (a line spanning the face gets this many)
+    """
+    if axial_points < 1:
+        raise InputError("ltca.axial_points", f"must be >= 1, got {axial_points}")
+    slope = plane.helix_sign * math.tan(plane.base_helix_angle)
+    step = plane.face_width / axial_points
+    s_all, z_all, l_all, p_all = [], [], [], []
+    for k in range(plane.pairs):
+        c = plane.line_offset(tau, k)
+        lo, hi = _segment(plane, c)
+        if hi - lo <= MIN_SEGMENT * plane.face_width:
+            continue
+        n = max(1, math.ceil((hi - lo) / step - 1e-9))
+        z = lo + (np.arange(n) + 0.5) * (hi - lo) / n
+        s_all.append(c + slope * z)
+        z_all.append(z)
+        l_all.append(np.full(n, (hi - lo) / n / math.cos(plane.base_helix_angle)))
+        p_all.append(np.full(n, k, dtype=int))
+    if not s_all:  # pragma: no cover - impossible for eps_gamma >= 1 (checked by callers)
+        raise InputError("ltca.plane", f"no contact line at tau = {tau:g}")
+    return ContactPoints(np.concatenate(s_all), np.concatenate(z_all), np.concatenate(l_all), np.concatenate(p_all))
