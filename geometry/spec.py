@@ -1,0 +1,56 @@
+"""Design inputs of one gear and of a pair, in SI units (the geometry stage's input record)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class GearSpec:
+    """One gear of the pair, cut by the (shared) asymmetric basic rack.
+
+    name : "pinion" or "gear" (used in error fields, e.g. ``bodies.pinion_hub_radius_mm``)
+    teeth : number of teeth z
+    normal_module : m_n, m
+    helix_angle : reference helix angle beta, rad (>= 0; the hand says the sense)
+    face_width : b, m
+    pressure_angle_drive, pressure_angle_coast : normal-section rack flank angles, rad
+    addendum_coefficient : h_a* (gear addendum h_a* m_n)
+    dedendum_coefficient : h_f* (gear dedendum = rack addendum h_f* m_n)
+    tip_radius_coefficient_drive, tip_radius_coefficient_coast : rack tip round radius / m_n
+    profile_shift_coefficient : x (rack moved out by x m_n)
+    hand : "right" or "left"
+    hub_radius : bore / hub radius r_h, m (inner boundary of the body when rim_thickness = 0)
+    rim_thickness : rim below the root circle, m; 0 means a solid body down to the hub
+    density : rho, kg/m^3
+    """
+
+    name: str
+    teeth: int
+    normal_module: float
+    helix_angle: float
+    face_width: float
+    pressure_angle_drive: float
+    pressure_angle_coast: float
+    addendum_coefficient: float
+    dedendum_coefficient: float
+    tip_radius_coefficient_drive: float
+    tip_radius_coefficient_coast: float
+    profile_shift_coefficient: float
+    hand: str
+    hub_radius: float
+    rim_thickness: float
+    density: float
+
+
+@dataclass(frozen=True)
+class PairSpec:
+    """A pinion (driving) and a gear (driven) in mesh.
+
+    pinion, gear : :class:`GearSpec` (same rack, module and helix angle; opposite hands)
+    min_tip_thickness : smallest allowed transverse tip land, m
+    """
+
+    pinion: GearSpec
+    gear: GearSpec
+    min_tip_thickness: float

@@ -1,0 +1,39 @@
+"""Case -> stage input records (the only place that reads case sections for the geometry)."""
+
+from __future__ import annotations
+
+from geometry.spec import GearSpec, PairSpec
+from pipelines.config import Case
+
+
+def gear_spec(case: Case, name: str) -> GearSpec:
+    """:class:`GearSpec` of "pinion" or "gear" from the case (SI)."""
+    pair, rack, bodies = case.pair, case.rack, case.bodies
+    hand = pair.pinion_hand if name == "pinion" else ("left" if pair.pinion_hand == "right" else "right")
+    return GearSpec(
+        name=name,
+        teeth=getattr(pair, f"{name}_teeth"),
+        normal_module=pair.normal_module,
+        helix_angle=pair.helix_angle,
+        face_width=pair.face_width,
+        pressure_angle_drive=rack.pressure_angle_drive,
+        pressure_angle_coast=rack.pressure_angle_coast,
+        addendum_coefficient=rack.addendum_coefficient,
+        dedendum_coefficient=rack.dedendum_coefficient,
+        tip_radius_coefficient_drive=rack.tip_radius_coefficient_drive,
+        tip_radius_coefficient_coast=rack.tip_radius_coefficient_coast,
+        profile_shift_coefficient=getattr(rack, f"{name}_profile_shift_coefficient"),
+        hand=hand,
+        hub_radius=getattr(bodies, f"{name}_hub_radius"),
+        rim_thickness=getattr(bodies, f"{name}_rim_thickness"),
+        density=case.material.density,
+    )
+
+
+def pair_spec(case: Case) -> PairSpec:
+    """:class:`PairSpec` of the case: pinion, gear and the minimum tip land (m)."""
+    return PairSpec(
+        pinion=gear_spec(case, "pinion"),
+        gear=gear_spec(case, "gear"),
+        min_tip_thickness=case.geometry.min_tip_thickness_coefficient * case.pair.normal_module,
+    )
