@@ -2,4 +2,20 @@
 
 from pipelines.config import Field
 
-SECTION: dict[str, Field] = {}
+SECTION: dict[str, Field] = {
+    "mesh_damping_ratio": Field(float, default=0.1, ge=0.0, lt=1.0, doc="mesh damping ratio xi_12 of Eq. 14 (paper: 0.1)"),
+    "impact": Field(bool, default=True, doc="apply the meshing-in impact pulse F_s once per mesh period (CLI --no-impact turns it off)"),
+    "backlash_um": Field(float, "um", default=0.0, ge=0.0, doc="total normal backlash (dead zone); 0 = the teeth never separate"),
+    "te_excitation": Field(bool, default=False, doc="excite by the unloaded static TE e = TE_loaded - W/k(tau) from ltca"),
+    "pinion_installation_error_um": Field(list, "um", default=[0.0, 0.0, 0.0], length=3, doc="Eq. 11 (Delta x1, Delta y1, Delta z1) in the model frame"),
+    "gear_installation_error_um": Field(list, "um", default=[0.0, 0.0, 0.0], length=3, doc="Eq. 11 (Delta x2, Delta y2, Delta z2) in the model frame"),
+    "periods": Field(int, default=1000, ge=8, doc="mesh periods simulated by `asymgear dynamics` (CLI --periods)"),
+    "sweep_periods": Field(int, default=300, ge=8, doc="mesh periods per speed of `asymgear sweep` (CLI --periods)"),
+    "displacement_scale_um": Field(float, "um", default=1.0, gt=0.0, doc="displacement scale b_c of Eq. 15"),
+    "steps_per_natural_period": Field(float, default=24.0, gt=0.0, doc="RK4 steps per period of the highest natural frequency"),
+    "steps_per_pulse": Field(int, default=24, ge=2, doc="RK4 steps over the impact pulse"),
+    "steps_per_harmonic": Field(int, default=8, ge=2, doc="RK4 steps per period of the highest stiffness harmonic"),
+    "settling_tolerance": Field(float, default=1e-6, gt=0.0, lt=1.0, doc="settling band, fraction of the steady peak-to-peak displacement"),
+    "periodicity_tolerance": Field(float, default=1e-3, gt=0.0, lt=1.0, doc="period-n test tolerance, fraction of the steady peak-to-peak"),
+    "history_periods": Field(int, default=20, ge=1, doc="mesh periods shown in the time-history and load figures"),
+}

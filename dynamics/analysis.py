@@ -1,0 +1,149 @@
+"""Response analysis: settling, periodicity, metrics and spectra (SI in, SI out).
+
+Settling: the Poincare sequence y_k (delta_12 at each period start) has settled from period
+k_s on when every later point lies within the range of the last quarter of the run widened
+by ``tol`` times the steady peak-to-peak displacement; the run counts as settled when that
+band has held for at least half of it.
+
+Periodicity of the settled Poincare points (y, y'): period-n for the smallest n <= n_max with
+|P_{k+n} - P_k| <= ``tol`` x (the steady range of each component) for all k; otherwise the
+0-1 test for chaos (Gottwald & Melbourne 2009, correlation method) on y_k: K > 0.5 chaotic,
+else quasi-periodic.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from dynamics.integrate import STATS
+
+_Y_MIN, _Y_MAX, _Y_INT, _Y2_INT, _F_MAX, _F_INT = range(len(STATS))
+
+
+@dataclass(frozen=True)
+class Settling:
+    """first : first settled period; settled : whether the band held over half the run."""
+
+    first: int
+    settled: bool
+
+
+def settle(poincare_y: np.ndarray, stats: np.ndarray, tol: float) -> Settling:
+    """Settling of a run from its Poincare displacements (periods,) m and stats (periods, 6)."""
+    n = poincare_y.size
+    tail = max(n // 4, 1)
+    ref = poincare_y[-tail:]
+    pp = float(stats[-tail:, _Y_MAX].max() - stats[-tail:, _Y_MIN].min())
+    band = tol * max(pp, np.finfo(float).tiny)
+    outside = (poincare_y < ref.min() - band) | (poincare_y > ref.max() + band)
+    bad = np.flatnonzero(outside)
+    first = int(bad[-1] + 1) if bad.size else 0
+    return Settling(first=first, settled=first <= n // 2)
+
+
+def zero_one_test(series: np.ndarray, n_c: int = 32, seed: int = 1) -> float:
+    """Median K of the 0-1 test for chaos over ``n_c`` random c in (pi/5, 4 pi/5)."""
+    phi = np.asarray(series, dtype=float)
+    phi = phi - phi.mean()
+    n = phi.size
+    if n < 16 or not np.any(phi):
+        return 0.0
+    n_cut = n // 10
+    j = np.arange(1, n + 1)
+    rng = np.random.default_rng(seed)
+    ks = []
+    lags = np.arange(1, n_cut + 1)
+    for c in rng.uniform(np.pi / 5, 4 * np.pi / 5, n_c):
+        pc = np.cumsum(phi * np.cos(j * c))
+        qc = np.cumsum(phi * np.sin(j * c))
+        msd = np.array([np.mean((pc[m:] - pc[:-m]) ** 2 + (qc[m:] - qc[:-m]) ** 2) for m in lags])
+        # phi has zero mean, so the oscillatory term of the mean square displacement is 0
+        ks.append(float(np.corrcoef(lags, msd)[0, 1]) if np.std(msd) > 0.0 else 0.0)
+    return float(np.median(ks))
+
+
+def periodicity(poincare: np.ndarray, scale: tuple[float, float], tol: float, n_max: int = 16) -> str:
+    """'period-n', 'quasi-periodic' or 'chaotic' of settled Poincare points (k, 2).
+
+    scale : sizes of the two components the tolerance is relative to (the caller uses the
+        steady peak-to-peak displacement and that times the mesh angular frequency)
+    """
+    p = np.asarray(poincare, dtype=float)
+    s = np.maximum(np.asarray(scale, dtype=float), np.finfo(float).tiny)
+    for n in range(1, min(n_max, p.shape[0] // 3) + 1):
+        if np.all(np.abs(p[n:] - p[:-n]) <= tol * s):
+            return f"period-{n}"
+    return "chaotic" if zero_one_test(p[:, 0]) > 0.5 else "quasi-periodic"
+
+
+def metrics(poincare: np.ndarray, stats: np.ndarray, period: float, static_load: float) -> dict[str, float]:
+    """Steady metrics over the given (settled) periods, SI.
+
+    poincare : (k, 2) (m, m/s); stats : (k, 6) SI; period : mesh period, s;
+    static_load : W, N. Returns displacement_pp (m), displacement_rms (m, about the mean),
+    displacement_mean (m), poincare_spread (m), dynamic_load_max / _mean (N), dynamic_factor.
+    """
+    span = period * stats.shape[0]
+    mean = float(stats[:, _Y_INT].sum() / span)
+    mean_sq = float(stats[:, _Y2_INT].sum() / span)
+    f_max = float(stats[:, _F_MAX].max())
+    return {
+        "displacement_pp": float(stats[:, _Y_MAX].max() - stats[:, _Y_MIN].min()),
+        "displacement_rms": float(np.sqrt(max(mean_sq - mean * mean, 0.0))),
+        "displacement_mean": mean,
+        "poincare_spread": float(np.ptp(poincare[:, 0])),
+        "dynamic_load_max": f_max,
+        "dynamic_load_mean": float(stats[:, _F_INT].sum() / span),
+        "dynamic_factor": f_max / static_load,
+    }
+
+
+def uniform(t: np.ndarray, y: np.ndarray, dy: np.ndarray, per_period: int, period: float) -> tuple[np.ndarray, np.ndarray]:
+    """(t, y) resampled on ``per_period`` equal steps per mesh period by the cubic Hermite
+    interpolant of (y, y') (the grid is uneven around the impact pulse)."""
+    from scipy.interpolate import CubicHermiteSpline
+
+    n = int(round((t[-1] - t[0]) / period)) * per_period
+    tu = t[0] + np.arange(n) * (period / per_period)
+    return tu, CubicHermiteSpline(t, y, dy)(tu)
+
+
+def spectrum(y: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided amplitude spectrum of evenly sampled ``y`` (mean removed, Hann window):
+    (frequencies Hz, amplitudes in the unit of y)."""
+    y = np.asarray(y, dtype=float) - np.mean(y)
+    w = np.hanning(y.size)
+    amp = 2.0 * np.abs(np.fft.rfft(y * w)) / w.sum()
+    return np.fft.rfftfreq(y.size, dt), amp
+
+
+def harmonic_amplitudes(freq: np.ndarray, amp: np.ndarray, f_mesh: float, n: int) -> list[tuple[int, float, float]]:
+    """[(h, f_h Hz, amplitude)] at the first ``n`` mesh harmonics (largest line within
+    +-f_mesh/4 of each)."""
+    out = []
+    for h in range(1, n + 1):
+        near = np.abs(freq - h * f_mesh) <= f_mesh / 4
+        if not np.any(near):
+            break
+        i = np.flatnonzero(near)[np.argmax(amp[near])]
+        out.append((h, float(freq[i]), float(amp[i])))
+    return out
+
+
+def steady(poincare: np.ndarray, stats: np.ndarray, period: float, static_load: float, settling_tol: float, periodicity_tol: float) -> dict[str, object]:
+    """Settle, then :func:`metrics` and :func:`periodicity` over the settled periods.
+
+    The periodicity scale is the steady peak-to-peak displacement (floored at 1e-6 of the
+    mean displacement, so a static response is period-1) and that times 2 pi / period.
+    Adds settled_after_periods (int), settled (bool) and periodicity (str).
+    """
+    s = settle(poincare[:, 0], stats, settling_tol)
+    pts, st = poincare[s.first :], stats[s.first :]
+    out: dict[str, object] = dict(metrics(pts, st, period, static_load))
+    pp = max(float(out["displacement_pp"]), 1e-6 * abs(float(out["displacement_mean"])))
+    out["periodicity"] = periodicity(pts, (pp, 2.0 * np.pi * pp / period), periodicity_tol)
+    out["settled_after_periods"] = s.first
+    out["settled"] = s.settled
+    return out

@@ -1,0 +1,242 @@
+"""Nondimensional form (paper Eq. 15) and the step grid of one mesh period.
+
+Time is scaled by ``w_n = sqrt(k_mean / m_e)`` (t_bar = w_n t) and displacement by ``b_c``
+(X_bar = X / b_c); forces by ``k_mean b_c``. Eq. (15), ``X'' + C X' + K X = F``, then reads
+per DOF
+
+    X_i'' = -ks_i X_i - cs_i X_i' + mu_i (f0_i - g_i F_bar),
+    F_bar = kappa(tau) f(d) + cm d' + fx(tau),     d = g . X + e0 - e(tau),
+
+with ``f`` the backlash dead zone (``f(d) = d`` for d > 0, 0 for -B <= d <= 0, d + B below)
+and the damping term switched off in the gap.
+
+The fixed-step grid repeats every mesh period. Its step follows from the highest natural
+frequency (at the largest mesh stiffness), the highest stiffness harmonic and the impact
+pulse; the period is cut at the pulse start and end, and each piece gets equal steps, so
+the pulse's kinks fall on step boundaries and RK4 keeps its fourth order. Every RK4 stage
+time is then a grid node or a step midpoint, so the excitation is tabulated exactly there
+(no interpolation).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from dynamics.model import System, fourier, harmonics, modes, state_matrix
+from geometry.errors import InputError
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Step and scale choices.
+
+    steps_per_natural_period : RK4 steps per period of the highest natural frequency
+    steps_per_pulse : steps over the impact pulse (rounded up to even, so its peak is a node)
+    steps_per_harmonic : steps per period of the highest stiffness/TE harmonic
+    displacement_scale : b_c of Eq. (15), m
+    """
+
+    steps_per_natural_period: float = 24.0
+    steps_per_pulse: int = 24
+    steps_per_harmonic: int = 8
+    displacement_scale: float = 1e-6
+
+
+@dataclass(frozen=True)
+class Scaled:
+    """Coefficients of Eq. (15) (all dimensionless), see the module docstring."""
+
+    ks: np.ndarray
+    cs: np.ndarray
+    mu: np.ndarray
+    g: np.ndarray
+    f0: np.ndarray
+    cm: float
+    backlash: float
+    e0: float
+
+    def scalars(self) -> np.ndarray:
+        """(3,) array (cm, backlash, e0) for the compiled kernels."""
+        return np.array([self.cm, self.backlash, self.e0])
+
+
+@dataclass(frozen=True)
+class Grid:
+    """Step grid of one mesh period in scaled time.
+
+    h : (S,) step lengths; tau : (S + 1,) node phases (mesh periods, tau[0] = 0, tau[S] = 1);
+    tau_mid : (S,) midpoint phases; period : mesh period in scaled time
+    """
+
+    h: np.ndarray
+    tau: np.ndarray
+    tau_mid: np.ndarray
+    period: float
+
+    @property
+    def steps(self) -> int:
+        return int(self.h.size)
+
+
+@dataclass(frozen=True)
+class Discrete:
+    """Everything the integrators need for one speed.
+
+    scaled : Eq. (15) coefficients; grid : one period's steps
+    node : (4, S + 1) excitation at the nodes, rows (kappa, e, de/dt_bar, fx)
+    mid : (4, S) the same at the step midpoints
+    mesh_frequency : Hz; impact_force : peak F_s used at this speed, N (0 without impact)
+    pulse : (start, width) of the impact pulse in mesh periods, or None
+    """
+
+    scaled: Scaled
+    grid: Grid
+    node: np.ndarray
+    mid: np.ndarray
+    mesh_frequency: float
+    impact_force: float
+    pulse: tuple[float, float] | None
+
+
+def scale(system: System, numerics: Numerics) -> Scaled:
+    """Eq. (15) coefficients of ``system`` with ``b_c = numerics.displacement_scale``."""
+    if not (math.isfinite(numerics.displacement_scale) and numerics.displacement_scale > 0.0):
+        raise InputError("dynamics.displacement_scale_um", f"must be positive, got {numerics.displacement_scale!r}")
+    b, w, m = numerics.displacement_scale, system.w_n, system.mass
+    return Scaled(
+        ks=system.support_stiffness / (m * w * w),
+        cs=system.support_damping / (m * w),
+        mu=system.k_mean / (m * w * w),
+        g=system.g.copy(),
+        f0=system.load / (system.k_mean * b),
+        cm=system.c_mesh * w / system.k_mean,
+        backlash=system.pair.backlash / b,
+        e0=system.offset / b,
+    )
+
+
+def mesh_frequency(system: System, speed: float) -> float:
+    """Mesh frequency z1 Omega_1 / 2 pi (Hz) at pinion speed ``speed`` (rad/s)."""
+    return system.pair.pinion_teeth * speed / (2.0 * math.pi)
+
+
+def pulse_shape(tau: np.ndarray, start: float, width: float) -> np.ndarray:
+    """Unit half sine of ``width`` mesh periods starting at phase ``start``, periodic in tau."""
+    s = np.mod(np.asarray(tau, dtype=float) - start, 1.0)
+    return np.where(s < width, np.sin(math.pi * np.clip(s / width, 0.0, 1.0)), 0.0)
+
+
+def period_grid(period: float, h_max: float, breaks: list[tuple[float, int]]) -> Grid:
+    """Steps over one period cut at ``breaks`` [(phase, multiple)]: each piece between
+    breaks gets the fewest equal steps <= h_max, rounded up to the piece's multiple."""
+    cuts = sorted({0.0, 1.0, *(b for b, _ in breaks)})
+    mult = dict(breaks)
+    taus = [np.array([0.0])]
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        n = max(1, math.ceil((b - a) * period / h_max - 1e-9))
+        k = mult.get(a, 1)
+        n = k * math.ceil(n / k)
+        taus.append(a + (b - a) * np.arange(1, n + 1) / n)
+    tau = np.concatenate(taus)
+    tau[-1] = 1.0
+    return Grid(h=np.diff(tau) * period, tau=tau, tau_mid=0.5 * (tau[:-1] + tau[1:]), period=period)
+
+
+def _rk4_gain(z: np.ndarray) -> np.ndarray:
+    """|R(z)| of the classical RK4 stability function."""
+    return np.abs(1.0 + z + z * z / 2.0 + z**3 / 6.0 + z**4 / 24.0)
+
+
+def check_step(system: System, k_values: np.ndarray, h: float) -> None:
+    """InputError unless RK4 with step ``h`` (s) is stable for the frozen linear system at
+    the smallest and largest mesh stiffness in ``k_values`` (N/m)."""
+    for k in (float(np.min(k_values)), float(np.max(k_values))):
+        lam = np.linalg.eigvals(state_matrix(system, k))
+        gain = float(np.max(_rk4_gain(h * lam)))
+        if not gain <= 1.0 + 1e-12:
+            raise InputError(
+                "dynamics.steps_per_natural_period",
+                f"step {h:.3e} s is outside the RK4 stability region (|R(h lambda)| = {gain:.3f} > 1 at k = {k:.3e} N/m)",
+            )
+
+
+def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, impact: tuple[float, float, float] | None) -> np.ndarray:
+    """(4, n) rows kappa, e_bar, de_bar/dt_bar, fx_bar at phases ``tau``."""
+    p = system.pair
+    k = fourier(p.stiffness, tau)
+    out = np.zeros((4, tau.size))
+    out[0] = k / system.k_mean
+    if p.transmission_error is not None:
+        w = system.static_load
+        e = fourier(p.transmission_error, tau) - w / k
+        de_dtau = fourier(p.transmission_error, tau, 1) + w * fourier(p.stiffness, tau, 1) / (k * k)
+        out[1] = e / b
+        out[2] = de_dtau * f_mesh / (system.w_n * b)
+    if impact is not None:
+        force, start, width = impact
+        out[3] = force * pulse_shape(tau, start, width) / (system.k_mean * b)
+    return out
+
+
+def excitation_at(d: Discrete, system: System, tau: np.ndarray, numerics: Numerics) -> np.ndarray:
+    """(4, n) excitation rows of :class:`Discrete` ``d`` at arbitrary phases (reference solver)."""
+    imp = None if d.pulse is None else (d.impact_force, *d.pulse)
+    return _excitation(system, np.asarray(tau, dtype=float), d.mesh_frequency, numerics.displacement_scale, imp)
+
+
+def discretize(system: System, speed: float, numerics: Numerics = Numerics(), impact: bool = True) -> Discrete:
+    """Scaled coefficients, grid and tables for pinion speed ``speed`` (rad/s).
+
+    impact : include the pulse of ``system.pair.impact`` (ignored when that is None)
+    """
+    if not (math.isfinite(speed) and speed > 0.0):
+        raise InputError("operating.pinion_speed_rpm", f"must be positive, got {speed!r}")
+    if not numerics.steps_per_natural_period > 0 or numerics.steps_per_pulse < 1 or numerics.steps_per_harmonic < 1:
+        raise InputError("dynamics.steps_per_natural_period", "step counts must be positive")
+    p = system.pair
+    f_mesh = mesh_frequency(system, speed)
+    period = system.w_n / f_mesh
+    breaks: list[tuple[float, int]] = []
+    h_max = math.inf
+    pulse = None
+    imp = None
+    if impact and p.impact is not None:
+        width = p.impact.duration * f_mesh
+        if width >= 1.0:
+            raise InputError(
+                "impact.impact_duration",
+                f"the pulse ({p.impact.duration:.3e} s) lasts {width:.2f} mesh periods at {speed * 30 / math.pi:.0f} rpm; it must be shorter than one",
+            )
+        pulse = (p.impact.tau, width)
+        end = (p.impact.tau + width) % 1.0
+        breaks = [(p.impact.tau, 2), (end, 1)]
+        h_max = width * period / numerics.steps_per_pulse
+        imp = (p.impact.force_at(speed), p.impact.tau, width)
+    n_harm = max(harmonics(p.stiffness), harmonics(p.transmission_error))
+    if n_harm:
+        h_max = min(h_max, period / (numerics.steps_per_harmonic * n_harm))
+    # the highest natural frequency, over the stiffness the fit actually reaches
+    probe = np.linspace(0.0, 1.0, 64 * max(n_harm, 1), endpoint=False)
+    k_probe = fourier(p.stiffness, probe)
+    if not np.all(k_probe > 0.0):
+        raise InputError("stiffness", f"mesh stiffness must stay positive over the period (min {k_probe.min():.3e} N/m)")
+    f_top = float(modes(system, float(k_probe.max()))[0][-1])
+    h_max = min(h_max, system.w_n / (f_top * numerics.steps_per_natural_period))
+    # a pulse start shared with a period boundary keeps its multiple of 2
+    grid = period_grid(period, h_max, [(b % 1.0, m) for b, m in breaks])
+    b = numerics.displacement_scale
+    node = _excitation(system, grid.tau, f_mesh, b, imp)
+    mid = _excitation(system, grid.tau_mid, f_mesh, b, imp)
+    check_step(system, node[0] * system.k_mean, float(grid.h.max()) / system.w_n)
+    return Discrete(
+        scaled=scale(system, numerics),
+        grid=grid,
+        node=node,
+        mid=mid,
+        mesh_frequency=f_mesh,
+        impact_force=0.0 if imp is None else imp[0],
+        pulse=pulse,
+    )

@@ -1,0 +1,198 @@
+"""Compiled fixed-step RK4 for Eq. (15) (numba, cached compile), single runs and batches.
+
+State: scaled displacements ``x`` and velocities ``v`` (n DOF, any n >= 1). Each step
+uses the tabulated excitation of :mod:`dynamics.discretize` at its start node, midpoint
+and end node. While integrating, the kernels reduce every mesh period to a few numbers
+(:data:`STATS`), so a batch never stores a time history:
+
+    STATS = (min y, max y, int y dt, int y^2 dt, max F, int F dt)
+
+with ``y = g . x + e0`` the displacement along the line of action (delta_12, scaled),
+``F`` the scaled normal mesh force (impact included); extrema of ``y`` between nodes come
+from the cubic Hermite interpolant of (y, y') (fourth-order accurate), integrals from the
+trapezoidal rule. The Poincare section is the state at the start of every mesh period.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+STATS: tuple[str, ...] = ("y_min", "y_max", "y_int", "y2_int", "F_max", "F_int")
+
+
+@numba.njit(cache=True)
+def accel(x, v, kap, e, de, fx, ks, cs, mu, g, f0, scal, a):
+    """Write the scaled accelerations of (x, v) into ``a``; return the scaled mesh force.
+
+    kap, e, de, fx : excitation at this time (stiffness ratio, TE, its rate, impact force)
+    ks, cs, mu, g, f0 : (n,) coefficients; scal : (cm, backlash, e0)
+    """
+    cm, gap, e0 = scal[0], scal[1], scal[2]
+    d = e0 - e
+    dd = -de
+    for i in range(x.size):
+        d += g[i] * x[i]
+        dd += g[i] * v[i]
+    if d > 0.0:
+        force = kap * d + cm * dd
+    elif d < -gap:
+        force = kap * (d + gap) + cm * dd
+    else:
+        force = 0.0
+    force += fx
+    for i in range(x.size):
+        a[i] = -ks[i] * x[i] - cs[i] * v[i] + mu[i] * (f0[i] - g[i] * force)
+    return force
+
+
+@numba.njit(cache=True)
+def _hermite_extrema(y0, y1, d0, d1, h):
+    """(min, max) over (0, h) of the cubic Hermite interpolant of values y and slopes d."""
+    lo = min(y0, y1)
+    hi = max(y0, y1)
+    # p(s) = y0 + s h d0 + s^2 (3 dy - h (2 d0 + d1)) + s^3 (h (d0 + d1) - 2 dy), s in [0, 1]
+    dy = y1 - y0
+    c1 = h * d0
+    c2 = 3.0 * dy - h * (2.0 * d0 + d1)
+    c3 = h * (d0 + d1) - 2.0 * dy
+    # p'(s) = c1 + 2 c2 s + 3 c3 s^2
+    qa, qb, qc = 3.0 * c3, 2.0 * c2, c1
+    roots = np.empty(2)
+    nr = 0
+    if abs(qa) > 1e-300:
+        disc = qb * qb - 4.0 * qa * qc
+        if disc >= 0.0:
+            sq = np.sqrt(disc)
+            q = -0.5 * (qb + sq if qb >= 0.0 else qb - sq)
+            if q != 0.0:
+                roots[nr] = q / qa
+                nr += 1
+                roots[nr] = qc / q
+                nr += 1
+    elif abs(qb) > 1e-300:
+        roots[0] = -qc / qb
+        nr = 1
+    for k in range(nr):
+        s = roots[k]
+        if 0.0 < s < 1.0:
+            p = y0 + s * (c1 + s * (c2 + s * c3))
+            lo = min(lo, p)
+            hi = max(hi, p)
+    return lo, hi
+
+
+@numba.njit(cache=True)
+def accumulate(row, y0, y1, d0, d1, f0, f1, h):
+    """Add the step from node 0 to node 1 (values y, slopes d, forces f, length h) to a
+    :data:`STATS` row."""
+    lo, hi = _hermite_extrema(y0, y1, d0, d1, h)
+    row[0] = min(row[0], lo)
+    row[1] = max(row[1], hi)
+    row[2] += 0.5 * h * (y0 + y1)
+    row[3] += 0.5 * h * (y0 * y0 + y1 * y1)
+    row[4] = max(row[4], f0, f1)
+    row[5] += 0.5 * h * (f0 + f1)
+
+
+@numba.njit(cache=True)
+def _new_row(row):
+    row[0] = np.inf
+    row[1] = -np.inf
+    row[2] = 0.0
+    row[3] = 0.0
+    row[4] = -np.inf
+    row[5] = 0.0
+
+
+@numba.njit(cache=True)
+def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poincare, stats, hist):
+    """Integrate ``n_periods`` mesh periods from (x, v) in place.
+
+    h : (S,) steps; node : (4, S + 1) and mid : (4, S) excitation tables
+    poincare : (n_periods, 2) out, (y, y') at each period start
+    stats : (n_periods, 6) out, :data:`STATS` per period
+    hist : ((n_periods - hist_from) * S + 1, 3) out, (y, y', F) at every node from period
+        ``hist_from`` on (pass a (0, 3) array and hist_from = n_periods for none)
+    """
+    n = x.size
+    steps = h.size
+    a1 = np.empty(n)
+    a2 = np.empty(n)
+    a3 = np.empty(n)
+    a4 = np.empty(n)
+    xs = np.empty(n)
+    vs = np.empty(n)
+    e0 = scal[2]
+    y_prev = 0.0
+    d_prev = 0.0
+    f_prev = 0.0
+    row_prev = -1
+    k = 0
+    for p in range(n_periods + 1):
+        last = p == n_periods
+        for j in range(1 if last else steps):
+            f1 = accel(x, v, node[0, j], node[1, j], node[2, j], node[3, j], ks, cs, mu, g, f0, scal, a1)
+            y = e0
+            dy = 0.0
+            for i in range(n):
+                y += g[i] * x[i]
+                dy += g[i] * v[i]
+            if row_prev >= 0:
+                accumulate(stats[row_prev], y_prev, y, d_prev, dy, f_prev, f1, h[j - 1 if j > 0 else steps - 1])
+            if p >= hist_from and k < hist.shape[0]:
+                hist[k, 0] = y
+                hist[k, 1] = dy
+                hist[k, 2] = f1
+                k += 1
+            if last:
+                break
+            if j == 0:
+                _new_row(stats[p])
+                poincare[p, 0] = y
+                poincare[p, 1] = dy
+            y_prev, d_prev, f_prev, row_prev = y, dy, f1, p
+            hj = h[j]
+            half = 0.5 * hj
+            for i in range(n):
+                xs[i] = x[i] + half * v[i]
+                vs[i] = v[i] + half * a1[i]
+            accel(xs, vs, mid[0, j], mid[1, j], mid[2, j], mid[3, j], ks, cs, mu, g, f0, scal, a2)
+            for i in range(n):
+                xs[i] = x[i] + half * (v[i] + half * a1[i])
+                vs[i] = v[i] + half * a2[i]
+            accel(xs, vs, mid[0, j], mid[1, j], mid[2, j], mid[3, j], ks, cs, mu, g, f0, scal, a3)
+            for i in range(n):
+                xs[i] = x[i] + hj * (v[i] + half * a2[i])
+                vs[i] = v[i] + hj * a3[i]
+            accel(xs, vs, node[0, j + 1], node[1, j + 1], node[2, j + 1], node[3, j + 1], ks, cs, mu, g, f0, scal, a4)
+            for i in range(n):
+                x[i] += hj * (v[i] + hj * (a1[i] + a2[i] + a3[i]) / 6.0)
+                v[i] += hj * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]) / 6.0
+
+
+@numba.njit(cache=True, parallel=True)
+def run_batch(x0, v0, ks, cs, mu, g, f0, scal, steps, h, node, mid, n_periods, poincare, stats):
+    """:func:`run` for m parameter sets (speeds) at once, in parallel (prange).
+
+    steps : (m,) steps per period of each set; h : (m, S_max); node : (m, 4, S_max + 1);
+    mid : (m, 4, S_max), padded; poincare : (m, n_periods, 2) out; stats : (m, n_periods, 6) out
+    """
+    m = steps.size
+    for i in numba.prange(m):
+        s = steps[i]
+        x = x0.copy()
+        v = v0.copy()
+        empty = np.empty((0, 3))
+        run(x, v, ks, cs, mu, g, f0, scal, h[i, :s], node[i, :, : s + 1], mid[i, :, :s], n_periods, n_periods, poincare[i], stats[i], empty)
+
+
+@numba.njit(cache=True)
+def history_stats(y, dy, force, h, n_periods, stats):
+    """:data:`STATS` per period from node histories (y, y', F), each (n_periods * S + 1,)."""
+    steps = h.size
+    for p in range(n_periods):
+        _new_row(stats[p])
+        for j in range(steps):
+            k = p * steps + j
+            accumulate(stats[p], y[k], y[k + 1], dy[k], dy[k + 1], force[k], force[k + 1], h[j])

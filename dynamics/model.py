@@ -1,0 +1,319 @@
+"""Lumped-parameter model of a helical gear pair (paper Eqs. 10-14), reduced to 7 DOF.
+
+Frame (one right-handed frame for both gears, SI): ``x`` is the transverse direction normal
+to the centre line, ``y`` the centre line from the pinion to the gear, ``z`` the gear axis
+(CONTRACTS.md: gear axis +z). The paper's Eq. (11) puts the axial force on ``x``; here the
+axial component acts on the axial DOF ``z`` with the axial support stiffness (Table 1 K_z).
+
+The normal of the contact (the direction of the force of the pinion on the gear) is
+
+    n = (cos(beta_b) cos(zeta), cos(beta_b) sin(zeta), s sin(beta_b)),
+
+with the *base* helix angle ``beta_b`` (DESIGN.md, not the reference helix angle of
+Eqs. 11-13), ``zeta`` the angle of the transverse line of action from +x and ``s`` = +1 for a
+right-hand pinion, -1 for a left-hand one. Eq. (11) in this frame:
+
+    delta_12 = cos(beta_b) (r_b1 phi_1 - r_b2 phi_2) + n . (u_1 - u_2 + Delta_1 - Delta_2),
+
+with each gear's rotation positive in its running sense. The 8 DOF
+``(x1, y1, z1, phi1, x2, y2, z2, phi2)`` carry a rigid-body rotation (no torsional support);
+it is eliminated by the relative coordinate ``p = r_b1 phi_1 - r_b2 phi_2`` (m, transverse,
+along the line of action) with the equivalent mass ``m_e = 1 / (r_b1^2/I_1 + r_b2^2/I_2)``
+and the steady output torque ``T_L = T_M r_b2 / r_b1``. The 7 DOF are
+``X = (x1, y1, z1, x2, y2, z2, p)`` and
+
+    M X'' + C_s X' + K_s X + g F = f0,     delta_12 = g . X + e_0,
+
+``g = (n, -n, cos(beta_b))``, ``F`` the normal mesh force (N), ``f0 = (0,...,0, T_M / r_b1)``.
+Support damping: ``c = 2 xi sqrt(k M)`` per support; mesh damping: Eq. (14),
+``c_m = 2 xi_12 sqrt(k_mean m_e)`` (``1/m_red1 + 1/m_red2 = 1/m_e``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from geometry.errors import InputError
+
+DOF_NAMES: tuple[str, ...] = ("x1", "y1", "z1", "x2", "y2", "z2", "p")
+
+
+class PeriodicCoefficients(Protocol):
+    """A periodic function of the mesh phase tau in [0, 1) (ltca.fourier.PeriodicFit-like):
+    ``f(tau) = mean + sum_h cos[h-1] cos(2 pi h tau) + sin[h-1] sin(2 pi h tau)``."""
+
+    mean: float
+    cos: np.ndarray
+    sin: np.ndarray
+
+
+@dataclass(frozen=True)
+class Impact:
+    """Meshing-in impact pulse: a half sine once per mesh period (Eq. 9 amplitude).
+
+    force : peak impact force F_s at ``speed``, N
+    duration : pulse length, s (half period of the equivalent mass on the contact compliance)
+    tau : mesh phase of the meshing-in instant, mesh periods in [0, 1)
+    speed : pinion speed at which ``force`` holds, rad/s; F_s scales with the impact
+        velocity of Eq. (9), i.e. linearly with the speed
+    """
+
+    force: float
+    duration: float
+    tau: float
+    speed: float
+
+    def force_at(self, speed: float) -> float:
+        """Peak impact force at pinion speed ``speed`` (rad/s), N."""
+        return self.force * speed / self.speed
+
+
+@dataclass(frozen=True)
+class GearPair:
+    """Inputs of the 8-DOF model, SI.
+
+    pinion_teeth : z1 (sets the mesh frequency z1 * Omega_1 / 2 pi)
+    mass : (M1, M2) kg; inertia : (I1, I2) polar, kg m^2; base_radius : (r_b1, r_b2) m
+    base_helix_angle : beta_b, rad; line_of_action_angle : zeta, rad; axial_sign : s, +1 or -1
+    support_stiffness : (6,) N/m for (x1, y1, z1, x2, y2, z2)
+    support_damping_ratio : xi of every support; mesh_damping_ratio : xi_12 of Eq. (14)
+    torque : pinion torque T_M, N m
+    stiffness : mesh stiffness k(tau), N/m (PeriodicCoefficients)
+    transmission_error : loaded static TE along the line of action (m) or None; when given,
+        the unloaded part e(tau) = TE(tau) - W / k(tau) excites the mesh
+    backlash : total normal backlash B, m (0: the teeth never separate)
+    installation_error : (6,) m, (Delta x1, Delta y1, Delta z1, Delta x2, Delta y2, Delta z2)
+    impact : the meshing-in pulse or None
+    """
+
+    pinion_teeth: int
+    mass: tuple[float, float]
+    inertia: tuple[float, float]
+    base_radius: tuple[float, float]
+    base_helix_angle: float
+    line_of_action_angle: float
+    axial_sign: int
+    support_stiffness: tuple[float, ...]
+    support_damping_ratio: float
+    mesh_damping_ratio: float
+    torque: float
+    stiffness: PeriodicCoefficients
+    transmission_error: PeriodicCoefficients | None = None
+    backlash: float = 0.0
+    installation_error: tuple[float, ...] = (0.0,) * 6
+    impact: Impact | None = None
+
+
+@dataclass(frozen=True)
+class System:
+    """The reduced 7-DOF system (SI), DOF order :data:`DOF_NAMES`.
+
+    mass, support_stiffness, support_damping : (7,) kg, N/m, N s/m (p: m_e, 0, 0)
+    g : (7,) mesh vector, delta_12 = g . X + offset
+    load : (7,) static load f0, N
+    offset : e_0 = n . (Delta_1 - Delta_2), m
+    normal : (3,) contact normal n
+    k_mean : mean mesh stiffness, N/m; c_mesh : mesh damping, N s/m
+    m_e : equivalent mass on the line of action, kg; w_n = sqrt(k_mean / m_e), rad/s
+    static_load : normal load W = T_M / (r_b1 cos beta_b), N
+    """
+
+    pair: GearPair = field(repr=False)
+    mass: np.ndarray
+    support_stiffness: np.ndarray
+    support_damping: np.ndarray
+    g: np.ndarray
+    load: np.ndarray
+    offset: float
+    normal: np.ndarray
+    k_mean: float
+    c_mesh: float
+    m_e: float
+    w_n: float
+    static_load: float
+
+
+def fourier(fit: PeriodicCoefficients, tau: np.ndarray, order: int = 0) -> np.ndarray:
+    """``d^order f / d tau^order`` of a periodic fit at phases ``tau`` (mesh periods)."""
+    tau = np.asarray(tau, dtype=float)
+    a, b = np.asarray(fit.cos, dtype=float), np.asarray(fit.sin, dtype=float)
+    h = np.arange(1, a.size + 1, dtype=float)
+    w = 2.0 * math.pi * h
+    arg = np.multiply.outer(tau, w)
+    # d/dtau of (a cos + b sin) = w (b cos - a sin): rotate (a, b) by 90 degrees per order.
+    for _ in range(order):
+        a, b = w * b, -w * a
+    value = np.cos(arg) @ a + np.sin(arg) @ b
+    return value + (float(fit.mean) if order == 0 else 0.0)
+
+
+def harmonics(fit: PeriodicCoefficients | None) -> int:
+    """Number of harmonics of a fit (0 for None)."""
+    return 0 if fit is None else int(np.asarray(fit.cos).size)
+
+
+def _check_fit(name: str, fit: PeriodicCoefficients) -> None:
+    a, b = np.asarray(fit.cos, dtype=float), np.asarray(fit.sin, dtype=float)
+    if a.shape != b.shape or a.ndim != 1:
+        raise InputError(name, f"cos and sin coefficients must be 1-D of equal length, got {a.shape} and {b.shape}")
+    if not (math.isfinite(float(fit.mean)) and np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        raise InputError(name, "Fourier coefficients contain NaN or infinity")
+
+
+def _positive(name: str, value: float) -> None:
+    if not (math.isfinite(value) and value > 0.0):
+        raise InputError(name, f"must be positive and finite, got {value!r}")
+
+
+def check(pair: GearPair) -> None:
+    """Raise InputError for any input the model cannot use."""
+    for i, who in enumerate(("pinion", "gear")):
+        _positive(f"{who}.mass", pair.mass[i])
+        _positive(f"{who}.polar_inertia", pair.inertia[i])
+        _positive(f"{who}.base_radius", pair.base_radius[i])
+    if len(pair.support_stiffness) != 6:
+        raise InputError("supports", f"expected 6 support stiffnesses, got {len(pair.support_stiffness)}")
+    for name, k in zip(DOF_NAMES, pair.support_stiffness):
+        _positive(f"supports.{name}_stiffness", k)
+    if pair.pinion_teeth < 1:
+        raise InputError("pair.pinion_teeth", f"must be >= 1, got {pair.pinion_teeth}")
+    if not 0.0 <= pair.base_helix_angle < math.pi / 2:
+        raise InputError("base_helix_angle", f"must be in [0, pi/2), got {pair.base_helix_angle!r}")
+    if pair.axial_sign not in (1, -1):
+        raise InputError("axial_sign", f"must be +1 or -1, got {pair.axial_sign!r}")
+    for name, xi in (("supports.damping_ratio", pair.support_damping_ratio), ("dynamics.mesh_damping_ratio", pair.mesh_damping_ratio)):
+        if not (math.isfinite(xi) and 0.0 <= xi < 1.0):
+            raise InputError(name, f"must be in [0, 1), got {xi!r}")
+    _positive("operating.pinion_torque", pair.torque)
+    _check_fit("stiffness", pair.stiffness)
+    _positive("stiffness.mean", float(pair.stiffness.mean))
+    if pair.transmission_error is not None:
+        _check_fit("transmission_error", pair.transmission_error)
+    if not (math.isfinite(pair.backlash) and pair.backlash >= 0.0):
+        raise InputError("dynamics.backlash_um", f"must be >= 0, got {pair.backlash!r}")
+    if len(pair.installation_error) != 6 or not all(math.isfinite(v) for v in pair.installation_error):
+        raise InputError("dynamics.installation_error_um", "expected 6 finite values")
+    if pair.impact is not None:
+        imp = pair.impact
+        _positive("impact.impact_duration", imp.duration)
+        _positive("impact.speed", imp.speed)
+        if not (math.isfinite(imp.force) and imp.force >= 0.0):
+            raise InputError("impact.impact_force", f"must be >= 0 and finite, got {imp.force!r}")
+        if not (math.isfinite(imp.tau) and 0.0 <= imp.tau < 1.0):
+            raise InputError("impact.tau", f"must be in [0, 1), got {imp.tau!r}")
+
+
+def reduce(pair: GearPair) -> System:
+    """The 7-DOF system of ``pair`` (rigid-body rotation eliminated); checks the inputs."""
+    check(pair)
+    (m1, m2), (i1, i2), (r1, r2) = pair.mass, pair.inertia, pair.base_radius
+    cb, sb = math.cos(pair.base_helix_angle), math.sin(pair.base_helix_angle)
+    zeta = pair.line_of_action_angle
+    normal = np.array([cb * math.cos(zeta), cb * math.sin(zeta), pair.axial_sign * sb])
+    m_e = 1.0 / (r1 * r1 / i1 + r2 * r2 / i2)
+    mass = np.array([m1, m1, m1, m2, m2, m2, m_e])
+    ks = np.array([*pair.support_stiffness, 0.0], dtype=float)
+    cs = 2.0 * pair.support_damping_ratio * np.sqrt(ks * mass)
+    g = np.concatenate([normal, -normal, [cb]])
+    load = np.zeros(7)
+    load[6] = pair.torque / r1
+    err = np.asarray(pair.installation_error, dtype=float)
+    k_mean = float(pair.stiffness.mean)
+    return System(
+        pair=pair,
+        mass=mass,
+        support_stiffness=ks,
+        support_damping=cs,
+        g=g,
+        load=load,
+        offset=float(normal @ (err[:3] - err[3:])),
+        normal=normal,
+        k_mean=k_mean,
+        c_mesh=2.0 * pair.mesh_damping_ratio * math.sqrt(k_mean * m_e),
+        m_e=m_e,
+        w_n=math.sqrt(k_mean / m_e),
+        static_load=pair.torque / (r1 * cb),
+    )
+
+
+def stiffness_matrix(system: System, k_mesh: float) -> np.ndarray:
+    """(7, 7) stiffness matrix for mesh stiffness ``k_mesh`` (N/m), N/m."""
+    return np.diag(system.support_stiffness) + k_mesh * np.outer(system.g, system.g)
+
+
+def damping_matrix(system: System) -> np.ndarray:
+    """(7, 7) damping matrix, N s/m."""
+    return np.diag(system.support_damping) + system.c_mesh * np.outer(system.g, system.g)
+
+
+def modes(system: System, k_mesh: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Undamped natural frequencies (7,) Hz, ascending, and mode shapes (7, 7) (columns,
+    mass-normalized, kg^-1/2) of the system with mesh stiffness ``k_mesh`` (N/m; default
+    the mean)."""
+    k = system.k_mean if k_mesh is None else k_mesh
+    s = 1.0 / np.sqrt(system.mass)
+    w2, v = np.linalg.eigh(s[:, None] * stiffness_matrix(system, k) * s[None, :])
+    return np.sqrt(np.clip(w2, 0.0, None)) / (2.0 * math.pi), s[:, None] * v
+
+
+def static_state(system: System, k_mesh: float | None = None) -> np.ndarray:
+    """Static displacement X (7,) m under the load f0 with constant mesh stiffness."""
+    k = system.k_mean if k_mesh is None else k_mesh
+    rhs = system.load - k * system.offset * system.g
+    return np.linalg.solve(stiffness_matrix(system, k), rhs)
+
+
+def state_matrix(system: System, k_mesh: float) -> np.ndarray:
+    """(14, 14) first-order matrix of the linear system (X, X') with mesh stiffness k_mesh, 1/s."""
+    minv = 1.0 / system.mass
+    a = np.zeros((14, 14))
+    a[:7, 7:] = np.eye(7)
+    a[7:, :7] = -minv[:, None] * stiffness_matrix(system, k_mesh)
+    a[7:, 7:] = -minv[:, None] * damping_matrix(system)
+    return a
+
+
+def model_parameters(system: System) -> dict[str, object]:
+    """Every parameter of the model, SI, for the JSON ``model`` record."""
+    p = system.pair
+    return {
+        "frame": "x normal to the centre line, y centre line pinion->gear, z gear axis (right-handed)",
+        "dof": list(DOF_NAMES),
+        "pinion_teeth": p.pinion_teeth,
+        "mass_kg": list(p.mass),
+        "polar_inertia_kg_m2": list(p.inertia),
+        "base_radius_m": list(p.base_radius),
+        "base_helix_angle_rad": p.base_helix_angle,
+        "line_of_action_angle_rad": p.line_of_action_angle,
+        "axial_sign": p.axial_sign,
+        "contact_normal": system.normal.tolist(),
+        "support_stiffness_N_per_m": dict(zip(DOF_NAMES[:6], p.support_stiffness)),
+        "support_damping_N_s_per_m": dict(zip(DOF_NAMES[:6], system.support_damping[:6].tolist())),
+        "support_damping_ratio": p.support_damping_ratio,
+        "mesh_stiffness_mean_N_per_m": system.k_mean,
+        "mesh_stiffness_cos_N_per_m": np.asarray(p.stiffness.cos, dtype=float).tolist(),
+        "mesh_stiffness_sin_N_per_m": np.asarray(p.stiffness.sin, dtype=float).tolist(),
+        "mesh_damping_ratio": p.mesh_damping_ratio,
+        "mesh_damping_N_s_per_m": system.c_mesh,
+        "equivalent_mass_kg": system.m_e,
+        "time_scale_w_n_rad_per_s": system.w_n,
+        "pinion_torque_Nm": p.torque,
+        "static_normal_load_N": system.static_load,
+        "backlash_m": p.backlash,
+        "installation_error_m": list(p.installation_error),
+        "mesh_offset_m": system.offset,
+        "transmission_error_excitation": p.transmission_error is not None,
+        "impact": None
+        if p.impact is None
+        else {
+            "force_N": p.impact.force,
+            "duration_s": p.impact.duration,
+            "tau": p.impact.tau,
+            "reference_speed_rad_per_s": p.impact.speed,
+            "shape": "half sine",
+        },
+    }

@@ -1,0 +1,200 @@
+"""Run the model: the compiled RK4 (one speed or a batch of speeds) and the solve_ivp reference.
+
+Every run starts from the static equilibrium of the mean system and returns SI values.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from dynamics import integrate
+from dynamics.discretize import Discrete, Numerics, discretize, excitation_at
+from dynamics.model import System, static_state
+from geometry.errors import InputError
+
+
+@dataclass(frozen=True)
+class Response:
+    """One simulated speed, SI.
+
+    t : (N,) s, the grid nodes of every period (N = periods * S + 1)
+    y : (N,) m, delta_12 (displacement along the line of action, Eq. 11)
+    dy : (N,) m/s, its rate; force : (N,) N, normal mesh force (impact included)
+    poincare : (periods, 2) (m, m/s), (y, y') at the start of every mesh period
+    stats : (periods, 6) per-period :data:`dynamics.integrate.STATS` in SI
+        (m, m, m s, m^2 s, N, N s)
+    period : mesh period, s; discrete : the grid and tables used
+    """
+
+    t: np.ndarray
+    y: np.ndarray
+    dy: np.ndarray
+    force: np.ndarray
+    poincare: np.ndarray
+    stats: np.ndarray
+    period: float
+    discrete: Discrete
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A batch of speeds, SI.
+
+    speeds : (m,) rad/s; poincare : (m, periods, 2) (m, m/s); stats : (m, periods, 6) SI;
+    periods_s : (m,) mesh periods, s; impact_force : (m,) N; steps : (m,) steps per period
+    """
+
+    speeds: np.ndarray
+    poincare: np.ndarray
+    stats: np.ndarray
+    periods_s: np.ndarray
+    impact_force: np.ndarray
+    steps: np.ndarray
+
+
+def _stats_si(stats: np.ndarray, system: System, numerics: Numerics) -> np.ndarray:
+    b, w, k = numerics.displacement_scale, system.w_n, system.k_mean
+    return stats * np.array([b, b, b / w, b * b / w, k * b, k * b / w])
+
+
+def _poincare_si(p: np.ndarray, system: System, numerics: Numerics) -> np.ndarray:
+    b = numerics.displacement_scale
+    return p * np.array([b, b * system.w_n])
+
+
+def _initial(system: System, numerics: Numerics) -> tuple[np.ndarray, np.ndarray]:
+    """Scaled static state of the mean system and zero velocity."""
+    return static_state(system) / numerics.displacement_scale, np.zeros(system.mass.size)
+
+
+def _check_periods(periods: int) -> None:
+    if periods < 1:
+        raise InputError("dynamics.periods", f"must be >= 1, got {periods}")
+
+
+def _response(system: System, numerics: Numerics, d: Discrete, periods: int, hist: np.ndarray, poincare: np.ndarray, stats: np.ndarray) -> Response:
+    b, w = numerics.displacement_scale, system.w_n
+    steps = d.grid.steps
+    t = (np.arange(periods * steps + 1) // steps) * d.grid.period
+    t = (t + np.append(np.tile(d.grid.tau[:-1] * d.grid.period, periods), 0.0)) / w
+    return Response(
+        t=t,
+        y=hist[:, 0] * b,
+        dy=hist[:, 1] * b * w,
+        force=hist[:, 2] * system.k_mean * b,
+        poincare=_poincare_si(poincare, system, numerics),
+        stats=_stats_si(stats, system, numerics),
+        period=d.grid.period / w,
+        discrete=d,
+    )
+
+
+def simulate(system: System, speed: float, periods: int, numerics: Numerics = Numerics(), impact: bool = True) -> Response:
+    """``periods`` mesh periods at pinion speed ``speed`` (rad/s) with the compiled RK4."""
+    _check_periods(periods)
+    d = discretize(system, speed, numerics, impact)
+    x, v = _initial(system, numerics)
+    s = d.scaled
+    poincare = np.empty((periods, 2))
+    stats = np.empty((periods, len(integrate.STATS)))
+    hist = np.empty((periods * d.grid.steps + 1, 3))
+    integrate.run(x, v, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), d.grid.h, d.node, d.mid, periods, 0, poincare, stats, hist)
+    return _response(system, numerics, d, periods, hist, poincare, stats)
+
+
+def reference(
+    system: System,
+    speed: float,
+    periods: int,
+    numerics: Numerics = Numerics(),
+    impact: bool = True,
+    method: str = "DOP853",
+    rtol: float = 1e-10,
+    atol: float | None = None,
+) -> Response:
+    """The same problem with ``scipy.integrate.solve_ivp`` (adaptive), restarted at every
+    period boundary and pulse start/end, sampled at the RK4 grid nodes.
+
+    atol : on the scaled state (O(1) by the choice of b_c); default ``rtol``
+    """
+    _check_periods(periods)
+    d = discretize(system, speed, numerics, impact)
+    s = d.scaled
+    scal = s.scalars()
+    n = system.mass.size
+    x, v = _initial(system, numerics)
+    acc = np.empty(n)
+    period = d.grid.period
+    cuts = [0.0] + ([] if d.pulse is None else sorted({d.pulse[0], (d.pulse[0] + d.pulse[1]) % 1.0} - {0.0})) + [1.0]
+
+    def rhs(t: float, u: np.ndarray) -> np.ndarray:
+        ex = excitation_at(d, system, np.array([t / period]), numerics)[:, 0]
+        integrate.accel(u[:n], u[n:], ex[0], ex[1], ex[2], ex[3], s.ks, s.cs, s.mu, s.g, s.f0, scal, acc)
+        return np.concatenate([u[n:], acc])
+
+    u = np.concatenate([x, v])
+    states = [u]
+    tau = d.grid.tau
+    for p in range(periods):
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            inside = tau[(tau > a) & (tau <= b)]
+            sol = solve_ivp(rhs, ((p + a) * period, (p + b) * period), u, method=method, rtol=rtol,
+                            atol=rtol if atol is None else atol, t_eval=(p + inside) * period)
+            if sol.status != 0:
+                raise InputError("dynamics", f"solve_ivp failed: {sol.message}")
+            states.append(sol.y.T)
+            u = sol.y[:, -1]
+    u_all = np.vstack(states)
+    hist = np.empty((u_all.shape[0], 3))
+    hist[:, 0] = u_all[:, :n] @ s.g + s.e0
+    hist[:, 1] = u_all[:, n:] @ s.g
+    tau_all = np.append(np.tile(tau[:-1], periods), 0.0)
+    ex = excitation_at(d, system, tau_all, numerics)
+    for k in range(u_all.shape[0]):
+        hist[k, 2] = integrate.accel(u_all[k, :n], u_all[k, n:], ex[0, k], ex[1, k], ex[2, k], ex[3, k], s.ks, s.cs, s.mu, s.g, s.f0, scal, acc)
+    stats = np.empty((periods, len(integrate.STATS)))
+    integrate.history_stats(hist[:, 0], hist[:, 1], hist[:, 2], d.grid.h, periods, stats)
+    poincare = hist[:-1:d.grid.steps, :2][:periods]
+    return _response(system, numerics, d, periods, hist, poincare, stats)
+
+
+def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics = Numerics(), impact: bool = True) -> Sweep:
+    """Poincare points and per-period statistics at every speed (rad/s), batched and in
+    parallel over the speeds (numba prange)."""
+    _check_periods(periods)
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.ndim != 1 or speeds.size == 0:
+        raise InputError("--speed-rpm", "expected at least one speed")
+    ds = [discretize(system, float(w), numerics, impact) for w in speeds]
+    steps = np.array([d.grid.steps for d in ds], dtype=np.int64)
+    smax = int(steps.max())
+    m = speeds.size
+    h = np.zeros((m, smax))
+    node = np.zeros((m, 4, smax + 1))
+    mid = np.zeros((m, 4, smax))
+    for i, d in enumerate(ds):
+        h[i, : steps[i]] = d.grid.h
+        node[i, :, : steps[i] + 1] = d.node
+        mid[i, :, : steps[i]] = d.mid
+    x0, v0 = _initial(system, numerics)
+    s = ds[0].scaled
+    poincare = np.empty((m, periods, 2))
+    stats = np.empty((m, periods, len(integrate.STATS)))
+    integrate.run_batch(x0, v0, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), steps, h, node, mid, periods, poincare, stats)
+    return Sweep(
+        speeds=speeds,
+        poincare=_poincare_si(poincare, system, numerics),
+        stats=_stats_si(stats, system, numerics),
+        periods_s=np.array([d.grid.period for d in ds]) / system.w_n,
+        impact_force=np.array([d.impact_force for d in ds]),
+        steps=steps,
+    )
+
+
+def rpm(speed: float) -> float:
+    """rad/s -> rpm."""
+    return speed * 30.0 / math.pi

@@ -1,0 +1,238 @@
+"""``asymgear dynamics CASE``: the 8-DOF (7 after eliminating the rigid-body mode) response.
+
+Inputs: masses and polar inertias of the gear solids, base radii, base helix angle and the
+working pressure angle from ``geometry``; the mesh stiffness (and loaded TE) fit from the
+stiffness stage; the meshing-in impact from the impact stage; supports from [supports];
+everything else from [dynamics].
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+import geometry
+from dynamics import analysis, plots
+from dynamics.discretize import Numerics
+from dynamics.model import DOF_NAMES, GearPair, Impact, System, model_parameters, modes, reduce
+from dynamics.simulate import Response, simulate
+from geometry.errors import InputError
+from pipelines.commands import common
+from pipelines.config import Case
+from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
+from pipelines.specs import pair_spec
+
+#: Mesh harmonics labelled in the spectrum and listed in the summary.
+HARMONICS = 6
+#: Samples per mesh period of the evenly resampled displacement for the spectrum.
+SPECTRUM_SAMPLES = 64
+
+
+def upstream(module: str, case: Case, ctx: common.StageContext) -> Any:
+    """``pipelines.commands.<module>.result(case, ctx)``; InputError when that stage is missing."""
+    try:
+        mod = importlib.import_module(f"pipelines.commands.{module}")
+    except ModuleNotFoundError:
+        raise InputError(module, f"the {module} stage (pipelines.commands.{module}) is not available") from None
+    if not hasattr(mod, "result"):
+        raise InputError(module, f"pipelines.commands.{module} has no result(case, ctx)")
+    return mod.result(case, ctx)
+
+
+def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
+    """The model inputs of ``case`` (SI). Masses and inertias are those of the gear solids
+    (geometry: teeth + body - bore); the Eq. 4 disk is not used."""
+    geo = geometry.build_pair(pair_spec(case))
+    fit = upstream("stiffness", case, ctx)
+    dyn, sup = case.dynamics, case.supports
+    imp = None
+    if dyn.impact:
+        r = upstream("impact", case, ctx)
+        imp = Impact(force=float(r.impact_force), duration=float(r.impact_duration), tau=float(r.tau) % 1.0, speed=case.operating.pinion_speed)
+    return GearPair(
+        pinion_teeth=geo.pinion.teeth,
+        mass=(geo.pinion.mass, geo.gear.mass),
+        inertia=(geo.pinion.polar_inertia, geo.gear.polar_inertia),
+        base_radius=(geo.pinion.base_radius_drive, geo.gear.base_radius_drive),
+        base_helix_angle=geo.pinion.base_helix_angle_drive,
+        line_of_action_angle=geo.working_pressure_angle("drive"),
+        axial_sign=1 if geo.pinion.hand == "right" else -1,
+        support_stiffness=(
+            sup.pinion_radial_stiffness, sup.pinion_radial_stiffness, sup.pinion_axial_stiffness,
+            sup.gear_radial_stiffness, sup.gear_radial_stiffness, sup.gear_axial_stiffness,
+        ),
+        support_damping_ratio=sup.damping_ratio,
+        mesh_damping_ratio=dyn.mesh_damping_ratio,
+        torque=case.operating.pinion_torque,
+        stiffness=fit.stiffness,
+        transmission_error=fit.transmission_error if dyn.te_excitation else None,
+        backlash=dyn.backlash,
+        installation_error=(*dyn.pinion_installation_error, *dyn.gear_installation_error),
+        impact=imp,
+    )
+
+
+def numerics(case: Case) -> Numerics:
+    """Step and scale choices of [dynamics]."""
+    d = case.dynamics
+    return Numerics(
+        steps_per_natural_period=d.steps_per_natural_period,
+        steps_per_pulse=d.steps_per_pulse,
+        steps_per_harmonic=d.steps_per_harmonic,
+        displacement_scale=d.displacement_scale,
+    )
+
+
+def save_figure(path: Path, fig: Figure) -> str:
+    """Write ``fig`` as PNG atomically; its file name."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    atomic_write_bytes(path, buf.getvalue())
+    return path.name
+
+
+def in_units(m: dict[str, Any]) -> dict[str, Any]:
+    """Steady metrics (SI) with the issue's JSON names and units (um, N)."""
+    return {
+        "displacement_pp_um": m["displacement_pp"] * 1e6,
+        "displacement_rms_um": m["displacement_rms"] * 1e6,
+        "displacement_mean_um": m["displacement_mean"] * 1e6,
+        "poincare_spread_um": m["poincare_spread"] * 1e6,
+        "dynamic_load_max_N": m["dynamic_load_max"],
+        "dynamic_load_mean_N": m["dynamic_load_mean"],
+        "dynamic_factor": m["dynamic_factor"],
+        "periodicity": m["periodicity"],
+        "settled_after_periods": m["settled_after_periods"],
+        "settled": m["settled"],
+    }
+
+
+@dataclass(frozen=True)
+class DynamicsResult:
+    """The stage's record: the system, the run as configured and the run without impact
+    (the same run when the impact is off). steady / steady_without : SI metrics."""
+
+    system: System
+    numerics: Numerics
+    speed: float
+    response: Response
+    without_impact: Response
+    steady: dict[str, Any]
+    steady_without: dict[str, Any]
+
+
+def _steady(case: Case, system: System, r: Response) -> dict[str, Any]:
+    d = case.dynamics
+    return analysis.steady(r.poincare, r.stats, r.period, system.static_load, d.settling_tolerance, d.periodicity_tolerance)
+
+
+def result(case: Case, ctx: common.StageContext) -> DynamicsResult:
+    """Simulate ``[dynamics] periods`` mesh periods at the case speed, with and without impact."""
+    system = reduce(gear_pair(case, ctx))
+    num = numerics(case)
+    speed = case.operating.pinion_speed
+    periods = case.dynamics.periods
+    run = simulate(system, speed, periods, num, impact=True)
+    bare = run if system.pair.impact is None else simulate(system, speed, periods, num, impact=False)
+    return DynamicsResult(system, num, speed, run, bare, _steady(case, system, run), _steady(case, system, bare))
+
+
+def _window(r: Response, first: int, periods: int) -> slice:
+    """Node slice of ``periods`` periods starting at period ``first``."""
+    s = r.discrete.grid.steps
+    return slice(first * s, (first + periods) * s + 1)
+
+
+def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
+    """Simulate, write response.npz, modes.npz and the figures; the JSON summary."""
+    res = result(case, ctx)
+    system, r, bare = res.system, res.response, res.without_impact
+    out = ctx.stage_dir(case, "dynamics")
+    freq, shapes = modes(system)
+    first = int(res.steady["settled_after_periods"])
+    shown = min(case.dynamics.history_periods, case.dynamics.periods - first)
+    win = _window(r, first, case.dynamics.periods - first)
+    tu, yu = analysis.uniform(r.t[win], r.y[win], r.dy[win], SPECTRUM_SAMPLES, r.period)
+    f, amp = analysis.spectrum(yu, r.period / SPECTRUM_SAMPLES)
+    lines = analysis.harmonic_amplitudes(f, amp, r.discrete.mesh_frequency, HARMONICS)
+    with_impact = system.pair.impact is not None
+    label = f"{case.name}, {res.speed * 30 / math.pi:.0f} rpm, {'with' if with_impact else 'without'} meshing-in impact"
+    files = []
+    show = _window(r, first, shown)
+    files.append(save_figure(out / "response.png", plots.response_figure(r.t[show], r.y[show], r.dy[show], r.poincare[first:], label)))
+    first_bare = int(res.steady_without["settled_after_periods"])
+    bare_show = _window(bare, first_bare, min(shown, case.dynamics.periods - first_bare))
+    loads = {"without impact": (bare.t[bare_show], bare.force[bare_show])}
+    if with_impact:
+        loads["with impact"] = (r.t[show], r.force[show])
+    files.append(save_figure(out / "load.png", plots.load_figure(loads, system.static_load, f"dynamic mesh load, {case.name}")))
+    files.append(save_figure(out / "spectrum.png", plots.spectrum_figure(f, amp, r.discrete.mesh_frequency, lines, freq, f"displacement spectrum, {label}")))
+    files.append(save_figure(out / "modes.png", plots.modes_figure(freq, shapes, DOF_NAMES)))
+    atomic_write_npz(out / "response.npz", {
+        "t_s": r.t, "y_m": r.y, "dy_m_per_s": r.dy, "force_N": r.force, "poincare": r.poincare, "stats": r.stats,
+        "t_without_impact_s": bare.t, "y_without_impact_m": bare.y, "force_without_impact_N": bare.force,
+    })
+    atomic_write_npz(out / "modes.npz", {"natural_frequencies_hz": freq, "mode_shapes": shapes, "dof": np.array(DOF_NAMES)})
+    files += ["response.npz", "modes.npz"]
+    grid = r.discrete.grid
+    model = model_parameters(system)
+    model.update({
+        "speed_rpm": res.speed * 30 / math.pi,
+        "periods": case.dynamics.periods,
+        "impact_force_at_speed_N": r.discrete.impact_force,
+        "displacement_scale_m": res.numerics.displacement_scale,
+        "steps_per_mesh_period": grid.steps,
+        "largest_step_s": float(grid.h.max() / system.w_n),
+        "integrator": "RK4, fixed steps, pulse start/end on step boundaries",
+    })
+    summary = {
+        **in_units(res.steady),
+        "natural_frequencies_hz": freq,
+        "mesh_frequency_hz": r.discrete.mesh_frequency,
+        "impact": with_impact,
+        "mesh_harmonics": [{"harmonic": h, "frequency_hz": fh, "amplitude_um": a * 1e6} for h, fh, a in lines],
+        "without_impact": in_units(res.steady_without),
+        "model": model,
+        "files": sorted(files + ["summary.json"]),
+    }
+    summary = common.to_jsonable(summary)
+    atomic_write_json(out / "summary.json", summary)
+    return summary
+
+
+def _run(args: argparse.Namespace) -> int:
+    if args.speed_rpm is not None:
+        args.overrides.append(f"operating.pinion_speed_rpm={args.speed_rpm!r}")
+    if args.periods is not None:
+        args.overrides.append(f"dynamics.periods={args.periods}")
+    if args.no_impact:
+        args.overrides.append("dynamics.impact=false")
+    case = common.load(args)
+    summary = run_stage(case, common.StageContext.from_args(args))
+    if args.json:
+        common.emit_json(summary)
+    else:
+        print(
+            f"{case.name}: pp {summary['displacement_pp_um']:.3f} um, rms {summary['displacement_rms_um']:.3f} um, "
+            f"Poincare spread {summary['poincare_spread_um']:.2e} um, F max {summary['dynamic_load_max_N']:.0f} N "
+            f"(factor {summary['dynamic_factor']:.3f}), {summary['periodicity']}; "
+            f"f_mesh {summary['mesh_frequency_hz']:.0f} Hz -> {Path(args.runs) / case.name / 'dynamics'}"
+        )
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("dynamics", help="8-DOF gear-pair dynamics: time history, phase portrait, Poincare map, spectra")
+    common.add_case_arguments(p)
+    p.add_argument("--speed-rpm", type=float, metavar="N", help="pinion speed (overrides operating.pinion_speed_rpm)")
+    p.add_argument("--no-impact", action="store_true", help="leave out the meshing-in impact pulse")
+    p.add_argument("--periods", type=int, metavar="N", help="mesh periods to simulate (overrides dynamics.periods)")
+    p.set_defaults(func=_run)
