@@ -1,0 +1,297 @@
+"""Meshing-in impact (paper Eqs. 4-9): off-line meshing-in point, impact velocity, force, pulse.
+
+Transverse frame of the drive flanks (one section; a helical pair meets at the corner
+of its face where each new contact line enters the zone of action): pinion centre O1 at
+the origin, pinion base tangent point T1 = (r_b1, 0), the line of action
+``X(s) = (r_b1, -s)`` with roll distance ``s`` from T1 (the coordinate of ``ltca.plane``),
+T2 = (r_b1, -L), gear centre O2 = (r_b1 + r_b2, -L), L = |T1 T2| = a sin(alpha_wt).
+
+Off-line meshing-in: under load the engaged pairs deflect; the gear lags its rigid
+position by the loaded transmission error. The entering pair then overlaps by
+``approach`` (m, transverse, along the line of action): the loaded TE at the meshing-in
+instant less the entering pair's own flank deviation there (pitch deviation, tip
+relief). Its flanks touch before the theoretical start B (the gear tip circle on the line
+of action): the gear's tip corner meets the pinion flank at D, off the line of action.
+The contact normal at D is the pinion flank's normal, tangent to the pinion base circle;
+it makes the angle theta with the line of action, and passes at ``r'_b2`` (the equivalent
+base radius of Eq. 7) from O2. The relative normal velocity of the flanks at D is
+
+    v_t = omega_1 r_b1 - omega_2 r'_b2 = omega_1 r_b1 (1 - r'_b2 / r_b2)   (transverse),
+
+zero on the line of action (r'_b2 = r_b2), i.e. when the approach is zero.
+
+Impact: Eqs. (5)-(9) in the direction normal to the flanks (the base helix angle beta_b
+turns the transverse quantities: v_n = v_t cos beta_b, m_n = m_t / cos^2 beta_b), with
+the LTCA's normal compliances q_s (entering pair) and q_q (the other pairs): the impacted
+pair's spring q_s in series with the other pairs' q_q seen through cos(theta),
+
+    E_k = 1/2 m v^2 = F_s^2 (q_s + cos^2(theta) q_q) / 2,   F_s = v sqrt(m / (q_s + cos^2(theta) q_q)),
+
+and the pulse lasts half a period of m on that compliance: ``pi sqrt(m (q_s + cos^2 theta q_q))``.
+The sharp gear tip corner is assumed (no tip round or chamfer); the gear speed is the
+nominal ratio (the TE rate is neglected).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+from scipy.optimize import brentq
+
+from geometry.errors import InputError
+
+#: Relative tolerance of the meshing-in root, on the roll distance.
+ROOT_RTOL = 1e-13
+
+
+@dataclass(frozen=True)
+class MeshInPoint:
+    """Where and how the entering pair first touches (transverse, frame in the module docstring).
+
+    point : (2,) m, D
+    pinion_radius : m, |O1 D|
+    gear_radius : m, |O2 D| (the gear tip radius)
+    theta : rad, angle between the contact normal at D and the line of action (Eq. 7)
+    gear_lever : m, r'_b2: distance from O2 to the contact normal at D (r_b2 on the line)
+    angle_p_o2_d : rad, angle P O2 D at the gear centre from the pitch point P to D
+    advance : m, roll distance (of the pinion base circle) by which contact starts before
+        the theoretical start B
+    """
+
+    point: np.ndarray
+    pinion_radius: float
+    gear_radius: float
+    theta: float
+    gear_lever: float
+    angle_p_o2_d: float
+    advance: float
+
+
+def _e(angle: float) -> np.ndarray:
+    return np.array([math.cos(angle), math.sin(angle)])
+
+
+def _e_t(angle: float) -> np.ndarray:
+    return np.array([-math.sin(angle), math.cos(angle)])
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class _Mesh:
+    """The rigid pair in the module's frame; positions indexed by the gear flank's roll distance."""
+
+    def __init__(self, r_b1: float, r_b2: float, r_a2: float, centre_distance: float) -> None:
+        if not (r_b1 > 0 and r_b2 > 0 and r_a2 > r_b2 and centre_distance > r_b1 + r_b2):
+            raise InputError("impact.geometry", "need r_b1, r_b2 > 0, r_a2 > r_b2 and a > r_b1 + r_b2")
+        self.r_b1, self.r_b2 = r_b1, r_b2
+        self.length = math.sqrt(centre_distance**2 - (r_b1 + r_b2) ** 2)
+        self.o2 = np.array([r_b1 + r_b2, -self.length])
+        self.tip_roll = math.sqrt((r_a2 / r_b2) ** 2 - 1.0)
+        self.start = self.length - r_b2 * self.tip_roll  # theoretical start B
+        if self.start <= 0.0:
+            raise InputError("impact.geometry", "the gear tip circle passes beyond T1 (interference)")
+
+    def tip_corner(self, s2: float) -> np.ndarray:
+        """Gear tip corner when the gear flank's involute crosses the line of action at ``s2``."""
+        chi = math.pi - (self.length - s2) / self.r_b2 + self.tip_roll
+        return self.o2 + self.r_b2 * (_e(chi) - self.tip_roll * _e_t(chi))
+
+    def pinion_base_angle(self, x: np.ndarray) -> tuple[float, float]:
+        """(base angle psi0, roll t) of the pinion involute through point ``x``."""
+        t = math.sqrt(max(float(x @ x) / self.r_b1**2 - 1.0, 0.0))
+        return math.atan2(x[1], x[0]) - t + math.atan(t), t
+
+    def overlap(self, s2: float, approach: float) -> float:
+        """Normal overlap (m, > 0 interferes) of the tip corner with the pinion flank ahead by ``approach``."""
+        psi0_flank = -(s2 + approach) / self.r_b1
+        psi0_corner, _ = self.pinion_base_angle(self.tip_corner(s2))
+        return self.r_b1 * _wrap(psi0_corner - psi0_flank)
+
+
+def mesh_in_point(r_b1: float, r_b2: float, r_a2: float, centre_distance: float, approach: float) -> MeshInPoint:
+    """The off-line meshing-in point D for a transverse ``approach`` (m, >= 0).
+
+    r_b1, r_b2 : m, drive base radii of pinion and gear
+    r_a2 : m, gear tip radius
+    centre_distance : m
+    approach : m, overlap of the entering pair along the transverse line of action
+        (loaded TE at the meshing-in instant less the pair's own flank deviation); <= 0
+        means the pair meets on the line of action at B (no impact)
+    """
+    mesh = _Mesh(r_b1, r_b2, r_a2, centre_distance)
+    s2 = mesh.start
+    if approach > 0.0:
+        lo = mesh.start - approach
+        while mesh.overlap(lo, approach) > 0.0:
+            lo = mesh.start - 2.0 * (mesh.start - lo)
+            if lo < 0.0:  # the gear flank would cross the line of action before T1
+                raise InputError("impact.approach", f"{approach:g} m: no meshing-in point between T1 and the start of contact")
+        s2 = brentq(mesh.overlap, lo, mesh.start, args=(approach,), xtol=ROOT_RTOL * mesh.length, rtol=4 * np.finfo(float).eps)
+    d = mesh.tip_corner(s2)
+    psi0, t = mesh.pinion_base_angle(d)
+    psi_d = psi0 + t  # the normal at D touches the pinion base circle at this angle
+    normal = -_e_t(psi_d)  # push direction; -e_t(0) = (0, -1) is along the line of action
+    rel = d - mesh.o2
+    lever = float(rel[0] * normal[1] - rel[1] * normal[0])
+    pitch = mesh.o2 * r_b1 / (r_b1 + r_b2)  # P divides O1 O2 as r_b1 : r_b2
+    to_p, to_d = pitch - mesh.o2, rel
+    angle_pd = math.atan2(to_p[0] * to_d[1] - to_p[1] * to_d[0], float(to_p @ to_d))
+    return MeshInPoint(
+        point=d,
+        pinion_radius=float(np.hypot(*d)),
+        gear_radius=float(np.hypot(*rel)),
+        theta=abs(_wrap(psi_d)),
+        gear_lever=lever,
+        angle_p_o2_d=abs(angle_pd),
+        advance=mesh.start - s2,
+    )
+
+
+def impact_velocity(point: MeshInPoint, pinion_speed: float, r_b1: float, r_b2: float, base_helix_angle: float) -> float:
+    """Relative velocity of the flanks at D normal to the flank surfaces, m/s (>= 0 closing).
+
+    pinion_speed : rad/s; the gear turns at pinion_speed r_b1 / r_b2
+    base_helix_angle : rad, beta_b (the normal velocity is the transverse one times cos beta_b)
+    """
+    transverse = pinion_speed * r_b1 * (1.0 - point.gear_lever / r_b2)
+    return transverse * math.cos(base_helix_angle)
+
+
+def equivalent_mass(inertia: tuple[float, float], base_radius: tuple[float, float], base_helix_angle: float) -> float:
+    """Eq. (5) mass I1 I2 / (I1 r_b2^2 + I2 r_b1^2) (kg), turned normal to the flanks (/ cos^2 beta_b).
+
+    inertia : (I1, I2) kg m^2; base_radius : (r_b1, r_b2) m; base_helix_angle : rad
+    """
+    (i1, i2), (r1, r2) = inertia, base_radius
+    return i1 * i2 / (i1 * r2**2 + i2 * r1**2) / math.cos(base_helix_angle) ** 2
+
+
+def impact_compliance(q_s: float, q_q: float, theta: float) -> float:
+    """q_s + cos^2(theta) q_q (m/N): the entering pair in series with the others seen from D."""
+    return q_s + math.cos(theta) ** 2 * q_q
+
+
+def kinetic_energy(mass: float, velocity: float) -> float:
+    """Eq. (5): E_k = m v^2 / 2, J (mass kg, velocity m/s)."""
+    return 0.5 * mass * velocity**2
+
+
+def impact_force(velocity: float, mass: float, q_s: float, q_q: float, theta: float) -> float:
+    """Eq. (9): F_s = v sqrt(m / (q_s + cos^2 theta q_q)), N (v m/s, m kg, q m/N, theta rad)."""
+    return velocity * math.sqrt(mass / impact_compliance(q_s, q_q, theta))
+
+
+def impact_duration(mass: float, q_s: float, q_q: float, theta: float) -> float:
+    """Half period of ``mass`` (kg) on the impact compliance: pi sqrt(m q), s."""
+    return math.pi * math.sqrt(mass * impact_compliance(q_s, q_q, theta))
+
+
+def mesh_in_compliances(tau: np.ndarray, mesh_stiffness: np.ndarray, entering_stiffness: np.ndarray, tau_mesh_in: float) -> tuple[float, float]:
+    """(q_s, q_q) m/N, normal, from LTCA positions over one mesh period.
+
+    tau : (n,) mesh phase, periods in [0, 1)
+    mesh_stiffness : (n,) N/m, K_m of all engaged pairs (normal force / normal approach)
+    entering_stiffness : (n,) N/m, K_s = K_m L_k of the pair that enters at ``tau_mesh_in``
+    q_q : the other pairs at the meshing-in instant (the entering one carries nothing yet),
+        1 / K_m at the position nearest ``tau_mesh_in``
+    q_s : the entering pair, 1 / K_s at its first loaded position after ``tau_mesh_in``
+    """
+    age = np.mod(np.asarray(tau, dtype=float) - tau_mesh_in, 1.0)
+    age = np.where(age > 1.0 - 1e-9, 0.0, age)
+    i0 = int(np.argmin(age))
+    loaded = np.nonzero(np.asarray(entering_stiffness) > 0.0)[0]
+    if loaded.size == 0:
+        raise InputError("ltca.positions", "the entering pair carries no load at any LTCA position")
+    i1 = int(loaded[np.argmin(age[loaded])])
+    k_others = float(mesh_stiffness[i0]) - float(entering_stiffness[i0])
+    if k_others <= 0.0:
+        raise InputError("ltca.positions", "no other pair carries load at the meshing-in instant")
+    return 1.0 / float(entering_stiffness[i1]), 1.0 / k_others
+
+
+@dataclass(frozen=True)
+class ImpactResult:
+    """The meshing-in impact of one pair at one operating point (SI).
+
+    impact_force : N, F_s, peak, normal to the flanks (Eq. 9)
+    impact_duration : s, half period of the equivalent mass on the impact compliance
+    impact_velocity : m/s, v_s, normal to the flanks at D
+    kinetic_energy : J, E_k (Eq. 5)
+    theta : rad, Eq. (7)
+    q_s, q_q : m/N, normal compliance of the entering pair and of the other pairs
+    tau : mesh phase (periods) of the meshing-in instant
+    approach : m, transverse overlap of the entering pair that sets D
+    advance : m, roll distance by which contact starts before the theoretical start
+    pinion_radius : m, |O1 D|; gear_lever : m, r'_b2 of Eq. (7)
+    equivalent_mass : kg, Eq. (5) mass normal to the flanks, from ``inertia``
+    inertia : (2,) kg m^2, (I1, I2) used: the solid's
+    inertia_disk : (2,) kg m^2, the paper's Eq. (4) disks, beside
+    pinion_speed : rad/s at which force and velocity hold (both scale linearly with it)
+    """
+
+    impact_force: float
+    impact_duration: float
+    impact_velocity: float
+    kinetic_energy: float
+    theta: float
+    q_s: float
+    q_q: float
+    tau: float
+    approach: float
+    advance: float
+    pinion_radius: float
+    gear_lever: float
+    equivalent_mass: float
+    inertia: np.ndarray
+    inertia_disk: np.ndarray
+    pinion_speed: float
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        return {f.name: np.asarray(getattr(self, f.name), dtype=float) for f in fields(self)}
+
+    @classmethod
+    def from_arrays(cls, d: dict[str, np.ndarray]) -> "ImpactResult":
+        return cls(**{f.name: (np.asarray(d[f.name]) if f.type == "np.ndarray" else float(d[f.name])) for f in fields(cls)})
+
+
+def meshing_in_impact(
+    *,
+    r_b1: float,
+    r_b2: float,
+    r_a2: float,
+    centre_distance: float,
+    base_helix_angle: float,
+    approach: float,
+    pinion_speed: float,
+    q_s: float,
+    q_q: float,
+    inertia: tuple[float, float],
+    inertia_disk: tuple[float, float],
+    tau: float,
+) -> ImpactResult:
+    """The whole chain: D, v_s, E_k, F_s and the pulse duration (arguments as in the functions above)."""
+    point = mesh_in_point(r_b1, r_b2, r_a2, centre_distance, approach)
+    v = impact_velocity(point, pinion_speed, r_b1, r_b2, base_helix_angle)
+    m = equivalent_mass(inertia, (r_b1, r_b2), base_helix_angle)
+    return ImpactResult(
+        impact_force=impact_force(v, m, q_s, q_q, point.theta),
+        impact_duration=impact_duration(m, q_s, q_q, point.theta),
+        impact_velocity=v,
+        kinetic_energy=kinetic_energy(m, v),
+        theta=point.theta,
+        q_s=q_s,
+        q_q=q_q,
+        tau=tau,
+        approach=approach,
+        advance=point.advance,
+        pinion_radius=point.pinion_radius,
+        gear_lever=point.gear_lever,
+        equivalent_mass=m,
+        inertia=np.asarray(inertia, dtype=float),
+        inertia_disk=np.asarray(inertia_disk, dtype=float),
+        pinion_speed=pinion_speed,
+    )
