@@ -22,9 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from geometry.errors import InputError
+from geometry.pair import PairGeometry
 
 #: Segments shorter than this fraction of the face width carry no point.
 MIN_SEGMENT = 1e-9
+#: Samples of the Weber datum depth along the path of contact.
+DEPTH_SAMPLES = 33
 
 
 @dataclass(frozen=True)
@@ -113,6 +116,33 @@ class PlaneOfAction:
         c = math.cos(self.base_helix_angle)
         s = np.asarray(s)
         return s / c, (self.length - s) / c
+
+
+def plane_of_action(pair: PairGeometry) -> PlaneOfAction:
+    """The drive-side plane of action of a built pair (geometry.build_pair).
+
+    Weber datum depth of a tooth: distance of its drive-flank point from the tooth axis,
+    r sin(half-thickness angle), at the contact radius.
+    """
+    p, g = pair.pinion, pair.gear
+    rb1, rb2, length = p.base_radius_drive, g.base_radius_drive, pair.line_of_action_length_drive
+    s = np.linspace(pair.line_of_action_start_drive, pair.line_of_action_end_drive, DEPTH_SAMPLES)
+    r1, r2 = np.hypot(rb1, s), np.hypot(rb2, length - s)
+    return PlaneOfAction(
+        pinion_base_radius=rb1,
+        gear_base_radius=rb2,
+        length=length,
+        start=pair.line_of_action_start_drive,
+        end=pair.line_of_action_end_drive,
+        base_pitch=pair.base_pitch_drive,
+        base_helix_angle=p.base_helix_angle_drive,
+        face_width=p.face_width,
+        pinion_teeth=p.teeth,
+        helix_sign=1 if p.hand == "right" else -1,
+        depth_s=s,
+        pinion_depth=r1 * np.sin(p.half_thickness_angle("drive", r1)),
+        gear_depth=r2 * np.sin(g.half_thickness_angle("drive", r2)),
+    )
 
 
 @dataclass(frozen=True)

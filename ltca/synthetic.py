@@ -1,0 +1,54 @@
+"""An analytic grid compliance standing in for the FE one in tests and benchmarks.
+
+Not a tooth model: a point force at (roll u_j, z_j) on tooth 0 displaces (u_i, z_i) on
+tooth n by
+
+    c_n * exp(-|z_i - z_j| / lambda) * (1 + tip_growth * u_i * u_j) / (2 lambda k),
+
+u the roll angle normalized to [0, 1] over the grid, c_0 = 1, c_(+-1) = neighbour. A line
+load q on tooth 0, far from the face ends and at u = 0, deflects it by q / k: ``k`` is the
+stiffness per unit length of line (N/m per m). The kernel is positive definite (product of
+positive definite kernels; neighbour <= 1/2 keeps the tooth sequence so).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from geometry.errors import InputError
+
+
+@dataclass(frozen=True)
+class SyntheticCompliance:
+    """Same attributes as fem.Compliance (see ltca.compliance.GridCompliance)."""
+
+    roll_angles: np.ndarray
+    axial: np.ndarray
+    offsets: np.ndarray
+    matrix: np.ndarray
+
+
+def exponential_compliance(
+    roll_angles: np.ndarray, face_width: float, axial_points: int, stiffness_per_length: float,
+    decay_length: float, tip_growth: float = 0.0, neighbour: float = 0.0,
+) -> SyntheticCompliance:
+    """The grid compliance of the module docstring.
+
+    roll_angles : (nr,) rad, increasing; face_width : m; axial_points : nz grid points
+    stiffness_per_length : k, Pa (N/m per m); decay_length : lambda, m
+    tip_growth : >= 0; neighbour : coupling to teeth +-1, in [0, 1/2] (0: none)
+    """
+    if not 0.0 <= neighbour <= 0.5 or tip_growth < 0.0:
+        raise InputError("synthetic", "need 0 <= neighbour <= 1/2 and tip_growth >= 0")
+    roll = np.asarray(roll_angles, dtype=float)
+    axial = np.linspace(-0.5 * face_width, 0.5 * face_width, axial_points)
+    u = (roll - roll[0]) / (roll[-1] - roll[0])
+    uu = np.repeat(u, axial.size)
+    zz = np.tile(axial, roll.size)
+    base = np.exp(-np.abs(zz[:, None] - zz[None, :]) / decay_length) * (1.0 + tip_growth * uu[:, None] * uu[None, :])
+    base /= 2.0 * decay_length * stiffness_per_length
+    if neighbour == 0.0:
+        return SyntheticCompliance(roll, axial, np.array([0]), base[None])
+    return SyntheticCompliance(roll, axial, np.array([-1, 0, 1]), np.stack([neighbour * base, base, neighbour * base]))
