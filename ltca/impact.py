@@ -40,7 +40,11 @@ from dataclasses import dataclass, fields
 import numpy as np
 from scipy.optimize import brentq
 
+from geometry import PairGeometry
 from geometry.errors import InputError
+from ltca.modifications import Modifications, transverse_deviation
+from ltca.plane import ContactPoints, PlaneOfAction, plane_of_action
+from ltca.result import LTCAResult
 
 #: Relative tolerance of the meshing-in root, on the roll distance.
 ROOT_RTOL = 1e-13
@@ -112,8 +116,15 @@ class _Mesh:
         return self.r_b1 * _wrap(psi0_corner - psi0_flank)
 
 
+def _angle_at_o2(mesh: _Mesh, d: np.ndarray) -> float:
+    """Angle P O2 D (rad); the pitch point P divides O1 O2 as r_b1 : r_b2."""
+    to_p = mesh.o2 * mesh.r_b1 / (mesh.r_b1 + mesh.r_b2) - mesh.o2
+    to_d = d - mesh.o2
+    return abs(math.atan2(to_p[0] * to_d[1] - to_p[1] * to_d[0], float(to_p @ to_d)))
+
+
 def mesh_in_point(r_b1: float, r_b2: float, r_a2: float, centre_distance: float, approach: float) -> MeshInPoint:
-    """The off-line meshing-in point D for a transverse ``approach`` (m, >= 0).
+    """The off-line meshing-in point D for a transverse ``approach`` (m).
 
     r_b1, r_b2 : m, drive base radii of pinion and gear
     r_a2 : m, gear tip radius
@@ -123,30 +134,27 @@ def mesh_in_point(r_b1: float, r_b2: float, r_a2: float, centre_distance: float,
         means the pair meets on the line of action at B (no impact)
     """
     mesh = _Mesh(r_b1, r_b2, r_a2, centre_distance)
-    s2 = mesh.start
-    if approach > 0.0:
-        lo = mesh.start - approach
-        while mesh.overlap(lo, approach) > 0.0:
-            lo = mesh.start - 2.0 * (mesh.start - lo)
-            if lo < 0.0:  # the gear flank would cross the line of action before T1
-                raise InputError("impact.approach", f"{approach:g} m: no meshing-in point between T1 and the start of contact")
-        s2 = brentq(mesh.overlap, lo, mesh.start, args=(approach,), xtol=ROOT_RTOL * mesh.length, rtol=4 * np.finfo(float).eps)
+    if approach <= 0.0:  # B itself, on the line of action
+        b = np.array([r_b1, -mesh.start])
+        return MeshInPoint(b, float(np.hypot(*b)), r_a2, 0.0, r_b2, _angle_at_o2(mesh, b), 0.0)
+    lo = mesh.start - approach
+    while mesh.overlap(lo, approach) > 0.0:
+        lo = mesh.start - 2.0 * (mesh.start - lo)
+        if lo < 0.0:  # the gear flank would cross the line of action before T1
+            raise InputError("impact.approach", f"{approach:g} m: no meshing-in point between T1 and the start of contact")
+    s2 = brentq(mesh.overlap, lo, mesh.start, args=(approach,), xtol=ROOT_RTOL * mesh.length, rtol=4 * np.finfo(float).eps)
     d = mesh.tip_corner(s2)
     psi0, t = mesh.pinion_base_angle(d)
     psi_d = psi0 + t  # the normal at D touches the pinion base circle at this angle
     normal = -_e_t(psi_d)  # push direction; -e_t(0) = (0, -1) is along the line of action
     rel = d - mesh.o2
-    lever = float(rel[0] * normal[1] - rel[1] * normal[0])
-    pitch = mesh.o2 * r_b1 / (r_b1 + r_b2)  # P divides O1 O2 as r_b1 : r_b2
-    to_p, to_d = pitch - mesh.o2, rel
-    angle_pd = math.atan2(to_p[0] * to_d[1] - to_p[1] * to_d[0], float(to_p @ to_d))
     return MeshInPoint(
         point=d,
         pinion_radius=float(np.hypot(*d)),
         gear_radius=float(np.hypot(*rel)),
         theta=abs(_wrap(psi_d)),
-        gear_lever=lever,
-        angle_p_o2_d=abs(angle_pd),
+        gear_lever=float(rel[0] * normal[1] - rel[1] * normal[0]),
+        angle_p_o2_d=_angle_at_o2(mesh, d),
         advance=mesh.start - s2,
     )
 
@@ -190,27 +198,50 @@ def impact_duration(mass: float, q_s: float, q_q: float, theta: float) -> float:
     return math.pi * math.sqrt(mass * impact_compliance(q_s, q_q, theta))
 
 
+def _ages(tau: np.ndarray, tau_mesh_in: float) -> np.ndarray:
+    """Mesh periods since the meshing-in instant, in [0, 1)."""
+    return np.mod(np.asarray(tau, dtype=float) - tau_mesh_in, 1.0)
+
+
+def mesh_in_index(tau: np.ndarray, tau_mesh_in: float) -> int:
+    """Index of the position nearest the meshing-in instant (circular in tau)."""
+    age = _ages(tau, tau_mesh_in)
+    return int(np.argmin(np.minimum(age, 1.0 - age)))
+
+
 def mesh_in_compliances(tau: np.ndarray, mesh_stiffness: np.ndarray, entering_stiffness: np.ndarray, tau_mesh_in: float) -> tuple[float, float]:
     """(q_s, q_q) m/N, normal, from LTCA positions over one mesh period.
 
     tau : (n,) mesh phase, periods in [0, 1)
     mesh_stiffness : (n,) N/m, K_m of all engaged pairs (normal force / normal approach)
     entering_stiffness : (n,) N/m, K_s = K_m L_k of the pair that enters at ``tau_mesh_in``
-    q_q : the other pairs at the meshing-in instant (the entering one carries nothing yet),
-        1 / K_m at the position nearest ``tau_mesh_in``
+    q_q : the other pairs at the meshing-in instant, 1 / (K_m - K_s) at the position
+        nearest ``tau_mesh_in`` (where the entering pair carries nothing yet)
     q_s : the entering pair, 1 / K_s at its first loaded position after ``tau_mesh_in``
+        (so a finer LTCA gives the pair's compliance nearer to D)
     """
-    age = np.mod(np.asarray(tau, dtype=float) - tau_mesh_in, 1.0)
-    age = np.where(age > 1.0 - 1e-9, 0.0, age)
-    i0 = int(np.argmin(age))
+    i_in = mesh_in_index(tau, tau_mesh_in)
     loaded = np.nonzero(np.asarray(entering_stiffness) > 0.0)[0]
     if loaded.size == 0:
         raise InputError("ltca.positions", "the entering pair carries no load at any LTCA position")
-    i1 = int(loaded[np.argmin(age[loaded])])
-    k_others = float(mesh_stiffness[i0]) - float(entering_stiffness[i0])
+    i_first = int(loaded[np.argmin(_ages(tau, tau_mesh_in)[loaded])])
+    k_others = float(mesh_stiffness[i_in]) - float(entering_stiffness[i_in])
     if k_others <= 0.0:
         raise InputError("ltca.positions", "no other pair carries load at the meshing-in instant")
-    return 1.0 / float(entering_stiffness[i1]), 1.0 / k_others
+    return 1.0 / float(entering_stiffness[i_first]), 1.0 / k_others
+
+
+def entry_deviation(plane: PlaneOfAction, mods: Modifications, samples: int = 101) -> float:
+    """Smallest transverse flank deviation (m) of the entering pair (pair 0) where it enters the zone.
+
+    A helical pair enters at one corner of the zone of action (s = start, z = helix_sign b / 2);
+    a spur pair along its whole line at s = start (``samples`` points across the face).
+    Pitch deviation of pair 0, gear tip and pinion root relief, crowning and helix slope count.
+    """
+    half = 0.5 * plane.face_width
+    z = np.linspace(-half, half, samples) if plane.base_helix_angle == 0.0 else np.array([plane.helix_sign * half])
+    corner = ContactPoints(s=np.full(z.size, plane.start), z=z, length=np.ones(z.size), pair=np.zeros(z.size, dtype=int))
+    return float(transverse_deviation(plane, corner, mods).min())
 
 
 @dataclass(frozen=True)
@@ -228,8 +259,7 @@ class ImpactResult:
     advance : m, roll distance by which contact starts before the theoretical start
     pinion_radius : m, |O1 D|; gear_lever : m, r'_b2 of Eq. (7)
     equivalent_mass : kg, Eq. (5) mass normal to the flanks, from ``inertia``
-    inertia : (2,) kg m^2, (I1, I2) used: the solid's
-    inertia_disk : (2,) kg m^2, the paper's Eq. (4) disks, beside
+    inertia : (2,) kg m^2, (I1, I2) used
     pinion_speed : rad/s at which force and velocity hold (both scale linearly with it)
     """
 
@@ -247,7 +277,6 @@ class ImpactResult:
     gear_lever: float
     equivalent_mass: float
     inertia: np.ndarray
-    inertia_disk: np.ndarray
     pinion_speed: float
 
     def to_arrays(self) -> dict[str, np.ndarray]:
@@ -270,7 +299,6 @@ def meshing_in_impact(
     q_s: float,
     q_q: float,
     inertia: tuple[float, float],
-    inertia_disk: tuple[float, float],
     tau: float,
 ) -> ImpactResult:
     """The whole chain: D, v_s, E_k, F_s and the pulse duration (arguments as in the functions above)."""
@@ -292,6 +320,33 @@ def meshing_in_impact(
         gear_lever=point.gear_lever,
         equivalent_mass=m,
         inertia=np.asarray(inertia, dtype=float),
-        inertia_disk=np.asarray(inertia_disk, dtype=float),
         pinion_speed=pinion_speed,
+    )
+
+
+def impact_from_ltca(
+    pair: PairGeometry, ltca: LTCAResult, mods: Modifications, pinion_speed: float, inertia: tuple[float, float]
+) -> ImpactResult:
+    """The meshing-in impact of a pair from its LTCA (the drive flanks).
+
+    pair : the built geometry; ltca : its LTCA at the operating torque
+    mods : the flank deviations the LTCA used (the entering pair's own ones shift D)
+    pinion_speed : rad/s; inertia : (I1, I2) kg m^2 for Eq. (5)
+    approach : loaded TE at the meshing-in instant less the entering pair's deviation
+    """
+    plane = plane_of_action(pair)
+    i_in = mesh_in_index(ltca.tau, ltca.tau_mesh_in)
+    q_s, q_q = mesh_in_compliances(ltca.tau, ltca.mesh_stiffness, ltca.pair_stiffness[:, 0], ltca.tau_mesh_in)
+    return meshing_in_impact(
+        r_b1=pair.pinion.base_radius_drive,
+        r_b2=pair.gear.base_radius_drive,
+        r_a2=pair.gear.tip_radius,
+        centre_distance=pair.centre_distance,
+        base_helix_angle=pair.pinion.base_helix_angle_drive,
+        approach=float(ltca.te_loaded[i_in]) - entry_deviation(plane, mods),
+        pinion_speed=pinion_speed,
+        q_s=q_s,
+        q_q=q_q,
+        inertia=inertia,
+        tau=ltca.tau_mesh_in,
     )

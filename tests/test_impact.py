@@ -87,7 +87,7 @@ def test_impact_velocity_vanishes_with_the_load() -> None:
 def _impact(approach: float = 8e-6, speed: float = OMEGA, q_s: float = Q_S, q_q: float = Q_Q) -> im.ImpactResult:
     return im.meshing_in_impact(
         r_b1=RB1, r_b2=RB2, r_a2=RA2, centre_distance=A, base_helix_angle=BETA_B, approach=approach,
-        pinion_speed=speed, q_s=q_s, q_q=q_q, inertia=INERTIA, inertia_disk=INERTIA, tau=0.0,
+        pinion_speed=speed, q_s=q_s, q_q=q_q, inertia=INERTIA, tau=0.0,
     )
 
 

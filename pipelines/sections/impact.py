@@ -1,5 +1,14 @@
-"""The [impact] section of a case file (owned by the impact stage)."""
+"""The [impact] section of a case file (owned by the impact stage).
+
+Tooth errors that move the meshing-in point (pitch deviations, tip and root reliefs) are
+[ltca] keys (``pitch_deviation_um`` ...): the LTCA and the impact see the same flanks.
+"""
 
 from pipelines.config import Field
 
-SECTION: dict[str, Field] = {}
+SECTION: dict[str, Field] = {
+    "inertia": Field(
+        str, default="solid", choices=("solid", "disk"),
+        doc="inertias in Eq. 5: 'solid' (teeth + body - bore, from geometry) or 'disk' (the paper's Eq. 4); the other is reported beside",
+    ),
+}
