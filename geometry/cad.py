@@ -34,6 +34,23 @@ def gmsh_session(name: str = "asymgear", verbosity: int = 0) -> Iterator[object]
         gmsh.finalize()
 
 
+@contextlib.contextmanager
+def quiet_stdout() -> Iterator[None]:
+    """Send the process's file descriptor 1 to /dev/null (OpenCASCADE's STEP writer prints there)."""
+    import sys
+
+    sys.stdout.flush()
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+
+
 def _pieces(gear: GearGeometry, n_involute: int, n_fillet: int) -> list[np.ndarray]:
     """Tooth 0's profile cut at its corners (tip edges) into smooth runs of points (m)."""
     prof = gear.profile(n_involute, n_fillet)
@@ -87,7 +104,8 @@ def step_bytes(gear: GearGeometry, n_involute: int = 30, n_fillet: int = 12, n_s
         fd, path = tempfile.mkstemp(suffix=".step")
         os.close(fd)
         try:
-            gmsh.write(path)
+            with quiet_stdout():
+                gmsh.write(path)
             with open(path, "rb") as fh:
                 return fh.read()
         finally:

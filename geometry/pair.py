@@ -9,7 +9,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from geometry.errors import InputError
-from geometry.gear import SIDES, GearGeometry, Side, gear_geometry
+from geometry.gear import SIDES, GearGeometry, Side, check_spec, gear_geometry
 from geometry.involute import inv, rotate
 from geometry.spec import GearSpec, PairSpec
 
@@ -60,12 +60,26 @@ class PairGeometry:
         return self.centre_distance * g.pitch_radius / (self.pinion.pitch_radius + self.gear.pitch_radius)
 
 
+#: Inputs the pinion and gear must share, with their case keys.
+_SHARED = {
+    "normal_module": "pair.normal_module_mm",
+    "helix_angle": "pair.helix_angle_deg",
+    "face_width": "pair.face_width_mm",
+    "pressure_angle_drive": "rack.pressure_angle_drive_deg",
+    "pressure_angle_coast": "rack.pressure_angle_coast_deg",
+    "addendum_coefficient": "rack.addendum_coefficient",
+    "dedendum_coefficient": "rack.dedendum_coefficient",
+    "tip_radius_coefficient_drive": "rack.tip_radius_coefficient_drive",
+    "tip_radius_coefficient_coast": "rack.tip_radius_coefficient_coast",
+}
+
+
 def _check_mates(p: GearSpec, g: GearSpec) -> None:
-    same = ("normal_module", "helix_angle", "face_width", "pressure_angle_drive", "pressure_angle_coast",
-            "addendum_coefficient", "dedendum_coefficient", "tip_radius_coefficient_drive", "tip_radius_coefficient_coast")
-    for name in same:
+    check_spec(p)
+    check_spec(g)
+    for name, key in _SHARED.items():
         if getattr(p, name) != getattr(g, name):
-            raise InputError(f"gear.{name}", "pinion and gear must share the rack, module, helix angle and face width")
+            raise InputError(key, "pinion and gear must share the rack, module, helix angle and face width")
     if p.helix_angle > 0 and p.hand == g.hand:
         raise InputError("pair.pinion_hand", "a helical pinion and gear in external mesh need opposite hands")
 
