@@ -1,0 +1,238 @@
+"""``asymgear ltca CASE [--positions N] [--json]``: loaded tooth contact analysis over one mesh period.
+
+Stage module: ``model(case, ctx)`` -> :class:`ltca.analysis.LTCAModel` (geometry + FE
+compliance + [ltca] modifications), ``result(case, ctx, positions)`` -> cached
+:class:`ltca.LTCAResult`, ``run_stage(case, ctx)`` writes ``ltca.npz``, ``ltca.json`` and
+the figures (K_m, load sharing, TE, contact pressure) into ``<runs>/<case>/ltca/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ltca.analysis import LTCAModel, analyse
+from ltca.fourier import PeriodicFit, fit_periodic
+from ltca.modifications import Modifications, Relief
+from ltca.plane import plane_of_action
+from ltca.result import ARCSEC, LTCAResult
+from pipelines import cache
+from pipelines.commands import common
+from pipelines.commands import geometry as geometry_stage
+from pipelines.config import Case
+from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
+
+#: Bump when the LTCA computes something different for the same inputs.
+ALGORITHM_VERSION = 1
+#: [ltca] keys that do not change an LTCA (only the fit or which LTCAs are run).
+_FIT_KEYS = ("positions", "dense_positions", "harmonics")
+UM = 1e6
+
+
+def _relief(case: Case, name: str) -> Relief:
+    return Relief(getattr(case.ltca, f"{name}_relief"), getattr(case.ltca, f"{name}_relief_length"))
+
+
+def modifications(case: Case) -> Modifications:
+    """[ltca] deviations of ``case`` (SI)."""
+    s = case.ltca
+    return Modifications(
+        pinion_tip=_relief(case, "pinion_tip"), gear_tip=_relief(case, "gear_tip"),
+        pinion_root=_relief(case, "pinion_root"), gear_root=_relief(case, "gear_root"),
+        shape=s.relief_shape, crowning=s.crowning, helix_slope=s.helix_slope,
+        pitch_deviation=tuple(s.pitch_deviation),
+    )
+
+
+def compliances(case: Case, ctx: common.StageContext) -> tuple[Any, Any]:
+    """(pinion, gear) FE compliance of ``case`` from the fem stage (cached there)."""
+    from pipelines.commands import fem
+
+    return fem.result(case, ctx)
+
+
+def model(case: Case, ctx: common.StageContext) -> LTCAModel:
+    """The LTCA model of ``case``: geometry, FE compliances, modifications, load."""
+    mods = modifications(case)  # bad [ltca] input fails before any FE work
+    pair = geometry_stage.result(case, ctx)
+    plane = plane_of_action(pair)
+    pinion, gear = compliances(case, ctx)
+    normal_force = case.operating.pinion_torque / (plane.pinion_base_radius * math.cos(plane.base_helix_angle))
+    return LTCAModel(
+        plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
+        normal_force, case.ltca.axial_points, case.ltca.hertz,
+    )
+
+
+def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
+    """Every input that changes an LTCA of ``case`` at ``positions`` positions."""
+    ltca_keys = {k: v for k, v in case.raw["ltca"].items() if k not in _FIT_KEYS}
+    return {
+        "version": ALGORITHM_VERSION,
+        "upstream": case.fingerprint("pair", "rack", "material", "bodies", "geometry", "fem"),
+        "torque_Nm": case.raw["operating"]["pinion_torque_Nm"],
+        "ltca": ltca_keys,
+        "positions": positions,
+    }
+
+
+def fetch(case: Case, ctx: common.StageContext, positions: int | None = None) -> tuple[LTCAResult, str]:
+    """(LTCA at ``positions`` (default [ltca] positions), "cache" | "computed")."""
+    n = positions or case.ltca.positions
+    arrays, source = cache.fetch(ctx.cache, "ltca", cache_inputs(case, n), lambda: analyse(model(case, ctx), n).to_arrays())
+    return LTCAResult.from_arrays(arrays), source
+
+
+def result(case: Case, ctx: common.StageContext, positions: int | None = None) -> LTCAResult:
+    """The LTCA of ``case`` (cached)."""
+    return fetch(case, ctx, positions)[0]
+
+
+def stiffness_fit(res: LTCAResult, harmonics: int) -> tuple[PeriodicFit, PeriodicFit]:
+    """Periodic fits of K_m (N/m) and loaded TE (m) of an LTCA."""
+    return fit_periodic(res.tau, res.mesh_stiffness, harmonics), fit_periodic(res.tau, res.te_loaded, harmonics)
+
+
+def summary(res: LTCAResult, fit: PeriodicFit, source: str) -> dict[str, Any]:
+    """The JSON of the ltca and stiffness commands (keys with their units)."""
+    k = res.mesh_stiffness
+    return {
+        "source": source,
+        "positions": int(res.tau.size),
+        "tau": res.tau,
+        "positions_rad": res.positions_rad,
+        "mean_N_per_m": float(k.mean()),
+        "peak_to_peak_N_per_m": float(k.max() - k.min()),
+        "K_m_N_per_m": k,
+        "load_share": res.load_share,
+        "fourier": {"mean": fit.mean, "cos": fit.cos, "sin": fit.sin},
+        "te_loaded_um": res.te_loaded * UM,
+        "te_unloaded_um": res.te_unloaded * UM,
+        "te_loaded_arcsec": res.te_loaded_arcsec,
+        "te_unloaded_arcsec": res.te_unloaded_arcsec,
+        "deformation_um": res.deformation * UM,
+        "normal_force_N": res.normal_force,
+        "tau_mesh_in": res.tau_mesh_in,
+        "transverse_contact_ratio": res.transverse_contact_ratio,
+        "overlap_ratio": res.overlap_ratio,
+        "max_pressure_MPa": float(np.nanmax(res.point_pressure)) / 1e6,
+        "complementarity_max": float(res.complementarity.max()),
+    }
+
+
+def _png(fig: Any, path: Path) -> None:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def stiffness_figure(path: Path, res: LTCAResult, fit: PeriodicFit, title: str, dense: LTCAResult | None = None) -> None:
+    """K_m over one mesh period: LTCA samples, the periodic fit and (optionally) a dense LTCA."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    fine = np.linspace(0.0, 1.0, 400)
+    if dense is not None:
+        ax.plot(dense.tau, dense.mesh_stiffness, ".", ms=3, color="0.6", label=f"LTCA, {dense.tau.size} positions")
+    ax.plot(fine, fit(fine), "-", label=f"fit, {fit.harmonics} harmonics")
+    ax.plot(res.tau, res.mesh_stiffness, "o", label=f"LTCA, {res.tau.size} positions")
+    ax.set(xlabel="mesh phase tau (periods)", ylabel="K_m (N/m)", title=title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    _png(fig, path)
+    plt.close(fig)
+
+
+def figures(folder: Path, res: LTCAResult, fit: PeriodicFit, title: str) -> list[str]:
+    """The four LTCA figures as PNG in ``folder``; returns the file names."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    stiffness_figure(folder / "mesh_stiffness.png", res, fit, f"{title}: mesh stiffness")
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.6, 3.8))
+    for k in range(res.load_share.shape[1]):
+        a1.plot(res.tau, res.load_share[:, k], "o-", label=f"pair {k}")
+    a1.set(xlabel="mesh phase tau (periods)", ylabel="load share L_k", title="load sharing (pair 0 enters at tau = 0)")
+    a1.legend(fontsize=8)
+    age, k_s = res.single_pair()
+    a2.plot(age, k_s, "o-")
+    a2.set(xlabel="age of one pair (mesh periods)", ylabel="K_s = K_m L_k (N/m)", title="single-pair stiffness (Eq. 2)")
+    fig.tight_layout()
+    _png(fig, folder / "load_sharing.png")
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    ax.plot(res.tau, res.te_unloaded * UM, "o-", label="T_G unloaded")
+    ax.plot(res.tau, res.te_loaded * UM, "s-", label="T_L loaded")
+    ax.set(xlabel="mesh phase tau (periods)", ylabel="TE along the line of action (um)", title=f"{title}: transmission error")
+    um_per_arcsec = res.base_radius * ARCSEC * UM
+    sec = ax.secondary_yaxis("right", functions=(lambda um: um / um_per_arcsec, lambda arcsec: arcsec * um_per_arcsec))
+    sec.set_ylabel("arcsec")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    _png(fig, folder / "transmission_error.png")
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    on = res.point_pair >= 0
+    sc = ax.scatter(res.point_s[on] * 1e3, res.point_z[on] * 1e3, c=res.point_pressure[on] / 1e6, s=6, cmap="viridis")
+    fig.colorbar(sc, ax=ax, label="Hertz peak pressure (MPa)")
+    ax.set(xlabel="roll distance from T1 along the line of action (mm)", ylabel="axial position z (mm)",
+           title=f"{title}: contact pressure, all positions")
+    fig.tight_layout()
+    _png(fig, folder / "contact_pressure.png")
+    plt.close(fig)
+    return ["mesh_stiffness.png", "load_sharing.png", "transmission_error.png", "contact_pressure.png"]
+
+
+def run_ltca(case: Case, ctx: common.StageContext, positions: int | None = None) -> dict[str, Any]:
+    """LTCA at ``positions``; writes the arrays, JSON and figures; returns the JSON."""
+    res, source = fetch(case, ctx, positions)
+    fit, _ = stiffness_fit(res, case.ltca.harmonics)
+    folder = ctx.stage_dir(case, "ltca")
+    out = summary(res, fit, source)
+    out["figures"] = figures(folder, res, fit, case.name)
+    atomic_write_npz(folder / "ltca.npz", res.to_arrays())
+    atomic_write_json(folder / "ltca.json", common.to_jsonable(out))
+    return out
+
+
+def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
+    """Pipeline stage: the LTCA at the case's positions."""
+    return run_ltca(case, ctx)
+
+
+def _run(args: argparse.Namespace) -> int:
+    case = common.load(args)
+    out = run_ltca(case, common.StageContext.from_args(args), args.positions)
+    if args.json:
+        common.emit_json(out)
+    else:
+        print(f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m "
+              f"over {out['positions']} positions ({out['source']}); TE loaded {np.mean(out['te_loaded_um']):.3f} um")
+    return 0
+
+
+def _positive(text: str) -> int:
+    value = int(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError("must be >= 2")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("ltca", help="loaded tooth contact analysis: K_m, load sharing, TE over one mesh period")
+    common.add_case_arguments(p)
+    p.add_argument("--positions", type=_positive, default=None, metavar="N", help="mesh positions (default: [ltca] positions)")
+    p.set_defaults(func=_run)

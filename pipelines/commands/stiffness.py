@@ -1,0 +1,114 @@
+"""``asymgear stiffness CASE [--json]``: periodic mesh-stiffness function, its fit error, ISO 6336.
+
+Stage module: ``result(case, ctx)`` -> cached :class:`ltca.StiffnessFit` (the K_m and loaded
+TE fits dynamics uses), ``run_stage(case, ctx)`` also runs a dense LTCA ([ltca]
+dense_positions) to measure the error of the fit, compares with ISO 6336-1 method B and
+writes ``stiffness.json`` and ``mesh_stiffness.png`` into ``<runs>/<case>/stiffness/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+import numpy as np
+
+from ltca.iso6336 import method_b
+from ltca.result import LTCAResult, StiffnessFit
+from pipelines import cache
+from pipelines.commands import common
+from pipelines.commands import geometry as geometry_stage
+from pipelines.commands import ltca as ltca_stage
+from pipelines.config import Case
+from pipelines.io import atomic_write_json
+
+
+def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
+    """(fit of the LTCA at the case's positions, "cache" | "computed")."""
+    inputs = {**ltca_stage.cache_inputs(case, case.ltca.positions), "harmonics": case.ltca.harmonics}
+
+    def compute() -> dict[str, np.ndarray]:
+        res = ltca_stage.result(case, ctx)
+        k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
+        return StiffnessFit(k_fit, te_fit, res.tau_mesh_in).to_arrays()
+
+    arrays, source = cache.fetch(ctx.cache, "stiffness", inputs, compute)
+    return StiffnessFit.from_arrays(arrays), source
+
+
+def result(case: Case, ctx: common.StageContext) -> StiffnessFit:
+    """The periodic stiffness and TE functions of ``case`` (cached)."""
+    return fetch(case, ctx)[0]
+
+
+def fit_error(fit: StiffnessFit, dense: LTCAResult) -> dict[str, float]:
+    """Error of the fit against a dense LTCA, relative to the dense mean."""
+    diff = fit.stiffness(dense.tau) - dense.mesh_stiffness
+    mean = float(dense.mesh_stiffness.mean())
+    return {
+        "dense_positions": int(dense.tau.size),
+        "max_rel": float(np.abs(diff).max() / mean),
+        "rms_rel": float(np.sqrt(np.mean(diff**2)) / mean),
+        "mean_rel": float((fit.stiffness.mean - mean) / mean),
+        "dense_mean_N_per_m": mean,
+        "dense_peak_to_peak_N_per_m": float(np.ptp(dense.mesh_stiffness)),
+    }
+
+
+def iso_comparison(case: Case, res: LTCAResult) -> dict[str, float]:
+    """ISO 6336-1 method B beside the LTCA: c' b against max K_s, c_gamma_alpha b against mean K_m."""
+    pair = geometry_stage.result(case)
+    p = pair.pinion
+    line_load = case.operating.pinion_torque / p.pitch_radius / p.face_width
+    iso = method_b(
+        p.teeth, pair.gear.teeth, case.rack.pinion_profile_shift_coefficient, case.rack.gear_profile_shift_coefficient,
+        p.helix_angle, p.base_helix_angle_drive, case.rack.pressure_angle_drive, case.rack.dedendum_coefficient,
+        pair.transverse_contact_ratio["drive"], p.face_width, line_load,
+    )
+    mean = float(res.mesh_stiffness.mean())
+    single = float(res.pair_stiffness.max())
+    return {
+        "c_prime_N_per_mm_um": iso.single / 1e9,
+        "c_gamma_alpha_N_per_mm_um": iso.mesh / 1e9,
+        "single_N_per_m": iso.single_total,
+        "mesh_N_per_m": iso.mesh_total,
+        "ratio_mean_K_m_to_c_gamma_alpha": mean / iso.mesh_total,
+        "ratio_max_K_s_to_c_prime": single / iso.single_total,
+    }
+
+
+def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
+    """Fit, dense-LTCA fit error, ISO comparison; writes the JSON and the figure."""
+    fit, source = fetch(case, ctx)
+    res = ltca_stage.result(case, ctx)
+    dense = ltca_stage.result(case, ctx, case.ltca.dense_positions)
+    out = ltca_stage.summary(res, fit.stiffness, source)
+    out["fit_error"] = fit_error(fit, dense)
+    out["iso6336"] = iso_comparison(case, res)
+    out["harmonics"] = fit.stiffness.harmonics
+    out["transmission_error_fourier"] = {"mean": fit.transmission_error.mean, "cos": fit.transmission_error.cos, "sin": fit.transmission_error.sin}
+    folder = ctx.stage_dir(case, "stiffness")
+    ltca_stage.stiffness_figure(folder / "mesh_stiffness.png", res, fit.stiffness, f"{case.name}: mesh stiffness", dense)
+    out["figures"] = ["mesh_stiffness.png"]
+    atomic_write_json(folder / "stiffness.json", common.to_jsonable(out))
+    return out
+
+
+def _run(args: argparse.Namespace) -> int:
+    case = common.load(args)
+    out = run_stage(case, common.StageContext.from_args(args))
+    if args.json:
+        common.emit_json(out)
+    else:
+        err, iso = out["fit_error"], out["iso6336"]
+        print(f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m; "
+              f"fit vs {err['dense_positions']}-position LTCA: max {err['max_rel']:.2%}, rms {err['rms_rel']:.2%}; "
+              f"LTCA/ISO c_gamma {iso['ratio_mean_K_m_to_c_gamma_alpha']:.3f}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("stiffness", help="periodic mesh-stiffness fit (Fourier), its error vs a dense LTCA, ISO 6336 comparison")
+    common.add_case_arguments(p)
+    p.set_defaults(func=_run)

@@ -1,0 +1,78 @@
+"""``asymgear ltca`` and ``asymgear stiffness`` end to end on a paper case (synthetic FE compliance)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ltca.plane import plane_of_action
+from ltca.result import StiffnessFit
+from ltca.synthetic import exponential_compliance
+from pipelines import cli
+from pipelines.commands import common
+from pipelines.commands import geometry as geometry_stage
+from pipelines.commands import ltca as ltca_stage
+from pipelines.commands import stiffness as stiffness_stage
+from pipelines.config import load_case
+
+CASE = "cases/paper_symmetric_20.toml"
+KEYS = {"mean_N_per_m", "peak_to_peak_N_per_m", "positions_rad", "K_m_N_per_m", "load_share", "fourier",
+        "te_loaded_um", "te_unloaded_um", "source"}
+
+
+@pytest.fixture()
+def synthetic_fem(monkeypatch: pytest.MonkeyPatch) -> None:
+    def fake(case, ctx):
+        plane = plane_of_action(geometry_stage.result(case))
+        b = plane.face_width
+        rolls = [(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
+                 (float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))]
+        return tuple(exponential_compliance(np.linspace(lo, hi, 7), b, 16, 2.8e10, 2e-3, 2.0, 0.2) for lo, hi in rolls)
+
+    monkeypatch.setattr(ltca_stage, "compliances", fake)
+
+
+def _json(capsys: pytest.CaptureFixture, argv: list[str]) -> dict:
+    capsys.readouterr()
+    assert cli.main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_ltca_and_stiffness_commands(tmp_path: Path, capsys: pytest.CaptureFixture, synthetic_fem: None) -> None:
+    common_args = [CASE, "--runs", str(tmp_path / "runs"), "--cache", str(tmp_path / "c.sqlite"), "--json"]
+    out = _json(capsys, ["ltca", *common_args, "--positions", "6", "--set", "ltca.axial_points=12"])
+    assert KEYS <= set(out)
+    assert len(out["K_m_N_per_m"]) == len(out["positions_rad"]) == len(out["load_share"]) == 6
+    np.testing.assert_allclose(np.sum(out["load_share"], axis=1), 1.0, rtol=1e-9)
+    assert len(out["fourier"]["cos"]) == 2  # 6 samples support 2 harmonics
+    assert out["source"] == "computed"
+    folder = tmp_path / "runs" / "paper_symmetric_20" / "ltca"
+    for name in ("mesh_stiffness.png", "load_sharing.png", "transmission_error.png", "contact_pressure.png", "ltca.npz", "ltca.json"):
+        assert (folder / name).stat().st_size > 0
+    again = _json(capsys, ["ltca", *common_args, "--positions", "6", "--set", "ltca.axial_points=12"])
+    assert again["source"] == "cache" and again["K_m_N_per_m"] == out["K_m_N_per_m"]
+
+    fast = ["--set", "ltca.axial_points=12", "--set", "ltca.dense_positions=64"]
+    st = _json(capsys, ["stiffness", *common_args, *fast])
+    assert KEYS <= set(st) and st["positions"] == 8
+    assert st["fit_error"]["dense_positions"] == 64 and st["fit_error"]["max_rel"] < 0.2
+    assert 0.3 < st["iso6336"]["ratio_mean_K_m_to_c_gamma_alpha"] < 3.0
+    assert (tmp_path / "runs" / "paper_symmetric_20" / "stiffness" / "mesh_stiffness.png").stat().st_size > 0
+
+    case = load_case(CASE, ["ltca.axial_points=12", "ltca.dense_positions=64"])
+    ctx = common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    fit = stiffness_stage.result(case, ctx)
+    assert isinstance(fit, StiffnessFit) and fit.tau_mesh_in == 0.0
+    assert fit.stiffness.mean == pytest.approx(st["fourier"]["mean"])
+
+
+def test_bad_key_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--set", "ltca.relief_shape=round"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "ltca.relief_shape" in err[0]
+    code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--set", "ltca.pinion_tip_relief_um=5"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "pinion_tip_relief_length_mm" in err[0]
