@@ -44,24 +44,25 @@ def settle(poincare_y: np.ndarray, stats: np.ndarray, tol: float) -> Settling:
 
 
 def zero_one_test(series: np.ndarray, n_c: int = 32, seed: int = 1) -> float:
-    """Median K of the 0-1 test for chaos over ``n_c`` random c in (pi/5, 4 pi/5)."""
+    """Median K of the 0-1 test for chaos over ``n_c`` random c in (pi/5, 4 pi/5)
+    (correlation method; lags up to n/10); 0 for short or constant series."""
     phi = np.asarray(series, dtype=float)
     phi = phi - phi.mean()
     n = phi.size
     if n < 16 or not np.any(phi):
         return 0.0
-    n_cut = n // 10
-    j = np.arange(1, n + 1)
-    rng = np.random.default_rng(seed)
-    ks = []
-    lags = np.arange(1, n_cut + 1)
-    for c in rng.uniform(np.pi / 5, 4 * np.pi / 5, n_c):
-        pc = np.cumsum(phi * np.cos(j * c))
-        qc = np.cumsum(phi * np.sin(j * c))
-        msd = np.array([np.mean((pc[m:] - pc[:-m]) ** 2 + (qc[m:] - qc[:-m]) ** 2) for m in lags])
-        # phi has zero mean, so the oscillatory term of the mean square displacement is 0
-        ks.append(float(np.corrcoef(lags, msd)[0, 1]) if np.std(msd) > 0.0 else 0.0)
-    return float(np.median(ks))
+    c = np.random.default_rng(seed).uniform(np.pi / 5, 4 * np.pi / 5, n_c)
+    arg = np.outer(np.arange(1, n + 1), c)
+    pc = np.cumsum(phi[:, None] * np.cos(arg), axis=0)
+    qc = np.cumsum(phi[:, None] * np.sin(arg), axis=0)
+    lags = np.arange(1, n // 10 + 1)
+    # phi has zero mean, so the oscillatory term of the mean square displacement is 0
+    msd = np.array([np.mean((pc[m:] - pc[:-m]) ** 2 + (qc[m:] - qc[:-m]) ** 2, axis=0) for m in lags])
+    dl = lags - lags.mean()
+    dm = msd - msd.mean(axis=0)
+    denom = np.sqrt((dl**2).sum() * (dm**2).sum(axis=0))
+    k = np.where(denom > 0.0, (dl[:, None] * dm).sum(axis=0) / np.where(denom > 0.0, denom, 1.0), 0.0)
+    return float(np.median(k))
 
 
 def periodicity(poincare: np.ndarray, scale: tuple[float, float], tol: float, n_max: int = 16) -> str:

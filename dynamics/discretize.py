@@ -5,10 +5,11 @@ Time is scaled by ``w_n = sqrt(k_mean / m_e)`` (t_bar = w_n t) and displacement 
 per DOF
 
     X_i'' = -ks_i X_i - cs_i X_i' + mu_i (f0_i - g_i F_bar),
-    F_bar = kappa(tau) f(d) + cm d' + fx(tau),     d = g . X + e0 - e(tau),
+    F_bar = (kappa(tau) d + cm d') + fx(tau),     d = g . X + e0 - e(tau),
 
-with ``f`` the backlash dead zone (``f(d) = d`` for d > 0, 0 for -B <= d <= 0, d + B below)
-and the damping term switched off in the gap.
+with the backlash dead zone: for B > 0 each flank is a one-sided contact (drive flank
+for d >= 0, coast flank for d <= -B, no force in the gap, and the contact force, damping
+included, never pulls); B = 0 is the bilateral linear mesh F_bar = kappa d + cm d'.
 
 The fixed-step grid repeats every mesh period. Its step follows from the highest natural
 frequency (at the largest mesh stiffness), the highest stiffness harmonic and the impact

@@ -34,10 +34,12 @@ def accel(x, v, kap, e, de, fx, ks, cs, mu, g, f0, scal, a):
     for i in range(x.size):
         d += g[i] * x[i]
         dd += g[i] * v[i]
-    if d > 0.0:
+    if gap == 0.0:
         force = kap * d + cm * dd
-    elif d < -gap:
-        force = kap * (d + gap) + cm * dd
+    elif d >= 0.0:
+        force = max(kap * d + cm * dd, 0.0)
+    elif d <= -gap:
+        force = min(kap * (d + gap) + cm * dd, 0.0)
     else:
         force = 0.0
     force += fx

@@ -5,7 +5,6 @@ Every run starts from the static equilibrium of the mean system and returns SI v
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,9 +65,12 @@ def _poincare_si(p: np.ndarray, system: System, numerics: Numerics) -> np.ndarra
     return p * np.array([b, b * system.w_n])
 
 
-def _initial(system: System, numerics: Numerics) -> tuple[np.ndarray, np.ndarray]:
-    """Scaled static state of the mean system and zero velocity."""
-    return static_state(system) / numerics.displacement_scale, np.zeros(system.mass.size)
+def _initial(system: System, numerics: Numerics, initial: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Scaled start state: ``initial`` (7,) m or the static state of the mean system; at rest."""
+    x = static_state(system) if initial is None else np.asarray(initial, dtype=float)
+    if x.shape != system.mass.shape or not np.all(np.isfinite(x)):
+        raise InputError("initial", f"expected {system.mass.size} finite displacements, got shape {x.shape}")
+    return x / numerics.displacement_scale, np.zeros(system.mass.size)
 
 
 def _check_periods(periods: int) -> None:
@@ -93,11 +95,12 @@ def _response(system: System, numerics: Numerics, d: Discrete, periods: int, his
     )
 
 
-def simulate(system: System, speed: float, periods: int, numerics: Numerics = Numerics(), impact: bool = True) -> Response:
-    """``periods`` mesh periods at pinion speed ``speed`` (rad/s) with the compiled RK4."""
+def simulate(system: System, speed: float, periods: int, numerics: Numerics = Numerics(), impact: bool = True, initial: np.ndarray | None = None) -> Response:
+    """``periods`` mesh periods at pinion speed ``speed`` (rad/s) with the compiled RK4,
+    from rest at ``initial`` (7,) m (default: the static state of the mean system)."""
     _check_periods(periods)
     d = discretize(system, speed, numerics, impact)
-    x, v = _initial(system, numerics)
+    x, v = _initial(system, numerics, initial)
     s = d.scaled
     poincare = np.empty((periods, 2))
     stats = np.empty((periods, len(integrate.STATS)))
@@ -115,6 +118,7 @@ def reference(
     method: str = "DOP853",
     rtol: float = 1e-10,
     atol: float | None = None,
+    initial: np.ndarray | None = None,
 ) -> Response:
     """The same problem with ``scipy.integrate.solve_ivp`` (adaptive), restarted at every
     period boundary and pulse start/end, sampled at the RK4 grid nodes.
@@ -126,7 +130,7 @@ def reference(
     s = d.scaled
     scal = s.scalars()
     n = system.mass.size
-    x, v = _initial(system, numerics)
+    x, v = _initial(system, numerics, initial)
     acc = np.empty(n)
     period = d.grid.period
     cuts = [0.0] + ([] if d.pulse is None else sorted({d.pulse[0], (d.pulse[0] + d.pulse[1]) % 1.0} - {0.0})) + [1.0]
@@ -180,7 +184,7 @@ def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics =
         h[i, : steps[i]] = d.grid.h
         node[i, :, : steps[i] + 1] = d.node
         mid[i, :, : steps[i]] = d.mid
-    x0, v0 = _initial(system, numerics)
+    x0, v0 = _initial(system, numerics, None)
     s = ds[0].scaled
     poincare = np.empty((m, periods, 2))
     stats = np.empty((m, periods, len(integrate.STATS)))
@@ -193,8 +197,3 @@ def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics =
         impact_force=np.array([d.impact_force for d in ds]),
         steps=steps,
     )
-
-
-def rpm(speed: float) -> float:
-    """rad/s -> rpm."""
-    return speed * 30.0 / math.pi

@@ -11,6 +11,7 @@ SECTION: dict[str, Field] = {
     "gear_installation_error_um": Field(list, "um", default=[0.0, 0.0, 0.0], length=3, doc="Eq. 11 (Delta x2, Delta y2, Delta z2) in the model frame"),
     "periods": Field(int, default=1000, ge=8, doc="mesh periods simulated by `asymgear dynamics` (CLI --periods)"),
     "sweep_periods": Field(int, default=300, ge=8, doc="mesh periods per speed of `asymgear sweep` (CLI --periods)"),
+    "sweep_speeds_rpm": Field(list, "rpm", default=[1000.0, 20000.0, 100.0], length=3, doc="START, STOP, STEP of `asymgear sweep` (CLI --speed-rpm START:STOP:STEP)"),
     "displacement_scale_um": Field(float, "um", default=1.0, gt=0.0, doc="displacement scale b_c of Eq. 15"),
     "steps_per_natural_period": Field(float, default=24.0, gt=0.0, doc="RK4 steps per period of the highest natural frequency"),
     "steps_per_pulse": Field(int, default=24, ge=2, doc="RK4 steps over the impact pulse"),

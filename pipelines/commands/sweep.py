@@ -1,0 +1,116 @@
+"""``asymgear sweep CASE --speed-rpm START:STOP:STEP``: the response over a speed range.
+
+All speeds run as one batch in parallel (numba prange). The impact force scales with the
+speed (Eq. 9: F_s is proportional to the impact velocity); its duration does not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+import numpy as np
+
+from dynamics import analysis, plots
+from dynamics.model import modes, model_parameters, reduce
+from dynamics.simulate import sweep
+from geometry.errors import InputError
+from pipelines.commands import common
+from pipelines.commands.dynamics import gear_pair, in_units, numerics, save_figure
+from pipelines.config import Case
+from pipelines.io import atomic_write_json, atomic_write_npz
+
+RPM = math.pi / 30.0
+
+
+def parse_speeds(text: str) -> list[float]:
+    """``START:STOP:STEP`` (rpm) -> [START, STOP, STEP]."""
+    try:
+        values = [float(v) for v in text.split(":")]
+    except ValueError:
+        values = []
+    if len(values) != 3:
+        raise InputError("--speed-rpm", f"expected START:STOP:STEP in rpm, got {text!r}")
+    return values
+
+
+def speed_grid(start: float, stop: float, step: float) -> np.ndarray:
+    """Speeds start, start + step, ... <= stop (stop included when on the grid), any unit."""
+    if not (math.isfinite(start + stop + step) and 0.0 < start <= stop and step > 0.0):
+        raise InputError("dynamics.sweep_speeds_rpm", f"need 0 < START <= STOP and STEP > 0, got {start:g}:{stop:g}:{step:g}")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    return start + step * np.arange(n)
+
+
+def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
+    """Sweep ``[dynamics] sweep_speeds_rpm`` with ``sweep_periods`` periods per speed."""
+    system = reduce(gear_pair(case, ctx))
+    num = numerics(case)
+    dyn = case.dynamics
+    start, stop, step = dyn.sweep_speeds
+    speeds = speed_grid(start, stop, step)
+    sw = sweep(system, speeds, dyn.sweep_periods, num, impact=dyn.impact)
+    per_speed = [
+        analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load, dyn.settling_tolerance, dyn.periodicity_tolerance)
+        for i in range(speeds.size)
+    ]
+    rows = [in_units(m) for m in per_speed]
+    freq, _ = modes(system)
+    rpm = speeds / RPM
+    resonance = 60.0 * freq / system.pair.pinion_teeth
+    settled_points = [sw.poincare[i, m["settled_after_periods"] :, 0] for i, m in enumerate(per_speed)]
+    out = ctx.stage_dir(case, "sweep")
+    columns = {key: [r[key] for r in rows] for key in rows[0]}
+    fig = plots.sweep_figure(rpm, settled_points, np.array(columns["dynamic_factor"]), np.array(columns["displacement_pp_um"]) * 1e-6,
+                             resonance, f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
+    files = [save_figure(out / "sweep.png", fig)]
+    atomic_write_npz(out / "sweep.npz", {
+        "speed_rpm": rpm, "poincare": sw.poincare, "stats": sw.stats, "settled_after_periods": np.array(columns["settled_after_periods"]),
+        "mesh_period_s": sw.periods_s, "impact_force_N": sw.impact_force, "steps_per_period": sw.steps,
+    })
+    files.append("sweep.npz")
+    model = model_parameters(system)
+    model.update({"sweep_periods": dyn.sweep_periods, "displacement_scale_m": num.displacement_scale,
+                  "impact_scaling": "F_s proportional to speed (Eq. 9), duration fixed"})
+    summary = {
+        "speed_rpm": rpm,
+        **columns,
+        "mesh_frequency_hz": rpm * system.pair.pinion_teeth / 60.0,
+        "natural_frequencies_hz": freq,
+        "resonance_speed_rpm": resonance,
+        "impact": bool(dyn.impact and system.pair.impact is not None),
+        "model": model,
+        "files": sorted(files + ["summary.json"]),
+    }
+    summary = common.to_jsonable(summary)
+    atomic_write_json(out / "summary.json", summary)
+    return summary
+
+
+def _run(args: argparse.Namespace) -> int:
+    start, stop, step = parse_speeds(args.speed_rpm)
+    args.overrides.append(f"dynamics.sweep_speeds_rpm=[{start!r}, {stop!r}, {step!r}]")
+    if args.periods is not None:
+        args.overrides.append(f"dynamics.sweep_periods={args.periods}")
+    if args.no_impact:
+        args.overrides.append("dynamics.impact=false")
+    case = common.load(args)
+    summary = run_stage(case, common.StageContext.from_args(args))
+    if args.json:
+        common.emit_json(summary)
+    else:
+        df = np.array(summary["dynamic_factor"])
+        i = int(np.argmax(df))
+        print(f"{case.name}: {df.size} speeds, largest dynamic factor {df[i]:.3f} at {summary['speed_rpm'][i]:.0f} rpm; "
+              f"periodicity: {', '.join(sorted(set(summary['periodicity'])))}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("sweep", help="dynamic response over a speed range: bifurcation diagram, dynamic factor")
+    common.add_case_arguments(p)
+    p.add_argument("--speed-rpm", required=True, metavar="START:STOP:STEP", help="pinion speeds, rpm")
+    p.add_argument("--periods", type=int, metavar="N", help="mesh periods per speed (overrides dynamics.sweep_periods)")
+    p.add_argument("--no-impact", action="store_true", help="leave out the meshing-in impact pulse")
+    p.set_defaults(func=_run)
