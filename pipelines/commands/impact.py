@@ -1,0 +1,128 @@
+"""``asymgear impact CASE [--json]``: the meshing-in impact (paper Eqs. 4-9) from the LTCA.
+
+Stage module: ``result(case, ctx)`` -> cached :class:`ltca.impact.ImpactResult`,
+``run_stage(case, ctx)`` writes ``impact.npz`` and ``impact.json`` into
+``<runs>/<case>/impact/``. Inputs: the pair geometry (radii, solid and Eq. 4 inertias),
+the LTCA at the case's positions (loaded TE, K_m, K_s of the entering pair), the [ltca]
+flank deviations, the pinion speed and [impact] inertia.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+from ltca import impact
+from ltca.impact import ImpactResult
+from pipelines import cache
+from pipelines.commands import common
+from pipelines.commands import geometry as geometry_stage
+from pipelines.commands import ltca as ltca_stage
+from pipelines.config import Case
+from pipelines.io import atomic_write_json, atomic_write_npz
+
+#: Bump when ltca/impact.py computes something different for the same inputs.
+ALGORITHM_VERSION = 1
+UM = 1e6
+
+
+def cache_inputs(case: Case) -> dict[str, Any]:
+    """Every input of the impact: those of the LTCA, the speed and [impact]."""
+    return {
+        "version": ALGORITHM_VERSION,
+        "ltca": ltca_stage.cache_inputs(case, case.ltca.positions),
+        "speed_rpm": case.raw["operating"]["pinion_speed_rpm"],
+        "impact": case.raw["impact"],
+    }
+
+
+def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, float]]:
+    """(I1, I2) kg m^2 of the gear solids ("solid") and of the paper's Eq. 4 disks ("disk")."""
+    pair = geometry_stage.result(case, ctx)
+    return {
+        "solid": (pair.pinion.polar_inertia, pair.gear.polar_inertia),
+        "disk": (pair.pinion.polar_inertia_disk, pair.gear.polar_inertia_disk),
+    }
+
+
+def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
+    pair = geometry_stage.result(case, ctx)
+    res = ltca_stage.result(case, ctx)
+    chosen = inertias(case, ctx)[case.impact.inertia]
+    return impact.impact_from_ltca(pair, res, ltca_stage.modifications(case), case.operating.pinion_speed, chosen)
+
+
+def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
+    """(the impact of ``case``, "cache" | "computed")."""
+    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), lambda: _compute(case, ctx).to_arrays())
+    return ImpactResult.from_arrays(arrays), source
+
+
+def result(case: Case, ctx: common.StageContext) -> ImpactResult:
+    """The meshing-in impact of ``case`` (cached)."""
+    return fetch(case, ctx)[0]
+
+
+def summary(case: Case, ctx: common.StageContext, r: ImpactResult, source: str) -> dict[str, Any]:
+    """The JSON of the command: the issue's keys, then the details, both inertias side by side."""
+    pair = geometry_stage.result(case, ctx)
+    radii, beta_b = (pair.pinion.base_radius_drive, pair.gear.base_radius_drive), pair.pinion.base_helix_angle_drive
+    beside = {}
+    for name, inertia in inertias(case, ctx).items():
+        m = impact.equivalent_mass(inertia, radii, beta_b)
+        beside[name] = {
+            "inertia_kg_m2": list(inertia),
+            "equivalent_mass_kg": m,
+            "impact_force_N": impact.impact_force(r.impact_velocity, m, r.q_s, r.q_q, r.theta),
+            "impact_duration_s": impact.impact_duration(m, r.q_s, r.q_q, r.theta),
+            "kinetic_energy_J": impact.kinetic_energy(m, r.impact_velocity),
+        }
+    return {
+        "source": source,
+        "impact_velocity_m_per_s": r.impact_velocity,
+        "impact_force_N": r.impact_force,
+        "impact_duration_s": r.impact_duration,
+        "kinetic_energy_J": r.kinetic_energy,
+        "theta_deg": math.degrees(r.theta),
+        "q_s_m_per_N": r.q_s,
+        "q_q_m_per_N": r.q_q,
+        "tau_mesh_in": r.tau,
+        "approach_um": r.approach * UM,
+        "advance_mm": r.advance * 1e3,
+        "mesh_in_pinion_radius_mm": r.pinion_radius * 1e3,
+        "equivalent_gear_base_radius_mm": r.gear_lever * 1e3,
+        "pinion_speed_rpm": r.pinion_speed * 60.0 / (2.0 * math.pi),
+        "inertia": case.impact.inertia,
+        "by_inertia": beside,
+    }
+
+
+def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
+    """Pipeline stage: the impact; writes ``impact.npz`` and ``impact.json``; returns the JSON."""
+    r, source = fetch(case, ctx)
+    out = summary(case, ctx, r, source)
+    folder = ctx.stage_dir(case, "impact")
+    atomic_write_npz(folder / "impact.npz", r.to_arrays())
+    atomic_write_json(folder / "impact.json", common.to_jsonable(out))
+    return out
+
+
+def _run(args: argparse.Namespace) -> int:
+    case = common.load(args)
+    out = run_stage(case, common.StageContext.from_args(args))
+    if args.json:
+        common.emit_json(out)
+    else:
+        print(
+            f"{case.name}: F_s {out['impact_force_N']:.4g} N over {out['impact_duration_s'] * 1e6:.4g} us, "
+            f"v_s {out['impact_velocity_m_per_s']:.4g} m/s, E_k {out['kinetic_energy_J']:.4g} J, "
+            f"theta {out['theta_deg']:.3g} deg, approach {out['approach_um']:.3g} um ({out['source']})"
+        )
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("impact", help="meshing-in impact: off-line point, impact velocity, force and pulse (Eqs. 4-9)")
+    common.add_case_arguments(p)
+    p.set_defaults(func=_run)

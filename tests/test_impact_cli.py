@@ -1,0 +1,70 @@
+"""``asymgear impact``: JSON keys, cache hits and misses, files; the FE replaced by a synthetic compliance."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ltca.plane import plane_of_action
+from ltca.synthetic import exponential_compliance
+from pipelines.cli import main
+from pipelines.commands import geometry as geometry_stage
+from pipelines.commands import ltca as ltca_stage
+
+CASE = str(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
+KEYS = {"impact_velocity_m_per_s", "impact_force_N", "impact_duration_s", "kinetic_energy_J", "theta_deg",
+        "q_s_m_per_N", "q_q_m_per_N", "source"}
+
+
+def _synthetic(case, ctx):
+    plane = plane_of_action(geometry_stage.result(case, ctx))
+
+    def body(lo: float, hi: float):
+        return exponential_compliance(np.linspace(lo, hi, 9), plane.face_width, 31, 2.8e10, 2e-3, 2.0, 0.2)
+
+    pinion = body(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius)
+    return pinion, body(float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))
+
+
+@pytest.fixture
+def run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]):
+    monkeypatch.setattr(ltca_stage, "compliances", _synthetic)
+
+    def call(*extra: str) -> dict:
+        argv = ["impact", CASE, "--json", "--cache", str(tmp_path / "c.sqlite"), "--runs", str(tmp_path / "runs"),
+                "--set", "ltca.axial_points=12", *extra]
+        assert main(argv) == 0
+        return json.loads(capsys.readouterr().out)
+
+    return call
+
+
+def test_impact_command_json_cache_and_files(run, tmp_path: Path) -> None:
+    first = run()
+    assert KEYS <= first.keys() and first["source"] == "computed"
+    assert first["impact_force_N"] > 0 and first["impact_velocity_m_per_s"] > 0 and first["q_s_m_per_N"] > first["q_q_m_per_N"]
+    assert first["by_inertia"]["solid"]["impact_force_N"] == pytest.approx(first["impact_force_N"])
+    second = run()
+    assert second == {**first, "source": "cache"}
+    saved = json.loads((tmp_path / "runs" / "paper_asymmetric_25" / "impact" / "impact.json").read_text())
+    assert saved["impact_force_N"] == first["impact_force_N"]
+    half = run("--set", "operating.pinion_speed_rpm=5000")
+    assert half["source"] == "computed"
+    assert half["impact_force_N"] == pytest.approx(first["impact_force_N"] / 2, rel=1e-12)
+    early = run("--set", "ltca.pitch_deviation_um=[-5.0]")
+    assert early["source"] == "computed" and early["impact_force_N"] > first["impact_force_N"]
+    disk = run("--set", "impact.inertia=\"disk\"")
+    assert disk["source"] == "computed"
+    assert disk["impact_force_N"] == pytest.approx(first["by_inertia"]["disk"]["impact_force_N"], rel=1e-12)
+
+
+def test_bad_cache_file_is_one_line_exit_2(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setattr(ltca_stage, "compliances", _synthetic)
+    bad = tmp_path / "c.sqlite"
+    bad.write_bytes(b"\0garbage" * 512)
+    assert main(["impact", CASE, "--cache", str(bad), "--runs", str(tmp_path / "runs")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not a readable SQLite database" in err[0]
