@@ -171,9 +171,9 @@ def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, impact
     out = np.zeros((4, tau.size))
     out[0] = k / system.k_mean
     if p.transmission_error is not None:
-        w = system.static_load
-        e = fourier(p.transmission_error, tau) - w / k
-        de_dtau = fourier(p.transmission_error, tau, 1) + w * fourier(p.stiffness, tau, 1) / (k * k)
+        w, cb = system.static_load, math.cos(p.base_helix_angle)
+        e = cb * fourier(p.transmission_error, tau) - w / k
+        de_dtau = cb * fourier(p.transmission_error, tau, 1) + w * fourier(p.stiffness, tau, 1) / (k * k)
         out[1] = e / b
         out[2] = de_dtau * f_mesh / (system.w_n * b)
     if impact is not None:

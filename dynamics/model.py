@@ -83,8 +83,9 @@ class GearPair:
     support_damping_ratio : xi of every support; mesh_damping_ratio : xi_12 of Eq. (14)
     torque : pinion torque T_M, N m
     stiffness : mesh stiffness k(tau), N/m (PeriodicCoefficients)
-    transmission_error : loaded static TE along the line of action (m) or None; when given,
-        the unloaded part e(tau) = TE(tau) - W / k(tau) excites the mesh
+    transmission_error : loaded static TE T_L (m along the transverse line of action, as
+        ltca gives it) or None; when given, its unloaded part along the normal,
+        e(tau) = cos(beta_b) T_L(tau) - W / k(tau), excites the mesh
     backlash : total normal backlash B, m (0: the teeth never separate)
     installation_error : (6,) m, (Delta x1, Delta y1, Delta z1, Delta x2, Delta y2, Delta z2)
     impact : the meshing-in pulse or None

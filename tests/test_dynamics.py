@@ -228,7 +228,9 @@ def test_static_te_excitation_reproduces_loaded_te_quasi_statically() -> None:
     tail = slice(-r.discrete.grid.steps - 1, None)
     tau = np.mod(r.t[tail] / r.period, 1.0)
     te_values = te.mean + sum(te.cos[h] * np.cos(2 * math.pi * (h + 1) * tau) + te.sin[h] * np.sin(2 * math.pi * (h + 1) * tau) for h in range(2))
-    assert np.max(np.abs(r.y[tail] - te_values)) < 2e-3 * np.ptp(te_values)
+    # the loaded TE is transverse; delta_12 is along the normal
+    normal = math.cos(p.base_helix_angle) * te_values
+    assert np.max(np.abs(r.y[tail] - normal)) < 2e-3 * np.ptp(normal)
 
 
 @pytest.mark.parametrize(

@@ -9,7 +9,6 @@ everything else from [dynamics].
 from __future__ import annotations
 
 import argparse
-import importlib
 import io
 import math
 from dataclasses import dataclass
@@ -19,16 +18,16 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-import geometry
 from dynamics import analysis, plots
 from dynamics.discretize import Numerics
 from dynamics.model import DOF_NAMES, GearPair, Impact, System, model_parameters, modes, reduce
 from dynamics.simulate import Response, simulate
-from geometry.errors import InputError
 from pipelines.commands import common
+from pipelines.commands import geometry as geometry_stage
+from pipelines.commands import impact as impact_stage
+from pipelines.commands import stiffness as stiffness_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
-from pipelines.specs import pair_spec
 
 #: Mesh harmonics labelled in the spectrum and listed in the summary.
 HARMONICS = 6
@@ -36,27 +35,16 @@ HARMONICS = 6
 SPECTRUM_SAMPLES = 64
 
 
-def upstream(module: str, case: Case, ctx: common.StageContext) -> Any:
-    """``pipelines.commands.<module>.result(case, ctx)``; InputError when that stage is missing."""
-    try:
-        mod = importlib.import_module(f"pipelines.commands.{module}")
-    except ModuleNotFoundError:
-        raise InputError(module, f"the {module} stage (pipelines.commands.{module}) is not available") from None
-    if not hasattr(mod, "result"):
-        raise InputError(module, f"pipelines.commands.{module} has no result(case, ctx)")
-    return mod.result(case, ctx)
-
-
 def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
     """The model inputs of ``case`` (SI). Masses and inertias are those of the gear solids
     (geometry: teeth + body - bore); the Eq. 4 disk is not used."""
-    geo = geometry.build_pair(pair_spec(case))
-    fit = upstream("stiffness", case, ctx)
+    geo = geometry_stage.result(case, ctx)
+    fit = stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
     imp = None
     if dyn.impact:
-        r = upstream("impact", case, ctx)
-        imp = Impact(force=float(r.impact_force), duration=float(r.impact_duration), tau=float(r.tau) % 1.0, speed=case.operating.pinion_speed)
+        r = impact_stage.result(case, ctx)
+        imp = Impact(force=r.impact_force, duration=r.impact_duration, tau=r.tau % 1.0, speed=r.pinion_speed)
     return GearPair(
         pinion_teeth=geo.pinion.teeth,
         mass=(geo.pinion.mass, geo.gear.mass),

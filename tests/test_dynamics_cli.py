@@ -1,0 +1,99 @@
+"""`asymgear dynamics` and `asymgear sweep`: JSON keys, files, one-line errors.
+
+The stiffness and impact stages are replaced by synthetic results of the contract types
+(the real ones need the FE stage); geometry is the real one.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from ltca.fourier import PeriodicFit
+from ltca.result import StiffnessFit
+from pipelines.cli import main
+from pipelines.commands import impact as impact_stage
+from pipelines.commands import stiffness as stiffness_stage
+
+CASE = str(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
+ISSUE_KEYS = {
+    "displacement_pp_um", "displacement_rms_um", "poincare_spread_um", "dynamic_load_max_N",
+    "dynamic_load_mean_N", "natural_frequencies_hz", "mesh_frequency_hz", "periodicity", "model",
+}
+MODEL_KEYS = {
+    "mass_kg", "polar_inertia_kg_m2", "base_radius_m", "base_helix_angle_rad", "support_stiffness_N_per_m",
+    "support_damping_N_s_per_m", "mesh_stiffness_mean_N_per_m", "mesh_damping_N_s_per_m", "pinion_torque_Nm",
+    "speed_rpm", "impact",
+}
+
+
+@pytest.fixture
+def synthetic(monkeypatch: pytest.MonkeyPatch) -> None:
+    fit = StiffnessFit(
+        PeriodicFit(7.1e8, np.array([6e7, 2e7]), np.array([2e7, -5e6])),
+        PeriodicFit(6.6e-6, np.array([5e-7, 1e-7]), np.array([1e-7, 0.0])),
+        0.0,
+    )
+    hit = SimpleNamespace(impact_force=400.0, impact_duration=5e-5, tau=0.0, pinion_speed=10000 * math.pi / 30)
+    monkeypatch.setattr(stiffness_stage, "result", lambda case, ctx: fit)
+    monkeypatch.setattr(impact_stage, "result", lambda case, ctx: hit)
+
+
+def _json(capsys: pytest.CaptureFixture[str], argv: list[str]) -> dict:
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_dynamics_json_and_files(synthetic: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = _json(capsys, ["dynamics", CASE, "--periods", "60", "--json", "--runs", str(tmp_path)])
+    assert ISSUE_KEYS <= set(out)
+    assert MODEL_KEYS <= set(out["model"])
+    assert out["mesh_frequency_hz"] == pytest.approx(26 * 10000 / 60)
+    assert len(out["natural_frequencies_hz"]) == 7
+    assert out["impact"] and out["model"]["impact"]["force_N"] == 400.0
+    assert out["periodicity"] == "period-1"
+    assert out["dynamic_load_max_N"] > out["dynamic_load_mean_N"] > 0
+    # the steady mean load is the static normal load (time average of the torque balance)
+    assert out["dynamic_load_mean_N"] == pytest.approx(out["model"]["static_normal_load_N"], rel=1e-3)
+    folder = tmp_path / "paper_asymmetric_25" / "dynamics"
+    for name in out["files"]:
+        assert (folder / name).stat().st_size > 0
+    assert {"response.png", "load.png", "spectrum.png", "modes.png"} <= set(out["files"])
+    assert json.loads((folder / "summary.json").read_text()) == out
+
+
+def test_no_impact_and_speed_flags(synthetic: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = _json(capsys, ["dynamics", CASE, "--periods", "40", "--no-impact", "--speed-rpm", "6000", "--json", "--runs", str(tmp_path)])
+    assert not out["impact"] and out["model"]["impact"] is None
+    assert out["mesh_frequency_hz"] == pytest.approx(26 * 6000 / 60)
+    assert out["model"]["speed_rpm"] == pytest.approx(6000)
+
+
+def test_sweep_json(synthetic: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = _json(capsys, ["sweep", CASE, "--speed-rpm", "4000:6000:500", "--periods", "40", "--json", "--runs", str(tmp_path)])
+    assert out["speed_rpm"] == pytest.approx([4000, 4500, 5000, 5500, 6000])
+    for key in ("displacement_pp_um", "dynamic_factor", "periodicity", "poincare_spread_um"):
+        assert len(out[key]) == 5
+    folder = tmp_path / "paper_asymmetric_25" / "sweep"
+    assert (folder / "sweep.png").stat().st_size > 0
+    assert (folder / "sweep.npz").stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["sweep", CASE, "--speed-rpm", "6000:4000:500"], "dynamics.sweep_speeds_rpm: need 0 < START <= STOP"),
+        (["sweep", CASE, "--speed-rpm", "6000-7000"], "--speed-rpm: expected START:STOP:STEP"),
+        (["dynamics", CASE, "--periods", "2"], "dynamics.periods: must be >= 8"),
+        (["dynamics", CASE, "--set", "dynamics.steps_per_natural_period=1.0", "--set", "dynamics.steps_per_harmonic=2", "--no-impact"], "RK4 stability region"),
+    ],
+)
+def test_bad_input_one_line_exit_2(synthetic: None, tmp_path: Path, capsys: pytest.CaptureFixture[str], argv: list[str], needle: str) -> None:
+    assert main(argv + ["--runs", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("asymgear: error:") and needle in err and "\n" not in err
