@@ -38,26 +38,26 @@ class GridCompliance(Protocol):
     matrix: np.ndarray
 
 
-def linear_weights(grid: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """(n, len(grid)) weights of piecewise-linear interpolation; x is clamped to the grid."""
+def linear_stencil(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Piecewise-linear interpolation on ``grid`` (x clamped to it).
+
+    returns : (index (n, 2) int, weight (n, 2) float) of the two grid nodes of each x
+    """
     x = np.clip(np.asarray(x, dtype=float), grid[0], grid[-1])
-    weights = np.zeros((x.size, grid.size))
     if grid.size == 1:
-        weights[:, 0] = 1.0
-        return weights
+        return np.zeros((x.size, 2), int), np.column_stack([np.ones(x.size), np.zeros(x.size)])
     j = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, grid.size - 2)
     t = (x - grid[j]) / (grid[j + 1] - grid[j])
-    rows = np.arange(x.size)
-    weights[rows, j] = 1.0 - t
-    weights[rows, j + 1] = t
-    return weights
+    return np.column_stack([j, j + 1]), np.column_stack([1.0 - t, t])
 
 
-def grid_weights(comp: GridCompliance, roll: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """(n, nr*nz) bilinear weights of points (roll rad, z m) on the grid of ``comp``."""
-    wr = linear_weights(comp.roll_angles, roll)
-    wz = linear_weights(comp.axial, z)
-    return (wr[:, :, None] * wz[:, None, :]).reshape(roll.size, -1)
+def grid_stencil(comp: GridCompliance, roll: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Bilinear stencil of points (roll rad, z m): (index (n, 4) into the nr*nz grid, weight (n, 4))."""
+    ir, wr = linear_stencil(comp.roll_angles, roll)
+    iz, wz = linear_stencil(comp.axial, z)
+    nz = comp.axial.size
+    index = (ir[:, :, None] * nz + iz[:, None, :]).reshape(-1, 4)
+    return index, (wr[:, :, None] * wz[:, None, :]).reshape(-1, 4)
 
 
 def body_matrix(comp: GridCompliance, roll: np.ndarray, z: np.ndarray, tooth: np.ndarray) -> np.ndarray:
@@ -67,16 +67,17 @@ def body_matrix(comp: GridCompliance, roll: np.ndarray, z: np.ndarray, tooth: np
     The FE matrix is symmetric only to discretization error (reciprocity): the mean of it
     and its transpose is used, which keeps the contact problem convex.
     """
-    weights = grid_weights(comp, roll, z)
+    index, weight = grid_stencil(comp, roll, z)
     by_offset = {int(o): k for k, o in enumerate(np.asarray(comp.offsets))}
+    offset = tooth[:, None] - tooth[None, :]
     out = np.zeros((roll.size, roll.size))
-    teeth = np.unique(tooth)
-    for a in teeth:
-        ia = np.flatnonzero(tooth == a)
-        for b in teeth:
-            k = by_offset.get(int(a - b))
-            if k is None:
-                continue
-            ib = np.flatnonzero(tooth == b)
-            out[np.ix_(ia, ib)] = weights[ia] @ comp.matrix[k] @ weights[ib].T
+    for o in np.unique(offset):
+        k = by_offset.get(int(o))
+        if k is None:
+            continue
+        rows, cols = np.nonzero(offset == o)
+        m = comp.matrix[k]
+        for a in range(4):
+            for b in range(4):
+                out[rows, cols] += weight[rows, a] * weight[cols, b] * m[index[rows, a], index[cols, b]]
     return 0.5 * (out + out.T)

@@ -6,10 +6,12 @@ positive definite compliance A (n, n) m/N, initial gaps g (n,) m and the total l
     w = A F + g - delta >= 0,   F >= 0,   F_i w_i = 0,   sum(F) = P.
 
 These are the optimality conditions of min 1/2 F'AF + g'F subject to F >= 0, sum F = P,
-with delta the multiplier of the load constraint. Solved by a primal active-set method
-(Lawson-Hanson NNLS adapted to the load constraint): the iterate stays feasible, each
-step solves the equality-constrained problem on the active set, steps back to keep
-F >= 0, and adds the most penetrating point. It terminates in finitely many steps.
+with delta the multiplier of the load constraint. Solved by block principal pivoting
+(Judice & Pires 1994; Kim & Park's NNLS variant): guess the contact set, solve the
+equality-constrained problem on it, then move every infeasible point across at once
+(active with F < 0 out, inactive with w < 0 in); when that stops reducing the number of
+infeasible points for BACKUP steps in a row, move only the last one (Murty's rule, which
+terminates finitely). Warm starts from a previous contact set make it one or two solves.
 
 Tolerance: a point out of contact may penetrate by at most ``RTOL`` times the elastic
 approach (delta - min g); forces of inactive points are exactly 0; active points have
@@ -26,11 +28,13 @@ from geometry.errors import InputError
 
 #: Allowed penetration of inactive points, relative to the elastic approach.
 RTOL = 1e-10
+#: Full exchanges allowed without fewer infeasible points before single (Murty) exchanges.
+BACKUP = 3
 
 
 @dataclass(frozen=True)
 class ContactSolution:
-    """force : (n,) N; approach : m; separation : (n,) m (w); iterations : active-set steps."""
+    """force : (n,) N; approach : m; separation : (n,) m (w); iterations : pivoting steps."""
 
     force: np.ndarray
     approach: float
@@ -55,38 +59,33 @@ def solve_contact(
     A : (n, n) float, m/N, symmetric positive definite
     gap : (n,) float, m
     total : N, > 0
-    active : (n,) bool, a guess of the points in contact (warm start); default: the
-        point(s) of smallest gap
+    active : (n,) bool, a guess of the points in contact (warm start); default: all points
     """
     n = gap.size
     if total <= 0.0 or n == 0:
         raise InputError("ltca.load", f"need a positive load and at least one point, got {total:g} N, {n} points")
-    if active is None or not active.any():
-        active = gap <= gap.min()
-    in_set = active.copy()
-    force = np.where(in_set, total / in_set.sum(), 0.0)
+    in_set = np.ones(n, bool) if active is None or not active.any() else active.copy()
+    best, backup = n + 1, BACKUP
     limit = max_iter or 10 * n + 50
     for iteration in range(1, limit + 1):
         idx = np.flatnonzero(in_set)
         z, delta = _equality_solve(A, gap, total, idx)
-        if np.all(z > 0.0):
-            force = np.zeros(n)
-            force[idx] = z
-            w = A @ force + gap - delta
-            w[idx] = 0.0
-            scale = max(delta - gap.min(), np.finfo(float).tiny)
-            j = int(np.argmin(np.where(in_set, np.inf, w)))
-            if in_set.all() or w[j] >= -RTOL * scale:
-                return ContactSolution(force, delta, w, iteration)
-            in_set[j] = True
-            continue
-        f = force[idx]
-        shrink = z <= 0.0
-        steps = f[shrink] / (f[shrink] - z[shrink])
-        alpha = steps.min()
-        force[idx] = f + alpha * (z - f)
-        leaving = idx[shrink][steps <= alpha * (1.0 + 1e-12)]
-        force[leaving] = 0.0
-        in_set[leaving] = False
-        in_set &= force > 0.0
-    raise InputError("ltca.solver", f"active-set method did not converge in {limit} steps")
+        force = np.zeros(n)
+        force[idx] = z
+        w = A @ force + gap - delta
+        w[idx] = 0.0
+        tol = RTOL * max(delta - gap.min(), np.finfo(float).tiny)
+        wrong = (in_set & (force < 0.0)) | (~in_set & (w < -tol))
+        count = int(wrong.sum())
+        if count == 0:
+            return ContactSolution(force, delta, w, iteration)
+        if count < best:
+            best, backup = count, BACKUP
+        elif backup > 0:
+            backup -= 1
+        else:
+            wrong[: np.flatnonzero(wrong)[-1]] = False
+        in_set ^= wrong
+        if not in_set.any():  # every force negative cannot happen with sum = P > 0; keep one
+            in_set[int(np.argmin(gap))] = True
+    raise InputError("ltca.solver", f"block pivoting did not converge in {limit} steps")

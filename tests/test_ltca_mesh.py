@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from ltca.analysis import HERTZ_RTOL, LTCAModel, analyse
+from ltca.compliance import body_matrix
 from ltca.modifications import Modifications, Relief, gaps
 from ltca.plane import ContactPoints, PlaneOfAction, contact_points
 from ltca.result import LTCAResult
@@ -157,3 +158,14 @@ def test_single_pair_from_engagement_to_disengagement_and_round_trip() -> None:
     back = LTCAResult.from_arrays(res.to_arrays())
     for name, value in res.to_arrays().items():
         np.testing.assert_array_equal(np.asarray(getattr(back, name)), value)
+
+
+def test_body_matrix_interpolates_the_grid_and_couples_teeth_by_offset() -> None:
+    comp = exponential_compliance(np.linspace(0.2, 0.6, 5), 20e-3, 9, K_LINE, 3e-3, 1.5, 0.25)
+    roll, z = np.repeat(comp.roll_angles, 9), np.tile(comp.axial, 5)
+    np.testing.assert_allclose(body_matrix(comp, roll, z, np.zeros(45, int)), comp.matrix[1], rtol=1e-12)
+    two = body_matrix(comp, np.tile(roll, 2), np.tile(z, 2), np.repeat([0, -1], 45))
+    np.testing.assert_allclose(two[:45, 45:], comp.matrix[2], rtol=1e-12)  # tooth 0 seen from tooth -1: offset +1
+    mid = body_matrix(comp, np.array([0.3, 0.3]), np.array([0.0, 0.0]), np.array([0, 0]))  # between roll nodes
+    m = comp.matrix[1]  # roll 0.3 is halfway between nodes 0 and 1, z = 0 is node 4: points 4, 13
+    assert mid[0, 1] == pytest.approx(0.25 * (m[4, 4] + m[4, 13] + m[13, 4] + m[13, 13]), rel=1e-12)

@@ -1,0 +1,107 @@
+"""LTCA benchmark: one position's contact solve and a whole 8-position LTCA, beside baselines.
+
+    .venv/bin/python benchmarks/bench_ltca.py [CASE] [--fe] [--repeats N]
+
+CASE defaults to the paper's asymmetric 25/20 pair. Without --fe the FE compliance is the
+analytic stand-in (ltca.synthetic, same grid size as the FE default); with --fe it is the
+fem stage's (computed or taken from the cache: .asymgear/cache.sqlite).
+Figures (medians of N repeats, same run, same machine):
+- contact solve of one position (active set, Newton on Hertz) against the baseline: scipy
+  NNLS on the same Hertz-linearized problem (load constraint as a weighted row);
+- one linear contact solve (active set) against that NNLS, and their force difference;
+- whole LTCA of 8 positions; the error of the 8-position fit against a 64-position LTCA.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import time
+
+import numpy as np
+from scipy.optimize import nnls
+
+from ltca.analysis import LTCAModel, analyse
+from ltca.fourier import fit_periodic
+from ltca.plane import contact_points, plane_of_action
+from ltca.solver import solve_contact
+from ltca.synthetic import exponential_compliance
+from pipelines.commands import common
+from pipelines.commands import geometry as geometry_stage
+from pipelines.commands import ltca as ltca_stage
+from pipelines.config import load_case
+
+
+def timed(fn, repeats: int) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), out
+
+
+def nnls_contact(A: np.ndarray, gap: np.ndarray, total: float) -> np.ndarray:
+    """Baseline: min 1/2 F'AF + g'F, F >= 0, sum F = total as NNLS with a weighted load row."""
+    L = np.linalg.cholesky(A)
+    weight = 1e4 * math.sqrt(np.abs(A).max())
+    M = np.vstack([L.T, weight * np.ones(A.shape[0])])
+    return nnls(M, np.append(-np.linalg.solve(L, gap), weight * total), maxiter=50 * A.shape[0])[0]
+
+
+def synthetic_model(case) -> LTCAModel:
+    plane = plane_of_action(geometry_stage.result(case))
+    rolls = [(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
+             (float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))]
+    pinion, gear = (exponential_compliance(np.linspace(lo, hi, 12), plane.face_width, 25, 2.8e10, 2e-3, 2.0, 0.2) for lo, hi in rolls)
+    force = case.operating.pinion_torque / (plane.pinion_base_radius * math.cos(plane.base_helix_angle))
+    return LTCAModel(plane, pinion, gear, ltca_stage.modifications(case), case.material.youngs_modulus,
+                     case.material.poisson_ratio, force, case.ltca.axial_points, case.ltca.hertz)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("case", nargs="?", default="cases/paper_asymmetric_25.toml")
+    parser.add_argument("--fe", action="store_true", help="use the fem stage's compliance")
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    case = load_case(args.case)
+    ctx = common.StageContext("runs", common.DEFAULT_CACHE)
+    start = time.perf_counter()
+    model = ltca_stage.model(case, ctx) if args.fe else synthetic_model(case)
+    print(f"case {case.name}, compliance: {'FE (fem stage)' if args.fe else 'synthetic'} ({time.perf_counter() - start:.2f} s to get it)")
+    tau = 0.3
+    pts = contact_points(model.plane, tau, model.axial_points)
+    print(f"points at tau = {tau}: {len(pts)} ({model.axial_points} across the face)")
+
+    t_pos, sol = timed(lambda: model.solve(tau), args.repeats)
+    print(f"one position, Newton on Hertz ({sol.hertz_iterations} steps): {t_pos * 1e3:8.2f} ms   (target <= 500 ms)")
+    # the last Newton step's linear problem, for the solver comparison
+    fe = model.fe_matrix(sol.points)
+    q = np.maximum(sol.line_load, 1e-3 * model.normal_force / sol.points.length.sum())
+    tangent = model._hertz(sol.points, q, slope=True) / sol.points.length
+    A = fe + np.diag(tangent)
+    g = sol.gap + model.hertz_approach(sol.points, sol.solution.force) - tangent * sol.solution.force
+    t_as, lin = timed(lambda: solve_contact(A, g, model.normal_force), args.repeats)
+    t_nn, f_nn = timed(lambda: nnls_contact(A, g, model.normal_force), args.repeats)
+    diff = np.abs(lin.force - f_nn).max() / model.normal_force
+    print(f"linear contact solve, active set (cold): {t_as * 1e3:8.2f} ms")
+    print(f"linear contact solve, scipy NNLS      : {t_nn * 1e3:8.2f} ms   ratio NNLS / active set {t_nn / t_as:.1f}")
+    print(f"  max force difference / F_n: {diff:.1e}; load sum error active set {abs(lin.force.sum() / model.normal_force - 1):.1e}, "
+          f"NNLS {abs(f_nn.sum() / model.normal_force - 1):.1e}")
+
+    t_8, res8 = timed(lambda: analyse(model, 8), max(1, args.repeats // 2))
+    print(f"whole LTCA, 8 positions: {t_8:8.3f} s   (target <= 10 s)")
+    start = time.perf_counter()
+    dense = analyse(model, 64)
+    print(f"dense LTCA, 64 positions: {time.perf_counter() - start:8.3f} s")
+    fit = fit_periodic(res8.tau, res8.mesh_stiffness, case.ltca.harmonics)
+    err = fit(dense.tau) - dense.mesh_stiffness
+    mean = dense.mesh_stiffness.mean()
+    print(f"K_m mean (8) {res8.mesh_stiffness.mean():.4g} N/m, (64) {mean:.4g} N/m; peak-to-peak (8) {np.ptp(res8.mesh_stiffness):.3g}, (64) {np.ptp(dense.mesh_stiffness):.3g}")
+    print(f"8-position fit ({fit.harmonics} harmonics) vs 64-position LTCA: max {np.abs(err).max() / mean:.2%}, rms {np.sqrt(np.mean(err**2)) / mean:.2%} of the mean")
+
+
+if __name__ == "__main__":
+    main()
