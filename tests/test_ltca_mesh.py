@@ -166,6 +166,6 @@ def test_body_matrix_interpolates_the_grid_and_couples_teeth_by_offset() -> None
     np.testing.assert_allclose(body_matrix(comp, roll, z, np.zeros(45, int)), comp.matrix[1], rtol=1e-12)
     two = body_matrix(comp, np.tile(roll, 2), np.tile(z, 2), np.repeat([0, -1], 45))
     np.testing.assert_allclose(two[:45, 45:], comp.matrix[2], rtol=1e-12)  # tooth 0 seen from tooth -1: offset +1
-    mid = body_matrix(comp, np.array([0.3, 0.3]), np.array([0.0, 0.0]), np.array([0, 0]))  # between roll nodes
-    m = comp.matrix[1]  # roll 0.3 is halfway between nodes 0 and 1, z = 0 is node 4: points 4, 13
+    mid = body_matrix(comp, np.array([0.25, 0.25]), np.array([0.0, 0.0]), np.array([0, 0]))  # between roll nodes
+    m = comp.matrix[1]  # roll 0.25 is halfway between nodes 0 and 1, z = 0 is node 4: points 4, 13
     assert mid[0, 1] == pytest.approx(0.25 * (m[4, 4] + m[4, 13] + m[13, 4] + m[13, 13]), rel=1e-12)
