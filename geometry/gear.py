@@ -440,9 +440,9 @@ def gear_geometry(spec: GearSpec, min_tip_thickness: float) -> GearGeometry:
     s_at = float(geo.thickness(ra))
     if s_at < min_tip_thickness:
         raise InputError(
-            "rack.addendum_coefficient",
-            f"{spec.name} tip land {s_at * 1e3:.3f} mm (transverse) is below the minimum {min_tip_thickness * 1e3:.3f} mm "
-            f"(geometry.min_tip_thickness_coefficient); the flanks meet at r = {pointed * 1e3:.3f} mm, tip r_a = {ra * 1e3:.3f} mm",
+            "geometry.min_tip_thickness_coefficient",
+            f"{spec.name} tip land {s_at * 1e3:.3f} mm (transverse) is below the minimum {min_tip_thickness * 1e3:.3f} mm; "
+            f"the flanks meet (pointed tip) at r = {pointed * 1e3:.3f} mm, tip radius {ra * 1e3:.3f} mm",
         )
     beta_a = math.atan(math.tan(beta) * ra / r)
     return replace(geo, tip_thickness=s_at, tip_thickness_normal=s_at * math.cos(beta_a), pointed_tip_radius=pointed)

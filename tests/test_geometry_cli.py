@@ -78,7 +78,9 @@ def _one_line_error(capsys, argv, needle):
 @pytest.mark.parametrize(
     "overrides, needle",
     [
-        (["geometry.min_tip_thickness_coefficient=0.8"], "rack.addendum_coefficient: pinion tip land"),
+        (["geometry.min_tip_thickness_coefficient=0.8"], "geometry.min_tip_thickness_coefficient: pinion tip land"),
+        (["geometry.min_tip_thickness_coefficient=0", "rack.pressure_angle_drive_deg=40", "rack.pinion_profile_shift_coefficient=1.0",
+          "rack.tip_radius_coefficient_drive=0.05", "rack.tip_radius_coefficient_coast=0.05"], "pinion tip land -0.004 mm (transverse)"),
         (["pair.pinion_teeth=13", "rack.pressure_angle_drive_deg=20", "rack.pressure_angle_coast_deg=25"],
          "rack.pinion_profile_shift_coefficient: pinion undercut on the drive flank"),
         (["pair.pinion_teeth=13"], "rack.pinion_profile_shift_coefficient: pinion undercut on the coast flank"),
