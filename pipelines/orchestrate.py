@@ -7,6 +7,10 @@ summary, and the size of every file it wrote. A later run skips a stage whose st
 and whose files are all there, so an interrupted pipeline resumes at the stage it was in;
 the expensive results also come from the SQLite cache (``pipelines.cache``).
 
+A study needs each variant's numbers, not its files: :func:`measure_case` calls each
+stage's typed ``result(case, ctx)`` (cached) and a ``collect`` function, and stamps the
+metrics it returns per case.
+
 Cases are independent. :func:`run_cases` runs them one after the other, or on a Dask
 ``distributed.Client``; a case that fails (bad geometry, a crash) is recorded in its
 :class:`CaseRun` and never stops the others.
@@ -45,9 +49,15 @@ class Stage:
         """The stage's JSON summary; its files go to ``ctx.stage_dir(case, name)``."""
         return importlib.import_module(self.module).run_stage(case, ctx)
 
+    def result(self, case: Case, ctx: StageContext) -> Any:
+        """The stage's typed record (from the cache where the stage has one); no files."""
+        return importlib.import_module(self.module).result(case, ctx)
+
 
 #: The stages in pipeline order (each reads its predecessors via their cached results).
-STAGES: tuple[Stage, ...] = ()
+STAGES: tuple[Stage, ...] = tuple(
+    Stage(name, f"pipelines.commands.{name}") for name in ("geometry", "ltca", "stiffness", "impact", "dynamics")
+)
 
 STAMP = ".stage.json"
 
@@ -149,7 +159,7 @@ class CaseRun:
     error : None when every stage ran; else "<stage>: <reason>" of the first failure
     input_error : True when the failure is bad input (InputError/CaseError: an infeasible
         design or a wrong case file), False for a crash (traceback in ``detail``)
-    metrics : what the ``collect`` function returned (empty when a stage failed)
+    metrics : what :func:`measure_case`'s ``collect`` returned (empty otherwise)
     """
 
     name: str
@@ -187,7 +197,7 @@ class CaseRun:
         )
 
 
-Collect = Callable[[Case, StageContext], dict[str, Any]]
+Collect = Callable[[Case, StageContext, dict[str, Any]], dict[str, Any]]
 Progress = Callable[[str, str], None]
 
 
@@ -200,47 +210,26 @@ def _failure(exc: BaseException) -> tuple[str, bool, str | None, str | None]:
     return f"{type(exc).__name__}: {exc}", False, None, traceback.format_exc()
 
 
-def run_case(
-    spec: CaseSpec,
-    runs: str | Path,
-    cache: str | Path,
-    stages: Sequence[Stage] = STAGES,
-    *,
-    collect: Collect | None = None,
-    force: bool = False,
-    progress: Progress | None = None,
-    after: Any = None,
-) -> CaseRun:
-    """Run one case through ``stages``; never raises for a failing stage or case.
-
-    runs : run folder root (the stage files go to ``<runs>/<case>/<stage>/``)
-    cache : SQLite cache file
-    collect : called with (case, ctx) after the last stage; its dict becomes ``metrics``
-    force : ignore stamps and re-run every stage (the cache still answers)
-    progress : called with (case name, stage name) after each stage
-    after : ignored; lets a Dask task wait for another one (see :func:`run_cases`)
-    """
-    ctx = StageContext(runs, cache)
-    done: list[StageRun] = []
-    rerun = False  # once a stage runs, the stages after it run too (their inputs may have changed)
+def _load(spec: CaseSpec) -> Case | CaseRun:
+    """The case, or a failed CaseRun when it does not load."""
     try:
-        case = spec.load()
+        return spec.load()
     except (CaseError, InputError) as exc:
         line, bad, key, detail = _failure(exc)
         return CaseRun(spec.label, spec.path, (), f"load: {line}", bad, key, detail)
+
+
+Step = Callable[[Stage], tuple[str, dict[str, Any]]]
+
+
+def _through(case: Case, stages: Sequence[Stage], step: Step, progress: Progress | None) -> CaseRun:
+    """Apply ``step`` (-> status, summary) to each stage in order, timed; stop at the first failure."""
+    done: list[StageRun] = []
     for stage in stages:
         start = time.perf_counter()
-        fingerprint = stage_fingerprint(case, stage)
-        folder = ctx.stage_dir(case, stage.name)
-        summary = None if force or rerun else read_stamp(folder, fingerprint)
         try:
-            if summary is not None:
-                status = "skipped"
-            else:
-                status, rerun = "ran", True
-                summary = to_jsonable(stage.run(case, ctx))
-                atomic_write_json(folder / STAMP, {"fingerprint": fingerprint, "summary": summary, "files": _files(folder)})
-        except Exception as exc:  # noqa: BLE001 - one case's failure must not stop a study
+            status, summary = step(stage)
+        except Exception as exc:  # noqa: BLE001 - one case's failure must not stop the others
             line, bad, key, detail = _failure(exc)
             done.append(StageRun(stage.name, "failed", time.perf_counter() - start, {}, line))
             if progress:
@@ -249,14 +238,101 @@ def run_case(
         done.append(StageRun(stage.name, status, time.perf_counter() - start, summary))
         if progress:
             progress(case.name, stage.name)
-    metrics: dict[str, Any] = {}
-    if collect is not None:
+    return CaseRun(case.name, case.path, tuple(done))
+
+
+def run_case(
+    spec: CaseSpec,
+    runs: str | Path,
+    cache: str | Path,
+    stages: Sequence[Stage] = STAGES,
+    *,
+    force: bool = False,
+    progress: Progress | None = None,
+    after: Any = None,
+) -> CaseRun:
+    """Run one case's stages with their files (``run_stage``); never raises for a failure.
+
+    runs : run folder root (the stage files go to ``<runs>/<case>/<stage>/``)
+    cache : SQLite cache file
+    force : ignore stamps and re-run every stage (the cache still answers)
+    progress : called with (case name, stage name) after each stage
+    after : ignored; lets a Dask task wait for another one (see :func:`run_cases`)
+    """
+    loaded = _load(spec)
+    if isinstance(loaded, CaseRun):
+        return loaded
+    case, ctx = loaded, StageContext(runs, cache)
+    rerun = [force]  # once a stage runs, the stages after it run too (their inputs may have changed)
+
+    def step(stage: Stage) -> tuple[str, dict[str, Any]]:
+        fingerprint = stage_fingerprint(case, stage)
+        folder = ctx.stage_dir(case, stage.name)
+        summary = None if rerun[0] else read_stamp(folder, fingerprint)
+        if summary is not None:
+            return "skipped", summary
+        rerun[0] = True
+        summary = to_jsonable(stage.run(case, ctx))
+        atomic_write_json(folder / STAMP, {"fingerprint": fingerprint, "summary": summary, "files": _files(folder)})
+        return "ran", summary
+
+    return _through(case, stages, step, progress)
+
+
+METRICS_STAMP = "metrics.json"
+
+
+def measure_case(
+    spec: CaseSpec,
+    runs: str | Path,
+    cache: str | Path,
+    stages: Sequence[Stage],
+    collect: Collect,
+    *,
+    force: bool = False,
+    progress: Progress | None = None,
+    after: Any = None,
+) -> CaseRun:
+    """One case's typed stage results (``result``: cached, no stage files) and their metrics.
+
+    collect : (case, ctx, {stage name: record}) -> metrics dict (JSON-ready), run after the
+        last stage. The metrics are stamped in ``<runs>/<case>/metrics.json``; a later call
+        with the same case values, source and stages returns them without computing.
+    """
+    loaded = _load(spec)
+    if isinstance(loaded, CaseRun):
+        return loaded
+    case, ctx = loaded, StageContext(runs, cache)
+    stamp = ctx.runs / case.name / METRICS_STAMP
+    fingerprint = hashlib.sha256(
+        json.dumps({"stages": [s.name for s in stages], "case": case.raw, "source": source_fingerprint()}, sort_keys=True).encode()
+    ).hexdigest()
+    if not force:
         try:
-            metrics = to_jsonable(collect(case, ctx))
-        except Exception as exc:  # noqa: BLE001
-            line, bad, key, detail = _failure(exc)
-            return CaseRun(case.name, case.path, tuple(done), f"collect: {line}", bad, key, detail)
-    return CaseRun(case.name, case.path, tuple(done), metrics=metrics)
+            stored = json.loads(stamp.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            stored = None
+        if isinstance(stored, dict) and stored.get("fingerprint") == fingerprint:
+            if progress:
+                for stage in stages:
+                    progress(case.name, stage.name)
+            return CaseRun(case.name, case.path, tuple(StageRun(s.name, "skipped", 0.0) for s in stages), metrics=stored["metrics"])
+    records: dict[str, Any] = {}
+
+    def step(stage: Stage) -> tuple[str, dict[str, Any]]:
+        records[stage.name] = stage.result(case, ctx)
+        return "ran", {}
+
+    run = _through(case, stages, step, progress)
+    if not run.ok:
+        return run
+    try:
+        metrics = to_jsonable(collect(case, ctx, records))
+    except Exception as exc:  # noqa: BLE001
+        line, bad, key, detail = _failure(exc)
+        return replace(run, error=f"collect: {line}", input_error=bad, failed_field=key, detail=detail)
+    atomic_write_json(stamp, {"fingerprint": fingerprint, "metrics": metrics})
+    return replace(run, metrics=metrics)
 
 
 def share_key(spec: CaseSpec, sections: Iterable[str]) -> str:
@@ -294,7 +370,8 @@ def run_cases(
     force: bool = False,
     progress: Progress | None = None,
 ) -> list[CaseRun]:
-    """Run every case; results in the order of ``specs``.
+    """Run every case (:func:`run_case`, or :func:`measure_case` when ``collect`` is given);
+    results in the order of ``specs``.
 
     client : a ``distributed.Client``; None runs the cases serially in this process.
         On a cluster, a case whose FE inputs equal an earlier case's waits for that case
@@ -304,8 +381,12 @@ def run_cases(
         (case name, "") when a case finishes (cluster)
     """
     runs, cache = Path(runs).resolve(), Path(cache).resolve()
+    if collect is None:
+        task, args = run_case, (tuple(stages),)
+    else:
+        task, args = measure_case, (tuple(stages), collect)
     if client is None:
-        return [run_case(s, runs, cache, stages, collect=collect, force=force, progress=progress) for s in specs]
+        return [task(s, runs, cache, *args, force=force, progress=progress) for s in specs]
     from distributed import as_completed
 
     futures: list[Any] = []
@@ -313,7 +394,7 @@ def run_cases(
         after = futures[leader] if leader is not None else None
         futures.append(
             client.submit(
-                run_case, spec, runs, cache, tuple(stages), collect=collect, force=force, after=after,
+                task, spec, runs, cache, *args, force=force, after=after,
                 key=f"asymgear-{spec.label}-{hashlib.sha1(repr(spec).encode()).hexdigest()[:10]}", pure=False,
             )
         )

@@ -272,8 +272,49 @@ def drive_angle_deg(case: Any) -> float:
     return float(case.raw["rack"]["pressure_angle_drive_deg"])
 
 
+def _against_angle(title: str, ylabel: str, series: dict[str, tuple[list[float], list[float]]], refs: dict[str, tuple[list[float], list[float]]]) -> Figure:
+    """Lines of ours and crosses of the paper's values against the drive pressure angle."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for label, (x, y) in series.items():
+        ax.plot(x, y, "o-", label=f"ours: {label}")
+    for label, (x, y) in refs.items():
+        ax.plot(x, y, "kx--", lw=0.6, ms=8, label=f"paper: {label}")
+    ax.set(xlabel="drive-side pressure angle alpha_d (deg)", ylabel=ylabel, title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def _paper_series(quantity: str, impact: bool = False, scale: float = 1.0) -> tuple[list[float], list[float]]:
+    refs = sorted((v.angle_deg, v.value * scale) for v in paper.VALUES if v.quantity == quantity and v.impact == impact)
+    return [a for a, _ in refs], [v for _, v in refs]
+
+
+def table_3(cases: dict[float, Any], ctx: Any) -> str:
+    """Table 3: total and transverse contact ratio of the drive flank against the paper's."""
+    from pipelines.commands import geometry as geometry_stage
+    from pipelines.study import geometry_metrics
+
+    ours = {a: geometry_metrics(c, geometry_stage.result(c, ctx)) for a, c in sorted(cases.items())}
+    rows = [Row.of(f"{q.replace('_', ' ')}, {a:g} deg", q, a, m[q]) for q in ("total_contact_ratio", "transverse_contact_ratio") for a, m in ours.items()]
+    angles = list(ours)
+    fig = _against_angle(
+        "Table 3: contact ratios (drive flank)", "contact ratio",
+        {q.replace("_", " "): (angles, [ours[a][q] for a in angles]) for q in ("total_contact_ratio", "transverse_contact_ratio")},
+        {q.replace("_", " "): _paper_series(q) for q in ("total_contact_ratio", "transverse_contact_ratio")},
+    )
+    notes = [
+        "Ours: the standard contact-ratio formulas on the generated geometry (transverse = path of contact / "
+        "transverse base pitch, total = transverse + overlap b tan(beta_b) / p_bt... as in ISO 21771).",
+        "DESIGN.md: the paper's 20 and 25 deg rows follow from the stated geometry; its 30-40 deg transverse rows do not "
+        "(the formula gives about 1.25, 1.19, 1.16). The geometry is not tuned to match.",
+        "Overlap ratio (ours): " + ", ".join(f"{a:g} deg {m['overlap_ratio']:.3f}" for a, m in ours.items()) + ".",
+    ]
+    return section("Table 3: contact ratios against the drive-side pressure angle", fig, table(rows), notes)
+
+
 #: Section builders of the paper report, in the paper's order: (cases by drive angle, ctx) -> HTML.
-PAPER_SECTIONS: tuple[Callable[[dict[float, Any], Any], str], ...] = ()
+PAPER_SECTIONS: tuple[Callable[[dict[float, Any], Any], str], ...] = (table_3,)
 
 
 def paper_report(cases: Sequence[Any], runs: Sequence[Any], ctx: Any) -> str:

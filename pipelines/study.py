@@ -153,43 +153,53 @@ def axis_value(case: Case, axis: str) -> Any:
 
 # --- metrics: one function per stage, each (case, ctx) -> {name: SI float} ---------------
 
-MetricFn = Callable[[Case, StageContext], dict[str, float]]
+MetricFn = Callable[[Case, Any], dict[str, float]]
 
-#: stage name -> metric function; :class:`Collector` calls those of the stages that ran.
+#: stage name -> metric function of its record (filled below); :class:`Collector` calls those of the stages that ran.
 METRICS: dict[str, MetricFn] = {}
 
 
 @dataclass(frozen=True)
 class Collector:
-    """The metrics of a variant whose stages all ran (picklable, so it runs on workers).
+    """The metrics of a variant from its stage records (picklable, so it runs on workers).
 
-    stages : names of the stages that ran
     axis : dotted key whose value is recorded as ``axis``
     """
 
-    stages: tuple[str, ...]
     axis: str
 
-    def __call__(self, case: Case, ctx: StageContext) -> dict[str, Any]:
+    def __call__(self, case: Case, ctx: StageContext, records: dict[str, Any]) -> dict[str, Any]:
         out: dict[str, Any] = {"axis": axis_value(case, self.axis)}
-        for name in self.stages:
+        for name, record in records.items():
             if name in METRICS:
-                out.update(METRICS[name](case, ctx))
+                out.update(METRICS[name](case, record))
         return out
 
 
 # --- limits and the optimum ----------------------------------------------------------------
 
-def limit_of(run: CaseRun) -> str | None:
-    """The geometric limit a failed variant hit: 'tip thickness', 'contact ratio', ... or None.
+#: (words in a failed check's field or reason, the limit it marks), first match wins.
+LIMITS: tuple[tuple[str, str], ...] = (
+    ("rack tip", "rack tip thickness"),
+    ("rack tooth is pointed", "rack tip thickness"),
+    ("contact ratio", "contact ratio"),
+    ("contact_ratio", "contact ratio"),
+    ("tip", "tip thickness"),
+    ("pointed", "tip thickness"),
+    ("undercut", "undercut"),
+)
 
-    Only bad-input failures (the geometry check) count; a crash is not a limit.
+
+def limit_of(run: CaseRun) -> str | None:
+    """The geometric limit a failed variant hit ('tip thickness', 'contact ratio', ...) or None.
+
+    Only bad-input failures (the geometry check) count; a crash is not a limit. The rack's
+    tip land (its tip rounds overlapping, a pointed rack tooth) is the cutter's tip thickness.
     """
     if run.ok or not run.input_error:
         return None
     text = f"{run.failed_field or ''} {run.error or ''}".lower()
-    for needle, name in (("tip", "tip thickness"), ("pointed", "tip thickness"), ("contact ratio", "contact ratio"),
-                         ("contact_ratio", "contact ratio"), ("undercut", "undercut")):
+    for needle, name in LIMITS:
         if needle in text:
             return name
     return run.failed_field or "input check"
@@ -260,3 +270,43 @@ def by_series(rows: Sequence[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]
     for r in rows:
         groups.setdefault(r["series"], []).append(r)
     return {k: sorted(v, key=lambda r: (r["axis"] is None, r["axis"] or 0.0)) for k, v in groups.items()}
+
+
+def geometry_metrics(case: Case, pair: Any) -> dict[str, float]:
+    """Contact ratios (drive flank) and the smaller transverse tip land of a PairGeometry (m)."""
+    return {
+        "transverse_contact_ratio": float(pair.transverse_contact_ratio["drive"]),
+        "total_contact_ratio": float(pair.total_contact_ratio["drive"]),
+        "overlap_ratio": float(pair.overlap_ratio),
+        "tip_thickness": float(min(pair.pinion.tip_thickness, pair.gear.tip_thickness)),
+    }
+
+
+#: Samples per mesh period where a fitted stiffness is evaluated for its peak to peak.
+FIT_SAMPLES = 512
+
+
+def stiffness_metrics(case: Case, fit: Any) -> dict[str, float]:
+    """Mean and peak-to-peak (N/m) of a StiffnessFit's periodic mesh stiffness."""
+    import numpy as np
+
+    k = fit.stiffness(np.arange(FIT_SAMPLES) / FIT_SAMPLES)
+    return {"mean_stiffness": float(fit.stiffness.mean), "stiffness_fluctuation": float(k.max() - k.min())}
+
+
+def impact_metrics(case: Case, record: Any) -> dict[str, float]:
+    """Meshing-in impact force F_s (N) and duration (s) of an ImpactResult."""
+    return {"peak_impact_load": float(record.impact_force), "impact_duration": float(record.impact_duration)}
+
+
+def dynamics_metrics(case: Case, res: Any) -> dict[str, float]:
+    """Steady peak-to-peak displacement, Poincare spread (m) and peak load (N), with and without impact."""
+    out = {}
+    for suffix, steady in (("", res.steady_without), ("_impact", res.steady)):
+        out[f"pp_displacement{suffix}"] = float(steady["displacement_pp"])
+        out[f"poincare_spread{suffix}"] = float(steady["poincare_spread"])
+        out[f"dynamic_load_max{suffix}"] = float(steady["dynamic_load_max"])
+    return out
+
+
+METRICS.update(geometry=geometry_metrics, stiffness=stiffness_metrics, impact=impact_metrics, dynamics=dynamics_metrics)

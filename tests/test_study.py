@@ -105,5 +105,7 @@ def test_limit_classification() -> None:
 
     assert study.limit_of(failed("geometry.min_tip_thickness_coefficient", "tip land 0.1 mm below 0.4 mm")) == "tip thickness"
     assert study.limit_of(failed("rack.pressure_angle_drive_deg", "transverse contact ratio 0.95 < 1")) == "contact ratio"
+    rack = "rack tip rounds overlap: they need 0.971 mm of the rack tip land 0.788 mm (normal section)"
+    assert study.limit_of(failed("rack.tip_radius_coefficient_drive", rack)) == "rack tip thickness"
     assert study.limit_of(failed("x", "RuntimeError: boom", bad=False)) is None
     assert study.limit_of(CaseRun("v", "p", ())) is None

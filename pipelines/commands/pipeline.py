@@ -49,7 +49,7 @@ def run_specs(specs: list[orchestrate.CaseSpec], args: argparse.Namespace, colle
     client = orchestrate.client_for(args.dask)
     per_case = 1 if client is not None else len(stages)
     try:
-        with tqdm(total=len(specs) * per_case, unit="case" if client else "stage", file=sys.stderr, disable=args.json) as bar:
+        with tqdm(total=len(specs) * per_case, unit="case" if client else "stage", file=sys.stderr, disable=True if args.json else None) as bar:
             def progress(case: str, stage: str) -> None:
                 bar.set_postfix_str(f"{case} {stage}".strip())
                 bar.update()

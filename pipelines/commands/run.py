@@ -42,7 +42,7 @@ def _run(args: argparse.Namespace) -> int:
     stages = stages_until(args.until)
     spec = orchestrate.CaseSpec(args.case, tuple(args.overrides))
     spec.load()  # bad case file: one line, exit 2, before any progress bar
-    with tqdm(total=len(stages), desc=spec.label, unit="stage", file=sys.stderr, disable=args.json) as bar:
+    with tqdm(total=len(stages), desc=spec.label, unit="stage", file=sys.stderr, disable=True if args.json else None) as bar:
         def progress(case: str, stage: str) -> None:
             bar.set_postfix_str(stage)
             bar.update()

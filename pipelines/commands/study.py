@@ -18,7 +18,7 @@ from pathlib import Path
 from pipelines import report, study
 from pipelines.commands import common
 from pipelines.commands.pipeline import add_cluster_argument, run_specs
-from pipelines.commands.run import add_run_options, stages_until
+from pipelines.commands.run import add_run_options
 from pipelines.io import atomic_write_json, atomic_write_text
 
 
@@ -53,8 +53,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.overrides:
         spec = replace(spec, variants=tuple(replace(v, overrides=v.overrides + tuple(args.overrides)) for v in spec.variants))
     args.out = args.out or os.path.join(common.DEFAULT_RUNS, "studies", spec.name)
-    stages = stages_until(args.until)
-    collect = study.Collector(tuple(s.name for s in stages), spec.axis)
+    collect = study.Collector(spec.axis)
     runs = run_specs(list(spec.variants), args, collect)
     rows = study.rows_of(spec, runs)
     optima = {name: study.optimum(group) for name, group in study.by_series(rows).items()}
