@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import sys
 import tempfile
 from typing import Iterator
 
@@ -37,8 +38,6 @@ def gmsh_session(name: str = "asymgear", verbosity: int = 0) -> Iterator[object]
 @contextlib.contextmanager
 def quiet_stdout() -> Iterator[None]:
     """Send the process's file descriptor 1 to /dev/null (OpenCASCADE's STEP writer prints there)."""
-    import sys
-
     sys.stdout.flush()
     saved = os.dup(1)
     devnull = os.open(os.devnull, os.O_WRONLY)

@@ -12,10 +12,10 @@ from scipy.optimize import brentq, minimize_scalar
 
 from geometry import LABELS, build_pair
 from geometry.gear import SIDES
-from geometry.involute import inv, rotate
+from geometry.involute import rotate
 from geometry.pair import mesh_rotations, place
 from geometry.solid import sector_chain, solid_mesh
-from geometry.spec import GearSpec, PairSpec
+from geometry.spec import PairSpec
 from pipelines.config import load_case
 from pipelines.specs import pair_spec
 

@@ -114,9 +114,12 @@ def mesh_png(pair: PairGeometry, n_involute: int, n_fillet: int, teeth_each_side
         t1 = np.array([0.0, rw1]) - rw1 * math.sin(aw) * direction
         seg = np.array([t1 + start * direction, t1 + end * direction]) * MM
         ax.plot(seg[:, 0], seg[:, 1], style, lw=1.2, label=f"path of contact, {side}")
-    half = 2.6 * pair.pinion.transverse_module * MM * (teeth_each_side + 0.5)
+    t = np.linspace(0.4 * math.pi, 0.6 * math.pi, 200)
+    for centre, radius, sign in ((0.0, rw1, 1.0), (a, pair.working_pitch_radius("gear"), -1.0)):
+        ax.plot(radius * np.cos(t) * MM, (centre + sign * radius * np.sin(t)) * MM, ":", color="grey", lw=0.8)
+    half = 1.8 * pair.pinion.transverse_module * MM * (teeth_each_side + 0.5)
     ax.set_xlim(-half, half)
-    ax.set_ylim(rw1 * MM - 0.8 * half, rw1 * MM + 0.8 * half)
+    ax.set_ylim(rw1 * MM - 0.7 * half, rw1 * MM + 0.7 * half)
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
