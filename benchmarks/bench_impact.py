@@ -51,7 +51,7 @@ def _impact(case, ctx, positions: int) -> impact.ImpactResult:
     pair = geometry_stage.result(case, ctx)
     res = ltca_stage.result(case, ctx, positions)
     inertia = (pair.pinion.polar_inertia, pair.gear.polar_inertia)
-    return impact.impact_from_ltca(pair, res, ltca_stage.modifications(case), case.operating.pinion_speed, inertia)
+    return impact.impact_from_ltca(pair, ltca_stage.model(case, ctx), res, case.operating.pinion_speed, inertia)
 
 
 def cases(ctx) -> None:
@@ -88,7 +88,7 @@ def cost(ctx) -> None:
     pair = geometry_stage.result(case, ctx)
     model = ltca_stage.model(case, ctx)
     res = ltca_stage.result(case, ctx)
-    mods, speed, inertia = ltca_stage.modifications(case), case.operating.pinion_speed, (pair.pinion.polar_inertia, pair.gear.polar_inertia)
+    speed, inertia = case.operating.pinion_speed, (pair.pinion.polar_inertia, pair.gear.polar_inertia)
 
     def median(f, repeat: int) -> float:
         times = []
@@ -98,9 +98,9 @@ def cost(ctx) -> None:
             times.append(time.perf_counter() - t)
         return statistics.median(times)
 
-    chain = median(lambda: impact.impact_from_ltca(pair, res, mods, speed, inertia), 51)
+    chain = median(lambda: impact.impact_from_ltca(pair, model, res, speed, inertia), 21)
     one_position = median(lambda: model.solve(0.0), 5)
-    print(f"\ncost: impact chain from an LTCAResult {chain * 1e3:.2f} ms (median of 51) "
+    print(f"\ncost: impact chain from an LTCAResult {chain * 1e3:.2f} ms (median of 21; one LTCA position of the other pairs included) "
           f"vs one LTCA position {one_position * 1e3:.1f} ms (median of 5): x{chain / one_position:.3f}")
 
 

@@ -42,8 +42,9 @@ from scipy.optimize import brentq
 
 from geometry import PairGeometry
 from geometry.errors import InputError
+from ltca.analysis import LTCAModel
 from ltca.modifications import Modifications, transverse_deviation
-from ltca.plane import ContactPoints, PlaneOfAction, plane_of_action
+from ltca.plane import ContactPoints, PlaneOfAction
 from ltca.result import LTCAResult
 
 #: Relative tolerance of the meshing-in root, on the roll distance.
@@ -324,18 +325,26 @@ def meshing_in_impact(
     )
 
 
+def others_approach(model: LTCAModel, tau: float) -> float:
+    """Transverse rigid approach (m) at phase ``tau`` of the pairs other than the entering one (pair 0).
+
+    They carry the whole load just before the entering pair touches. A helical pair enters
+    at a corner and carries nothing at ``tau_mesh_in``, so this is the loaded TE there; a
+    spur pair enters along its whole line and, in the LTCA, already shares the load.
+    """
+    sol = model.solve(tau, pairs=tuple(range(1, model.plane.pairs)))
+    return sol.solution.approach / math.cos(model.plane.base_helix_angle)
+
+
 def impact_from_ltca(
-    pair: PairGeometry, ltca: LTCAResult, mods: Modifications, pinion_speed: float, inertia: tuple[float, float]
+    pair: PairGeometry, model: LTCAModel, ltca: LTCAResult, pinion_speed: float, inertia: tuple[float, float]
 ) -> ImpactResult:
     """The meshing-in impact of a pair from its LTCA (the drive flanks).
 
-    pair : the built geometry; ltca : its LTCA at the operating torque
-    mods : the flank deviations the LTCA used (the entering pair's own ones shift D)
+    pair : the built geometry; model : its LTCA model; ltca : the LTCA of ``model``
     pinion_speed : rad/s; inertia : (I1, I2) kg m^2 for Eq. (5)
-    approach : loaded TE at the meshing-in instant less the entering pair's deviation
+    The approach is :func:`others_approach` less the entering pair's :func:`entry_deviation`.
     """
-    plane = plane_of_action(pair)
-    i_in = mesh_in_index(ltca.tau, ltca.tau_mesh_in)
     q_s, q_q = mesh_in_compliances(ltca.tau, ltca.mesh_stiffness, ltca.pair_stiffness[:, 0], ltca.tau_mesh_in)
     return meshing_in_impact(
         r_b1=pair.pinion.base_radius_drive,
@@ -343,7 +352,7 @@ def impact_from_ltca(
         r_a2=pair.gear.tip_radius,
         centre_distance=pair.centre_distance,
         base_helix_angle=pair.pinion.base_helix_angle_drive,
-        approach=float(ltca.te_loaded[i_in]) - entry_deviation(plane, mods),
+        approach=others_approach(model, ltca.tau_mesh_in) - entry_deviation(model.plane, model.modifications),
         pinion_speed=pinion_speed,
         q_s=q_s,
         q_q=q_q,

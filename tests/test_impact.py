@@ -82,6 +82,9 @@ def test_impact_velocity_vanishes_with_the_load() -> None:
     assert np.all(np.diff(v) < 0.0)
     assert v[-1] < 1e-3 * v[0]
     assert v[-1] < 1e-3  # m/s
+    # near B the corner's overlap is quadratic in its advance, so v_s ~ sqrt(approach)
+    small = loads < 10.0
+    assert np.polyfit(np.log(loads[small]), np.log(v[small]), 1)[0] == pytest.approx(0.5, abs=2e-3)
 
 
 def _impact(approach: float = 8e-6, speed: float = OMEGA, q_s: float = Q_S, q_q: float = Q_Q) -> im.ImpactResult:

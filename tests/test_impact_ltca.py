@@ -40,20 +40,25 @@ def _impact(torque: float = 100.0, mods: Modifications = Modifications()) -> tup
     force = torque / (PLANE.pinion_base_radius * math.cos(PLANE.base_helix_angle))
     model = LTCAModel(PLANE, PINION, GEAR, mods, 206e9, 0.3, force, 20, True)
     lt = analyse(model, 8)
-    return im.impact_from_ltca(PAIR, lt, mods, SPEED, INERTIA), lt
+    return im.impact_from_ltca(PAIR, model, lt, SPEED, INERTIA), lt
 
 
 def test_perfect_flanks_overlap_by_the_loaded_deflection() -> None:
+    """Helical: the entering pair has no contact at tau = 0, so the others' approach is the loaded TE."""
     r, lt = _impact()
-    assert r.approach == pytest.approx(lt.deformation[0], rel=1e-12) and r.approach > 0.0
+    assert r.approach == pytest.approx(lt.deformation[0], rel=1e-9) and r.approach > 0.0
     assert r.tau == 0.0 and r.impact_force > 0.0
     assert 1 / r.q_q == pytest.approx(lt.mesh_stiffness[0], rel=1e-12)
 
 
 def test_impact_velocity_vanishes_with_the_torque() -> None:
-    torques = [400.0, 100.0, 10.0, 1.0, 0.01]
+    """v_s ~ sqrt(torque): the overlap at the tip corner is quadratic in its advance, the
+    deflection about linear in the load, so v_s -> 0 with the load."""
+    torques = np.array([400.0, 100.0, 10.0, 1.0])
     v = np.array([_impact(t)[0].impact_velocity for t in torques])
-    assert np.all(np.diff(v) < 0.0) and v[-1] < 0.02 * v[0]
+    assert np.all(np.diff(v) < 0.0)
+    slope = np.polyfit(np.log(torques), np.log(v), 1)[0]
+    assert 0.4 < slope < 0.6
 
 
 def test_impact_force_grows_with_the_entering_tooth_pitch_error() -> None:
@@ -80,3 +85,36 @@ def test_entry_deviation_is_at_the_entering_corner() -> None:
     assert im.entry_deviation(PLANE, mods) == pytest.approx(4e-6 * corner_z / PLANE.face_width - 1e-6, rel=1e-12)
     spur = replace(PLANE, base_helix_angle=0.0)
     assert im.entry_deviation(spur, mods) == pytest.approx(-2e-6 - 1e-6, rel=1e-12)  # the low end of the slope
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+def test_entering_corner_is_where_the_first_contact_line_appears(sign: int) -> None:
+    """ltca.plane's own contact lines just after tau = 0 start at the corner entry_deviation uses."""
+    from ltca.plane import contact_points
+
+    plane = replace(PLANE, helix_sign=sign)
+    pts = contact_points(plane, 1e-4, 400)
+    first = pts.pair == 0
+    assert first.any() and np.all(np.abs(pts.z[first] - sign * plane.face_width / 2) < 0.01 * plane.face_width)
+    mods = Modifications(helix_slope=4e-6)
+    assert im.entry_deviation(plane, mods) == pytest.approx(4e-6 * pts.z[first].mean() / plane.face_width, rel=0.02)
+
+
+def test_spur_pair_approach_is_that_of_the_other_pairs_alone() -> None:
+    """A spur pair enters along its whole line and shares the load at tau = 0 already; the impact
+    approach is the others' deflection under the whole load, more than the shared one. (The
+    secant estimate F_n q_q is only near it: the loaded entering tooth also bends its neighbours.)"""
+    case = load_case(CASE.path, ["pair.helix_angle_deg=0.0"])
+    pair = geometry.build_pair(pair_spec(case))
+    plane = plane_of_action(pair)
+    body = lambda lo, hi: exponential_compliance(np.linspace(lo, hi, 9), plane.face_width, 31, K_LINE, 2e-3, 2.0, 0.2)  # noqa: E731
+    model = LTCAModel(plane, body(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
+                      body(float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start))),
+                      Modifications(), 206e9, 0.3, 4000.0, 10, hertz=False)
+    lt = analyse(model, 8)
+    assert lt.pair_stiffness[0, 0] > 0.0  # the entering pair is loaded at tau = 0
+    alone = im.others_approach(model, 0.0)
+    assert alone > lt.te_loaded[0]
+    # the others alone: their stiffness with the entering pair's share taken away, 1 / q_q
+    _, q_q = im.mesh_in_compliances(lt.tau, lt.mesh_stiffness, lt.pair_stiffness[:, 0], lt.tau_mesh_in)
+    assert 4000.0 * q_q == pytest.approx(alone, rel=0.2)

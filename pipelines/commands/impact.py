@@ -48,9 +48,9 @@ def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, flo
 
 def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
     pair = geometry_stage.result(case, ctx)
-    res = ltca_stage.result(case, ctx)
     chosen = inertias(case, ctx)[case.impact.inertia]
-    return impact.impact_from_ltca(pair, res, ltca_stage.modifications(case), case.operating.pinion_speed, chosen)
+    model, res = ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)
+    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen)
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
