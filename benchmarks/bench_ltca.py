@@ -6,9 +6,9 @@ CASE defaults to the paper's asymmetric 25/20 pair. Without --fe the FE complian
 analytic stand-in (ltca.synthetic, same grid size as the FE default); with --fe it is the
 fem stage's (computed or taken from the cache: .asymgear/cache.sqlite).
 Figures (medians of N repeats, same run, same machine):
-- contact solve of one position (active set, Newton on Hertz) against the baseline: scipy
-  NNLS on the same Hertz-linearized problem (load constraint as a weighted row);
-- one linear contact solve (active set) against that NNLS, and their force difference;
+- contact solve of one position (block pivoting inside Newton on the near field);
+- one linear contact solve (block pivoting, cold start) against the baseline scipy NNLS on
+  the same problem (load constraint as a weighted row), and their force difference;
 - whole LTCA of 8 positions; the error of the 8-position fit against a 64-position LTCA.
 """
 
@@ -22,6 +22,7 @@ import time
 import numpy as np
 from scipy.optimize import nnls
 
+from ltca import nearfield
 from ltca.analysis import LTCAModel, analyse
 from ltca.fourier import fit_periodic
 from ltca.plane import contact_points, plane_of_action
@@ -76,19 +77,18 @@ def main() -> None:
     print(f"points at tau = {tau}: {len(pts)} ({model.axial_points} across the face)")
 
     t_pos, sol = timed(lambda: model.solve(tau), args.repeats)
-    print(f"one position, Newton on Hertz ({sol.hertz_iterations} steps): {t_pos * 1e3:8.2f} ms   (target <= 500 ms)")
-    # the last Newton step's linear problem, for the solver comparison
-    fe = model.fe_matrix(sol.points)
-    q = np.maximum(sol.line_load, 1e-3 * model.normal_force / sol.points.length.sum())
-    tangent = model._hertz(sol.points, q, slope=True) / sol.points.length
-    A = fe + np.diag(tangent)
-    g = sol.gap + model.hertz_approach(sol.points, sol.solution.force) - tangent * sol.solution.force
+    print(f"one position, Newton on the near field ({sol.iterations} steps): {t_pos * 1e3:8.2f} ms   (target <= 500 ms)")
+    # the linear problem with the converged near field, for the solver comparison
+    strips = model.strips(sol.points)
+    floor = nearfield.LINE_LOAD_FLOOR * model.normal_force / sol.points.length.sum()
+    A = model.fe_matrix(sol.points) + strips.matrix(strips.widths(sol.solution.force, floor))
+    g = sol.gap
     t_as, lin = timed(lambda: solve_contact(A, g, model.normal_force), args.repeats)
     t_nn, f_nn = timed(lambda: nnls_contact(A, g, model.normal_force), args.repeats)
     diff = np.abs(lin.force - f_nn).max() / model.normal_force
-    print(f"linear contact solve, active set (cold): {t_as * 1e3:8.2f} ms")
-    print(f"linear contact solve, scipy NNLS      : {t_nn * 1e3:8.2f} ms   ratio NNLS / active set {t_nn / t_as:.1f}")
-    print(f"  max force difference / F_n: {diff:.1e}; load sum error active set {abs(lin.force.sum() / model.normal_force - 1):.1e}, "
+    print(f"linear contact solve, block pivoting (cold): {t_as * 1e3:8.2f} ms")
+    print(f"linear contact solve, scipy NNLS      : {t_nn * 1e3:8.2f} ms   ratio NNLS / pivoting {t_nn / t_as:.1f}")
+    print(f"  max force difference / F_n: {diff:.1e}; load sum error pivoting {abs(lin.force.sum() / model.normal_force - 1):.1e}, "
           f"NNLS {abs(f_nn.sum() / model.normal_force - 1):.1e}")
 
     t_8, res8 = timed(lambda: analyse(model, 8), max(1, args.repeats // 2))

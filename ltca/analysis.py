@@ -1,11 +1,9 @@
 """Loaded tooth contact analysis: one pair, positions over one mesh period.
 
 At a phase tau: contact points on the lines (ltca.plane), initial gaps (ltca.modifications),
-compliance = pinion FE + gear FE (ltca.compliance) + Hertz (ltca.hertz, local to each point,
-nonlinear in its line load), contact problem (ltca.solver). The Hertz part is handled by
-Newton's method on the complementarity problem: each step solves the linear problem with
-the tangent compliance and the gap shifted by the linearization offset, warm-started
-from the previous active set, until the nonlinear residual is below HERTZ_RTOL.
+compliance = pinion FE + gear FE far field (ltca.compliance) + the half-space near field of
+the Hertz bands along the lines (ltca.nearfield, nonlinear in the load), and the contact
+problem (ltca.solver, inside the Newton loop of ltca.nearfield.solve).
 """
 
 from __future__ import annotations
@@ -16,18 +14,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from geometry.errors import InputError
-from ltca import hertz
+from ltca import hertz, nearfield
 from ltca.compliance import TOOTH_DIRECTION, GridCompliance, body_matrix
 from ltca.modifications import Modifications, gaps
 from ltca.plane import ContactPoints, PlaneOfAction, contact_points
 from ltca.result import LTCAResult
-from ltca.solver import ContactSolution, solve_contact
-
-#: Convergence of the Hertz iteration: nonlinear residual relative to the elastic approach.
-HERTZ_RTOL = 1e-9
-HERTZ_MAX_ITER = 50
-#: Line loads below this fraction of the mean are evaluated at it (the log of Hertz at 0).
-LINE_LOAD_FLOOR = 1e-3
+from ltca.solver import ContactSolution
 
 
 @dataclass(frozen=True)
@@ -35,8 +27,8 @@ class PositionResult:
     """One position: the points, their gaps and the converged contact solution.
 
     points : ContactPoints; gap : (n,) m; solution : ContactSolution (forces N, approach m)
-    line_load : (n,) N/m; pressure : (n,) Pa; residual : complementarity violation relative
-    to the elastic approach; hertz_iterations : int
+    line_load : (n,) N/m; pressure : (n,) Pa, Hertz peak pressure; residual : complementarity
+    violation relative to the elastic approach; iterations : Newton steps of the near field
     """
 
     points: ContactPoints
@@ -45,7 +37,7 @@ class PositionResult:
     line_load: np.ndarray
     pressure: np.ndarray
     residual: float
-    hertz_iterations: int
+    iterations: int
 
     @property
     def elastic_approach(self) -> float:
@@ -60,7 +52,7 @@ class LTCAModel:
     plane : PlaneOfAction; pinion, gear : GridCompliance (FE far field, m/N)
     modifications : Modifications; youngs_modulus : Pa; poisson_ratio
     normal_force : N; axial_points : points across the face width per contact line
-    hertz : add the Hertzian local compliance (False: FE only, for tests)
+    hertz : add the near field of the Hertz bands (ltca.nearfield; False: FE only)
     """
 
     plane: PlaneOfAction
@@ -86,19 +78,13 @@ class LTCAModel:
         gear = body_matrix(self.gear, p.gear_roll(points.s), points.z, TOOTH_DIRECTION["gear"] * points.pair)
         return pin + gear
 
-    def _hertz(self, points: ContactPoints, line_load: np.ndarray, slope: bool = False) -> np.ndarray:
-        """(n,) Weber approach (m) of each point under its line load, or its slope d/dq."""
-        r1, r2 = self.plane.curvature_radii(points.s)
-        d1, d2 = self.plane.depths(points.s)
-        f = hertz.approach_slope if slope else hertz.approach
-        return f(line_load, r1 * r2 / (r1 + r2), d1, d2, self.youngs_modulus, self.poisson_ratio)
-
-    def hertz_approach(self, points: ContactPoints, force: np.ndarray) -> np.ndarray:
-        """(n,) m: Hertz approach of each point under its force (0 where unloaded or hertz off)."""
+    def strips(self, points: ContactPoints) -> nearfield.LineStrips | None:
+        """The near-field strips of the points (None when hertz is off)."""
         if not self.hertz:
-            return np.zeros_like(force)
-        q = force / points.length
-        return np.where(q > 0, self._hertz(points, np.maximum(q, np.finfo(float).tiny)), 0.0)
+            return None
+        r1, r2 = self.plane.curvature_radii(points.s)
+        along = points.z / math.cos(self.plane.base_helix_angle)
+        return nearfield.LineStrips(along, points.length, r1 * r2 / (r1 + r2), points.pair, self.youngs_modulus, self.poisson_ratio)
 
     def solve(self, tau: float, pairs: tuple[int, ...] | None = None) -> PositionResult:
         """Contact at phase ``tau``; ``pairs`` restricts it to those pair indices (None: all)."""
@@ -107,36 +93,11 @@ class LTCAModel:
             keep = np.isin(points.pair, pairs)
             points = ContactPoints(points.s[keep], points.z[keep], points.length[keep], points.pair[keep])
         gap = gaps(self.plane, points, self.modifications)
-        fe = self.fe_matrix(points)
-        floor = LINE_LOAD_FLOOR * self.normal_force / points.length.sum()
-        force = np.full(len(points), self.normal_force / len(points))
-        active = None
-        for iteration in range(1, HERTZ_MAX_ITER + 1):
-            tangent, offset = np.zeros(len(points)), np.zeros(len(points))
-            if self.hertz:
-                q = np.maximum(force / points.length, floor)
-                tangent = self._hertz(points, q, slope=True) / points.length
-                offset = self.hertz_approach(points, force) - tangent * force
-            sol = solve_contact(fe + np.diag(tangent), gap + offset, self.normal_force, active)
-            force = sol.force
-            residual = self._residual(fe, points, gap, sol)
-            if residual <= HERTZ_RTOL:
-                break
-            active = force > 0.0
-        else:
-            raise InputError("ltca.solver", f"Hertz iteration did not converge (residual {residual:.1e})")
-        line_load = force / points.length
+        out = nearfield.solve(self.fe_matrix(points), gap, self.normal_force, self.strips(points))
+        line_load = out.solution.force / points.length
         r1, r2 = self.plane.curvature_radii(points.s)
         pressure = hertz.max_pressure(line_load, r1 * r2 / (r1 + r2), self.youngs_modulus, self.poisson_ratio)
-        return PositionResult(points, gap, sol, line_load, pressure, residual, iteration)
-
-    def _residual(self, fe: np.ndarray, points: ContactPoints, gap: np.ndarray, sol: ContactSolution) -> float:
-        """Violation of the nonlinear complementarity conditions, relative to the elastic approach."""
-        w = fe @ sol.force + self.hertz_approach(points, sol.force) + gap - sol.approach
-        scale = sol.approach - gap.min()
-        on = sol.force > 0
-        violation = max(np.abs(w[on]).max(initial=0.0), (-w[~on]).max(initial=0.0))
-        return float(violation / scale)
+        return PositionResult(points, gap, out.solution, line_load, pressure, out.residual, out.iterations)
 
 
 def analyse(model: LTCAModel, positions: int) -> LTCAResult:

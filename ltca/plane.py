@@ -26,8 +26,6 @@ from geometry.pair import PairGeometry
 
 #: Segments shorter than this fraction of the face width carry no point.
 MIN_SEGMENT = 1e-9
-#: Samples of the Weber datum depth along the path of contact.
-DEPTH_SAMPLES = 33
 
 
 @dataclass(frozen=True)
@@ -43,9 +41,6 @@ class PlaneOfAction:
     pinion_teeth : z1
     helix_sign : +1 (right-hand pinion) or -1: a line's z = +b/2 end is its most advanced
         point for +1, its least advanced for -1
-    depth_s : (m,) m, roll distances at which the Weber datum depths are given
-    pinion_depth, gear_depth : (m,) m, Weber datum depth of each tooth (distance from the
-        flank to the tooth centre line) at ``depth_s``
     """
 
     pinion_base_radius: float
@@ -58,9 +53,6 @@ class PlaneOfAction:
     face_width: float
     pinion_teeth: int
     helix_sign: int
-    depth_s: np.ndarray
-    pinion_depth: np.ndarray
-    gear_depth: np.ndarray
 
     def __post_init__(self) -> None:
         if not 0.0 < self.start < self.end < self.length:
@@ -103,10 +95,6 @@ class PlaneOfAction:
         """Roll angle (rad) on the gear drive flank: (T1T2 - s) / r_b2."""
         return (self.length - np.asarray(s)) / self.gear_base_radius
 
-    def depths(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Weber datum depths (m) of pinion and gear tooth at roll distances ``s``."""
-        return np.interp(s, self.depth_s, self.pinion_depth), np.interp(s, self.depth_s, self.gear_depth)
-
     def curvature_radii(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Flank curvature radii (m) of pinion and gear in the normal section across the line.
 
@@ -119,19 +107,12 @@ class PlaneOfAction:
 
 
 def plane_of_action(pair: PairGeometry) -> PlaneOfAction:
-    """The drive-side plane of action of a built pair (geometry.build_pair).
-
-    Weber datum depth of a tooth: distance of its drive-flank point from the tooth axis,
-    r sin(half-thickness angle), at the contact radius.
-    """
-    p, g = pair.pinion, pair.gear
-    rb1, rb2, length = p.base_radius_drive, g.base_radius_drive, pair.line_of_action_length_drive
-    s = np.linspace(pair.line_of_action_start_drive, pair.line_of_action_end_drive, DEPTH_SAMPLES)
-    r1, r2 = np.hypot(rb1, s), np.hypot(rb2, length - s)
+    """The drive-side plane of action of a built pair (geometry.build_pair)."""
+    p = pair.pinion
     return PlaneOfAction(
-        pinion_base_radius=rb1,
-        gear_base_radius=rb2,
-        length=length,
+        pinion_base_radius=p.base_radius_drive,
+        gear_base_radius=pair.gear.base_radius_drive,
+        length=pair.line_of_action_length_drive,
         start=pair.line_of_action_start_drive,
         end=pair.line_of_action_end_drive,
         base_pitch=pair.base_pitch_drive,
@@ -139,9 +120,6 @@ def plane_of_action(pair: PairGeometry) -> PlaneOfAction:
         face_width=p.face_width,
         pinion_teeth=p.teeth,
         helix_sign=1 if p.hand == "right" else -1,
-        depth_s=s,
-        pinion_depth=r1 * np.sin(p.half_thickness_angle("drive", r1)),
-        gear_depth=r2 * np.sin(g.half_thickness_angle("drive", r2)),
     )
 
 

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from scipy.optimize import nnls
 
-from ltca import hertz
+from fem.halfspace import patch_compliance
+from ltca import hertz, nearfield
 from ltca.solver import RTOL, solve_contact
 
 E, NU = 206e9, 0.3
@@ -54,58 +55,36 @@ def test_solver_warm_start_same_answer() -> None:
     assert warm.approach == pytest.approx(cold.approach, rel=1e-12)
 
 
-def _flamant_axis(s: np.ndarray, depth: float) -> np.ndarray:
-    """Displacement into a half-plane at depth ``depth`` on the axis x = 0 under a unit
-    surface line load at x = s (plane strain, Johnson Sec. 2.2), up to the rigid constant."""
-    r, th = np.hypot(s, depth), np.arctan2(-s, depth)
-    k = 2.0 * (1 + NU) * (1 - 2 * NU) / (math.pi * E)
-    ur = -(2 * (1 - NU**2) / (math.pi * E)) * np.cos(th) * np.log(r) + 0.5 * k * (np.cos(th) - th * np.sin(th))
-    ut = 2 * NU * (1 + NU) * np.sin(th) / (math.pi * E) + (2 * (1 - NU**2) / (math.pi * E)) * np.sin(th) * np.log(r) - 0.5 * k * th * np.cos(th)
-    return ur * np.cos(th) - ut * np.sin(th)
+def _resolved_cylinders(R: float, length: float, total: float, nx: int, ny: int, half: float):
+    """Two half-spaces pressed by a gap x^2 / (2R), tiled across (nx over +-half) and along (ny)
+    the contact, uniform pressure per tile (Boussinesq, closed form): the reference."""
+    hx, hy = 2 * half / nx, length / ny
+    x = -half + (np.arange(nx) + 0.5) * hx
+    y = -0.5 * length + (np.arange(ny) + 0.5) * hy
+    X, Y = (g.ravel() for g in np.meshgrid(x, y, indexing="ij"))
+    A = 2 * patch_compliance(X[:, None] - X[None, :], Y[:, None] - Y[None, :], hx, hy, hx, hy, E, NU)
+    sol = solve_contact(0.5 * (A + A.T), X**2 / (2 * R), total)
+    return x, hx, hy, sol.force.reshape(nx, ny) / (hx * hy), sol.approach
 
 
-def _log_antiderivative(t: np.ndarray) -> np.ndarray:
-    """t ln|t| - t (0 at t = 0)."""
-    return t * np.log(np.where(t == 0, 1.0, np.abs(t))) - t
-
-
-def _half_plane_matrix(x: np.ndarray, h: float, depth: float) -> np.ndarray:
-    """(n, n) m per N/m: surface displacement at x_i, relative to the datum at ``depth``,
-    under a uniform unit line load (N/m) spread over strip j of width h."""
-    lo, hi = x[None, :] - 0.5 * h - x[:, None], x[None, :] + 0.5 * h - x[:, None]
-    surface = -(2 * (1 - NU**2) / (math.pi * E)) * (_log_antiderivative(hi) - _log_antiderivative(lo)) / h - 2 * NU * (1 + NU) / (math.pi * E)
-    return surface - _flamant_axis(x, depth)[None, :]
-
-
-@pytest.mark.parametrize("strips", [81, 161])
-def test_hertz_cylinders_through_the_solver(strips: int) -> None:
-    """Two cylinders in line contact, the half-planes discretized across the contact: the
-    active-set solver gives Hertz's half-width and peak pressure, and the approach of the
-    datum points is Weber's formula (the local compliance the LTCA adds)."""
-    R1, R2, q, d1, d2 = 10e-3, 25e-3, 3e5, 3e-3, 4e-3
+def test_hertz_line_contact_resolved_against_theory_and_the_strip_model() -> None:
+    """Cylinders (R1 = 10, R2 = 25 mm) in line contact over 8 mm, resolved across the band:
+    the solver gives Hertz's half-width and pressure at mid-length, and the LTCA's strip
+    near field (ltca.nearfield, one strip across the band) gives the same approach."""
+    R1, R2, length, q = 10e-3, 25e-3, 8e-3, 3e5
     R = R1 * R2 / (R1 + R2)
     a = float(hertz.half_width(q, R, E, NU))
-    x = np.linspace(-1.6 * a, 1.6 * a, strips)
-    h = x[1] - x[0]
-    A = _half_plane_matrix(x, h, d1) + _half_plane_matrix(x, h, d2)  # m per N/m of strip load
-    A = 0.5 * (A + A.T)
-    gap = x**2 / (2 * R)
-    sol = solve_contact(A, gap, q)  # strip loads (N/m) summing to q
-    pressure = sol.force / h
-    on = np.flatnonzero(sol.force > 0)
-    a_num = 0.5 * (x[on[-1]] - x[on[0]]) + 0.5 * h
-    assert abs(a_num - a) <= h
-    p0 = float(hertz.max_pressure(q, R, E, NU))
-    assert pressure.max() == pytest.approx(p0, rel=0.02)
-    inside = np.abs(x) < 0.8 * a
-    np.testing.assert_allclose(pressure[inside], p0 * np.sqrt(1 - (x[inside] / a) ** 2), rtol=0.03)
-    approach = float(hertz.approach(q, R, d1, d2, E, NU))
-    assert sol.approach == pytest.approx(approach, rel=5e-3)
-
-
-def test_hertz_slope_is_derivative() -> None:
-    q = np.array([1e4, 1e5, 1e6])
-    args = (8e-3, 2e-3, 3e-3, E, NU)
-    step = 1e-6 * q
-    numeric = (hertz.approach(q + step, *args) - hertz.approach(q - step, *args)) / (2 * step)
-    np.testing.assert_allclose(hertz.approach_slope(q, *args), numeric, rtol=1e-6)
+    ny = 16
+    x, hx, hy, p, approach = _resolved_cylinders(R, length, q * length, 40, ny, 1.5 * a)
+    mid = p[:, ny // 2]
+    q_mid = mid.sum() * hx
+    a_mid = float(hertz.half_width(q_mid, R, E, NU))
+    on = np.flatnonzero(mid > 0)
+    assert abs(0.5 * (x[on[-1]] - x[on[0]] + hx) - a_mid) <= hx
+    assert mid.max() == pytest.approx(float(hertz.max_pressure(q_mid, R, E, NU)), rel=0.02)
+    along = -0.5 * length + (np.arange(ny) + 0.5) * hy
+    strips = nearfield.LineStrips(along, np.full(ny, hy), np.full(ny, R), np.zeros(ny, int), E, NU)
+    line = nearfield.solve(np.zeros((ny, ny)), np.zeros(ny), q * length, strips)
+    assert line.residual <= nearfield.RTOL
+    assert line.solution.approach == pytest.approx(approach, rel=0.01)
+    np.testing.assert_allclose(line.solution.force / hy, p.sum(axis=0) * hx, rtol=0.04)  # same end effects

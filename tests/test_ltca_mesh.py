@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from ltca.analysis import HERTZ_RTOL, LTCAModel, analyse
+from ltca.analysis import LTCAModel, analyse
+from ltca.nearfield import RTOL
 from ltca.compliance import body_matrix
 from ltca.modifications import Modifications, Relief, gaps
 from ltca.plane import ContactPoints, PlaneOfAction, contact_points
@@ -28,9 +29,7 @@ def standard_plane(z1: int, z2: int, mn: float, alpha_deg: float, beta_deg: floa
     end = math.sqrt((r1 + mn) ** 2 - rb1**2)
     start = length - math.sqrt((r2 + mn) ** 2 - rb2**2)
     beta_b = math.atan(math.tan(beta) * math.cos(alpha_t))
-    s = np.array([0.0, length])
-    depth = np.full(2, 1.5 * mn)
-    return PlaneOfAction(rb1, rb2, length, start, end, 2 * math.pi * rb1 / z1, beta_b, b, z1, 1, s, depth, depth)
+    return PlaneOfAction(rb1, rb2, length, start, end, 2 * math.pi * rb1 / z1, beta_b, b, z1, 1)
 
 
 def synthetic_model(plane: PlaneOfAction, *, tip_growth: float = 2.0, neighbour: float = 0.2, hertz: bool = True,
@@ -108,7 +107,7 @@ def test_equilibrium_complementarity_and_shares(plane: PlaneOfAction) -> None:
     forces = np.nansum(res.point_force, axis=1)
     np.testing.assert_allclose(forces, res.normal_force, rtol=1e-9)
     np.testing.assert_allclose(res.load_share.sum(axis=1), 1.0, rtol=1e-9)
-    assert (res.complementarity <= HERTZ_RTOL).all()
+    assert (res.complementarity <= RTOL).all()
     assert (np.nan_to_num(res.point_force) >= 0).all()
     np.testing.assert_allclose(res.pair_stiffness.sum(axis=1), res.mesh_stiffness, rtol=1e-9)
     np.testing.assert_allclose(res.mesh_stiffness * res.normal_approach, res.normal_force, rtol=1e-12)
