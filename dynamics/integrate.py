@@ -21,7 +21,7 @@ import numpy as np
 STATS: tuple[str, ...] = ("y_min", "y_max", "y_int", "y2_int", "F_max", "F_int")
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def accel(x, v, kap, e, de, fx, ks, cs, mu, g, f0, scal, a):
     """Write the scaled accelerations of (x, v) into ``a``; return the scaled mesh force.
 
@@ -48,7 +48,7 @@ def accel(x, v, kap, e, de, fx, ks, cs, mu, g, f0, scal, a):
     return force
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _hermite_extrema(y0, y1, d0, d1, h):
     """(min, max) over (0, h) of the cubic Hermite interpolant of values y and slopes d."""
     lo = min(y0, y1)
@@ -58,53 +58,51 @@ def _hermite_extrema(y0, y1, d0, d1, h):
     c1 = h * d0
     c2 = 3.0 * dy - h * (2.0 * d0 + d1)
     c3 = h * (d0 + d1) - 2.0 * dy
-    # p'(s) = c1 + 2 c2 s + 3 c3 s^2
+    # p'(s) = c1 + 2 c2 s + 3 c3 s^2 = qa s^2 + qb s + qc: its roots in (0, 1)
     qa, qb, qc = 3.0 * c3, 2.0 * c2, c1
-    roots = np.empty(2)
-    nr = 0
+    r0 = -1.0
+    r1 = -1.0
     if abs(qa) > 1e-300:
         disc = qb * qb - 4.0 * qa * qc
         if disc >= 0.0:
-            sq = np.sqrt(disc)
-            q = -0.5 * (qb + sq if qb >= 0.0 else qb - sq)
+            q = -0.5 * (qb + np.sqrt(disc) if qb >= 0.0 else qb - np.sqrt(disc))
             if q != 0.0:
-                roots[nr] = q / qa
-                nr += 1
-                roots[nr] = qc / q
-                nr += 1
+                r0 = q / qa
+                r1 = qc / q
     elif abs(qb) > 1e-300:
-        roots[0] = -qc / qb
-        nr = 1
-    for k in range(nr):
-        s = roots[k]
-        if 0.0 < s < 1.0:
-            p = y0 + s * (c1 + s * (c2 + s * c3))
-            lo = min(lo, p)
-            hi = max(hi, p)
+        r0 = -qc / qb
+    if 0.0 < r0 < 1.0:
+        p = y0 + r0 * (c1 + r0 * (c2 + r0 * c3))
+        lo = min(lo, p)
+        hi = max(hi, p)
+    if 0.0 < r1 < 1.0:
+        p = y0 + r1 * (c1 + r1 * (c2 + r1 * c3))
+        lo = min(lo, p)
+        hi = max(hi, p)
     return lo, hi
 
 
-@numba.njit(cache=True)
-def accumulate(row, y0, y1, d0, d1, f0, f1, h):
-    """Add the step from node 0 to node 1 (values y, slopes d, forces f, length h) to a
-    :data:`STATS` row."""
+@numba.njit(cache=True, inline="always")
+def accumulate(stats, k, y0, y1, d0, d1, f0, f1, h):
+    """Add the step from node 0 to node 1 (values y, slopes d, forces f, length h) to row
+    ``k`` of :data:`STATS` rows ``stats``."""
     lo, hi = _hermite_extrema(y0, y1, d0, d1, h)
-    row[0] = min(row[0], lo)
-    row[1] = max(row[1], hi)
-    row[2] += 0.5 * h * (y0 + y1)
-    row[3] += 0.5 * h * (y0 * y0 + y1 * y1)
-    row[4] = max(row[4], f0, f1)
-    row[5] += 0.5 * h * (f0 + f1)
+    stats[k, 0] = min(stats[k, 0], lo)
+    stats[k, 1] = max(stats[k, 1], hi)
+    stats[k, 2] += 0.5 * h * (y0 + y1)
+    stats[k, 3] += 0.5 * h * (y0 * y0 + y1 * y1)
+    stats[k, 4] = max(stats[k, 4], max(f0, f1))
+    stats[k, 5] += 0.5 * h * (f0 + f1)
 
 
-@numba.njit(cache=True)
-def _new_row(row):
-    row[0] = np.inf
-    row[1] = -np.inf
-    row[2] = 0.0
-    row[3] = 0.0
-    row[4] = -np.inf
-    row[5] = 0.0
+@numba.njit(cache=True, inline="always")
+def _new_row(stats, k):
+    stats[k, 0] = np.inf
+    stats[k, 1] = -np.inf
+    stats[k, 2] = 0.0
+    stats[k, 3] = 0.0
+    stats[k, 4] = -np.inf
+    stats[k, 5] = 0.0
 
 
 @numba.njit(cache=True)
@@ -141,7 +139,7 @@ def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poinc
                 y += g[i] * x[i]
                 dy += g[i] * v[i]
             if row_prev >= 0:
-                accumulate(stats[row_prev], y_prev, y, d_prev, dy, f_prev, f1, h[j - 1 if j > 0 else steps - 1])
+                accumulate(stats, row_prev, y_prev, y, d_prev, dy, f_prev, f1, h[j - 1 if j > 0 else steps - 1])
             if p >= hist_from and k < hist.shape[0]:
                 hist[k, 0] = y
                 hist[k, 1] = dy
@@ -150,7 +148,7 @@ def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poinc
             if last:
                 break
             if j == 0:
-                _new_row(stats[p])
+                _new_row(stats, p)
                 poincare[p, 0] = y
                 poincare[p, 1] = dy
             y_prev, d_prev, f_prev, row_prev = y, dy, f1, p
@@ -194,7 +192,7 @@ def history_stats(y, dy, force, h, n_periods, stats):
     """:data:`STATS` per period from node histories (y, y', F), each (n_periods * S + 1,)."""
     steps = h.size
     for p in range(n_periods):
-        _new_row(stats[p])
+        _new_row(stats, p)
         for j in range(steps):
             k = p * steps + j
-            accumulate(stats[p], y[k], y[k + 1], dy[k], dy[k + 1], force[k], force[k + 1], h[j])
+            accumulate(stats, p, y[k], y[k + 1], dy[k], dy[k + 1], force[k], force[k + 1], h[j])

@@ -3,46 +3,16 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from dynamics import analysis, integrate
 from dynamics.discretize import Numerics, discretize, period_grid
-from dynamics.model import GearPair, Impact, modes, reduce, stiffness_matrix
+from dynamics.model import Impact, modes, reduce, stiffness_matrix
 from dynamics.simulate import reference, simulate
+from dynamics.synthetic import SPEED, fit, pair
 from geometry.errors import InputError
-
-SPEED = 10000 * math.pi / 30  # rad/s
-
-
-def fit(mean: float, cos=(), sin=()) -> SimpleNamespace:
-    return SimpleNamespace(mean=mean, cos=np.asarray(cos, float), sin=np.asarray(sin, float))
-
-
-STIFFNESS = fit(7.0e8, [8e7, 2e7, 1e7], [3e7, -1e7, 5e6])
-
-
-def pair(**changes) -> GearPair:
-    """A 26/75-tooth pair like the paper's (Table 1 supports), synthetic stiffness."""
-    base = GearPair(
-        pinion_teeth=26,
-        mass=(0.55, 4.6),
-        inertia=(2.1e-4, 1.5e-2),
-        base_radius=(0.0254, 0.0733),
-        base_helix_angle=math.radians(20.2),
-        line_of_action_angle=math.radians(21.3),
-        axial_sign=1,
-        support_stiffness=(1.831e9, 1.831e9, 3.662e8, 2.458e9, 2.458e9, 4.085e8),
-        support_damping_ratio=0.1,
-        mesh_damping_ratio=0.1,
-        torque=100.0,
-        stiffness=STIFFNESS,
-        impact=Impact(force=500.0, duration=6e-5, tau=0.3, speed=SPEED),
-    )
-    return replace(base, **changes)
 
 
 def test_constant_stiffness_steady_force_is_static_normal_load() -> None:
@@ -261,10 +231,10 @@ def test_hermite_extrema_exact_for_cubics() -> None:
     t0, t1 = -1.0, 1.0
     p = lambda t: t**3 - t  # noqa: E731
     dp = lambda t: 3 * t**2 - 1  # noqa: E731
-    row = np.array([np.inf, -np.inf, 0, 0, -np.inf, 0])
-    integrate.accumulate(row, p(t0), p(t1), dp(t0), dp(t1), 0.0, 0.0, t1 - t0)
-    assert row[0] == pytest.approx(-2 / (3 * math.sqrt(3)), rel=1e-12)
-    assert row[1] == pytest.approx(2 / (3 * math.sqrt(3)), rel=1e-12)
+    stats = np.array([[np.inf, -np.inf, 0, 0, -np.inf, 0]])
+    integrate.accumulate(stats, 0, p(t0), p(t1), dp(t0), dp(t1), 0.0, 0.0, t1 - t0)
+    assert stats[0, 0] == pytest.approx(-2 / (3 * math.sqrt(3)), rel=1e-12)
+    assert stats[0, 1] == pytest.approx(2 / (3 * math.sqrt(3)), rel=1e-12)
 
 
 def test_periodicity_classifier_on_known_sequences() -> None:

@@ -139,31 +139,43 @@ def _window(r: Response, first: int, periods: int) -> slice:
     return slice(first * s, (first + periods) * s + 1)
 
 
+def _label(case: Case, res: DynamicsResult, impact: bool) -> str:
+    return f"{case.name}, {res.speed * 30 / math.pi:.0f} rpm, {'with' if impact else 'without'} meshing-in impact"
+
+
+def _figures(case: Case, res: DynamicsResult, out: Path, spectrum: tuple[np.ndarray, np.ndarray, list], freq: np.ndarray, shapes: np.ndarray) -> list[str]:
+    """Write the stage's figures; their file names."""
+    with_impact = res.system.pair.impact is not None
+    runs = {"with": (res.response, res.steady)} if with_impact else {}
+    runs["without"] = (res.without_impact, res.steady_without)
+    files, loads = [], {}
+    for kind, (r, steady) in runs.items():
+        first = int(steady["settled_after_periods"])
+        show = _window(r, first, min(case.dynamics.history_periods, case.dynamics.periods - first))
+        name = "response.png" if kind == next(iter(runs)) else "response_without_impact.png"
+        fig = plots.response_figure(r.t[show], r.y[show], r.dy[show], r.poincare[first:], _label(case, res, kind == "with"))
+        files.append(save_figure(out / name, fig))
+        loads[f"{kind} impact"] = (r.t[show], r.force[show])
+    files.append(save_figure(out / "load.png", plots.load_figure(loads, res.system.static_load, f"dynamic mesh load, {case.name}")))
+    f, amp, lines = spectrum
+    title = f"displacement spectrum, {_label(case, res, with_impact)}"
+    files.append(save_figure(out / "spectrum.png", plots.spectrum_figure(f, amp, res.response.discrete.mesh_frequency, lines, freq, title)))
+    files.append(save_figure(out / "modes.png", plots.modes_figure(freq, shapes, DOF_NAMES)))
+    return files
+
+
 def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
-    """Simulate, write response.npz, modes.npz and the figures; the JSON summary."""
+    """Simulate; write response.npz, modes.npz, summary.json and the figures; the summary."""
     res = result(case, ctx)
     system, r, bare = res.system, res.response, res.without_impact
     out = ctx.stage_dir(case, "dynamics")
     freq, shapes = modes(system)
     first = int(res.steady["settled_after_periods"])
-    shown = min(case.dynamics.history_periods, case.dynamics.periods - first)
     win = _window(r, first, case.dynamics.periods - first)
-    tu, yu = analysis.uniform(r.t[win], r.y[win], r.dy[win], SPECTRUM_SAMPLES, r.period)
+    _, yu = analysis.uniform(r.t[win], r.y[win], r.dy[win], SPECTRUM_SAMPLES, r.period)
     f, amp = analysis.spectrum(yu, r.period / SPECTRUM_SAMPLES)
     lines = analysis.harmonic_amplitudes(f, amp, r.discrete.mesh_frequency, HARMONICS)
-    with_impact = system.pair.impact is not None
-    label = f"{case.name}, {res.speed * 30 / math.pi:.0f} rpm, {'with' if with_impact else 'without'} meshing-in impact"
-    files = []
-    show = _window(r, first, shown)
-    files.append(save_figure(out / "response.png", plots.response_figure(r.t[show], r.y[show], r.dy[show], r.poincare[first:], label)))
-    first_bare = int(res.steady_without["settled_after_periods"])
-    bare_show = _window(bare, first_bare, min(shown, case.dynamics.periods - first_bare))
-    loads = {"without impact": (bare.t[bare_show], bare.force[bare_show])}
-    if with_impact:
-        loads["with impact"] = (r.t[show], r.force[show])
-    files.append(save_figure(out / "load.png", plots.load_figure(loads, system.static_load, f"dynamic mesh load, {case.name}")))
-    files.append(save_figure(out / "spectrum.png", plots.spectrum_figure(f, amp, r.discrete.mesh_frequency, lines, freq, f"displacement spectrum, {label}")))
-    files.append(save_figure(out / "modes.png", plots.modes_figure(freq, shapes, DOF_NAMES)))
+    files = _figures(case, res, out, (f, amp, lines), freq, shapes)
     atomic_write_npz(out / "response.npz", {
         "t_s": r.t, "y_m": r.y, "dy_m_per_s": r.dy, "force_N": r.force, "poincare": r.poincare, "stats": r.stats,
         "t_without_impact_s": bare.t, "y_without_impact_m": bare.y, "force_without_impact_N": bare.force,
@@ -181,17 +193,16 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
         "largest_step_s": float(grid.h.max() / system.w_n),
         "integrator": "RK4, fixed steps, pulse start/end on step boundaries",
     })
-    summary = {
+    summary = common.to_jsonable({
         **in_units(res.steady),
         "natural_frequencies_hz": freq,
         "mesh_frequency_hz": r.discrete.mesh_frequency,
-        "impact": with_impact,
+        "impact": system.pair.impact is not None,
         "mesh_harmonics": [{"harmonic": h, "frequency_hz": fh, "amplitude_um": a * 1e6} for h, fh, a in lines],
         "without_impact": in_units(res.steady_without),
         "model": model,
         "files": sorted(files + ["summary.json"]),
-    }
-    summary = common.to_jsonable(summary)
+    })
     atomic_write_json(out / "summary.json", summary)
     return summary
 

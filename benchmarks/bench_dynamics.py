@@ -1,0 +1,114 @@
+"""Dynamics benchmark: compiled RK4 against solve_ivp, and a batched speed sweep.
+
+    .venv/bin/python benchmarks/bench_dynamics.py [--periods N] [--speeds M] [--sweep-periods P]
+
+The pair is dynamics.synthetic (paper-sized, synthetic stiffness, meshing-in impact on).
+Figures, measured side by side in this run:
+1. One simulation of N (1000) mesh periods: steady peak-to-peak displacement (last half)
+   against a truth (RK4 at 8x the default resolution, itself 4th-order convergent and
+   checked against solve_ivp in tests). Baseline: solve_ivp(RK45, rtol=1e-8, atol=1e-8
+   on the scaled state), restarted at the pulse kinks. The RK4 is timed at the coarsest
+   resolution of a ladder whose pp error is <= the baseline's, and at the default.
+2. Sweep of M (1000) speeds x P (300) periods, batched and parallel (numba prange) on all
+   cores, and the same batch on one thread.
+Compile time is excluded (a warm-up run first; the compile is cached on disk anyway).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numba
+import numpy as np
+
+from dynamics import analysis
+from dynamics.discretize import Numerics, discretize
+from dynamics.model import reduce
+from dynamics.simulate import reference, simulate, sweep
+from dynamics.synthetic import SPEED, pair
+
+DEFAULT = Numerics()
+
+
+def scaled(factor: float) -> Numerics:
+    """Default resolution times ``factor`` (steps per natural period, pulse and harmonic)."""
+    return Numerics(
+        steps_per_natural_period=DEFAULT.steps_per_natural_period * factor,
+        steps_per_pulse=max(2, round(DEFAULT.steps_per_pulse * factor)),
+        steps_per_harmonic=max(2, round(DEFAULT.steps_per_harmonic * factor)),
+    )
+
+
+def timed(fn, repeats: int) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), out
+
+
+def steady_pp(r) -> float:
+    """Peak-to-peak displacement over the last half of the run, m."""
+    st = r.stats[r.stats.shape[0] // 2 :]
+    return float(st[:, 1].max() - st[:, 0].min())
+
+
+def single(periods: int) -> None:
+    system = reduce(pair())
+    simulate(system, SPEED, 4)  # compile / load the cache
+    truth = steady_pp(simulate(system, SPEED, periods, scaled(8.0)))
+    t_ivp, ivp = timed(lambda: reference(system, SPEED, periods, scaled(8.0), method="RK45", rtol=1e-8, atol=1e-8), 1)
+    e_ivp = abs(steady_pp(ivp) - truth)
+    print(f"1. one simulation, {periods} mesh periods, 10000 rpm, impact on; steady pp (truth) {truth * 1e6:.6f} um")
+    print(f"   baseline solve_ivp RK45 rtol 1e-8: {t_ivp:8.3f} s   pp error {e_ivp:.2e} m")
+    chosen = None
+    for factor in (0.25, 0.5, 1.0, 2.0, 2.8, 4.0, 5.6):
+        num = scaled(factor)
+        t, r = timed(lambda: simulate(system, SPEED, periods, num), 5)
+        err = abs(steady_pp(r) - truth)
+        mark = ""
+        if chosen is None and err <= e_ivp:
+            chosen, mark = (factor, t, err), "  <- coarsest with error <= baseline"
+        print(f"   RK4 x{factor:<4} ({r.discrete.grid.steps:4d} steps/period): {t * 1e3:8.2f} ms   pp error {err:.2e} m   "
+              f"speed-up {t_ivp / t:8.0f}x{mark}")
+    if chosen is None:
+        print("   no RK4 resolution of the ladder reached the baseline's accuracy")
+    else:
+        print(f"   => at equal accuracy: {t_ivp / chosen[1]:.0f}x faster than solve_ivp (target >= 200x)")
+
+
+def sweep_bench(n_speeds: int, periods: int) -> None:
+    system = reduce(pair())
+    rpm = np.linspace(1000.0, 21000.0, n_speeds)
+    speeds = rpm * np.pi / 30
+    sweep(system, speeds[:4], 8)  # compile / load the cache
+    t_disc, _ = timed(lambda: [discretize(system, w, DEFAULT) for w in speeds], 1)
+    threads = numba.get_num_threads()
+    t_all, sw = timed(lambda: sweep(system, speeds, periods), 3)
+    t_an, _ = timed(lambda: [analysis.steady(sw.poincare[i], sw.stats[i], sw.periods_s[i], system.static_load, 1e-6, 1e-3) for i in range(n_speeds)], 1)
+    numba.set_num_threads(1)
+    t_one, _ = timed(lambda: sweep(system, speeds, periods), 1)
+    numba.set_num_threads(threads)
+    steps = int(sw.steps.sum()) * periods
+    print(f"2. sweep {n_speeds} speeds ({rpm[0]:.0f}-{rpm[-1]:.0f} rpm) x {periods} periods = {steps / 1e6:.1f} M RK4 steps")
+    print(f"   batch on {threads} threads: {t_all:6.2f} s (median of 3; of which tables/grids {t_disc:.2f} s)   target <= 10 s")
+    print(f"   same batch on 1 thread:    {t_one:6.2f} s   parallel speed-up {t_one / t_all:.2f}x")
+    print(f"   steady analysis of all speeds (settling, metrics, periodicity): {t_an:.2f} s")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--periods", type=int, default=1000)
+    parser.add_argument("--speeds", type=int, default=1000)
+    parser.add_argument("--sweep-periods", type=int, default=300)
+    args = parser.parse_args()
+    print(f"machine: {numba.config.NUMBA_NUM_THREADS} numba threads")
+    single(args.periods)
+    sweep_bench(args.speeds, args.sweep_periods)
+
+
+if __name__ == "__main__":
+    main()
