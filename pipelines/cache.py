@@ -103,6 +103,8 @@ def _db_error(exc: sqlite3.Error) -> CacheError:
     text = str(exc)
     if "locked" in text or "busy" in text:
         return CacheError(f"database stayed locked for {BUSY_TIMEOUT_S:g} s by another process")
+    if "unable to open" in text or "readonly" in text:
+        return CacheError(f"cannot open or write the file ({text}); check its folder's permissions or choose another --cache")
     return CacheError(f"not a readable SQLite database ({text}); delete it or choose another --cache")
 
 
@@ -164,7 +166,10 @@ class _Database:
         self.conn: sqlite3.Connection | None = None
 
     def __enter__(self) -> sqlite3.Connection:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise CacheError(f"cannot create its folder ({exc.strerror})") from None
         try:
             self.conn = sqlite3.connect(self.path, timeout=BUSY_TIMEOUT_S, isolation_level=None)
             if not _check_header(self.conn):

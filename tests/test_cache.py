@@ -261,3 +261,12 @@ def test_pickled_entry_with_valid_checksum_is_refused(tmp_path: Path) -> None:
         conn.execute("UPDATE entries SET blob=?, sha256=?", (blob, hashlib.sha256(blob).hexdigest()))
     with pytest.raises(CacheError, match="not a plain .npz"):
         fetch(db, "k", INPUTS, Counter())
+
+
+def test_unwritable_location_is_a_cache_error(tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    with pytest.raises(CacheError, match="cannot create its folder"):
+        fetch(blocker / "c.sqlite", "k", {}, Counter())
+    with pytest.raises(CacheError, match="folder, not a cache file"):
+        fetch(tmp_path, "k", {}, Counter())
