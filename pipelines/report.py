@@ -313,16 +313,239 @@ def table_3(cases: dict[float, Any], ctx: Any) -> str:
     return section("Table 3: contact ratios against the drive-side pressure angle", fig, table(rows), notes)
 
 
+#: Mesh periods drawn in the stiffness figures.
+STIFFNESS_PERIODS = 3
+
+
+def _label(case: Any) -> str:
+    a, c = drive_angle_deg(case), float(case.raw["rack"]["pressure_angle_coast_deg"])
+    return f"{a:g}/{c:g} deg" + (" (symmetric)" if a == c else "")
+
+
+def _stiffness_figure(title: str, cases: dict[float, Any], ctx: Any) -> tuple[Figure, list[Row], dict[float, dict[str, float]]]:
+    """Fitted K_m(tau) of each case with its LTCA samples; rows of mean and peak-to-peak; metrics by angle."""
+    import numpy as np
+
+    from pipelines.commands import ltca as ltca_stage
+    from pipelines.commands import stiffness as stiffness_stage
+    from pipelines.study import stiffness_metrics
+
+    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    tau = np.linspace(0.0, STIFFNESS_PERIODS, 200 * STIFFNESS_PERIODS)
+    rows, metrics = [], {}
+    for a, case in sorted(cases.items()):
+        fit = stiffness_stage.result(case, ctx)
+        samples = ltca_stage.result(case, ctx)
+        (line,) = ax.plot(tau, fit.stiffness(tau % 1.0), lw=1.2, label=_label(case))
+        ts = np.concatenate([samples.tau + k for k in range(STIFFNESS_PERIODS)])
+        ax.plot(ts, np.tile(samples.mesh_stiffness, STIFFNESS_PERIODS), "o", ms=3, color=line.get_color())
+        metrics[a] = m = stiffness_metrics(case, fit)
+        rows.append(Row.of(f"mean stiffness, {_label(case)}", "mean_stiffness", a, m["mean_stiffness"]))
+        rows.append(Row.of(f"peak-to-peak stiffness, {_label(case)}", "stiffness_fluctuation", a, m["stiffness_fluctuation"]))
+    ax.set(xlabel="mesh phase tau (mesh periods)", ylabel="mesh stiffness K_m (N/m)", title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig, rows, metrics
+
+
+_FIT_NOTE = "Lines: the periodic (Fourier) fit the dynamics uses; dots: the LTCA positions it is fitted to."
+
+
+def fig_3(cases: dict[float, Any], ctx: Any) -> str:
+    """Fig. 3: K_m of the symmetric 20/20 and the asymmetric 25/20 pair."""
+    chosen = {a: c for a, c in cases.items() if a in (20.0, 25.0)}
+    if not chosen:
+        return ""
+    title = "Fig. 3: mesh stiffness, symmetric and asymmetric pair"
+    fig, rows, m = _stiffness_figure(title, chosen, ctx)
+    notes = [f"Paper: {paper.CLAIMS['Fig. 3']}.", _FIT_NOTE]
+    if len(m) == 2:
+        notes.append(f"Ours: mean 25/20 over 20/20 = {m[25.0]['mean_stiffness'] / m[20.0]['mean_stiffness']:.3f}, "
+                     f"peak-to-peak 25/20 over 20/20 = {m[25.0]['stiffness_fluctuation'] / m[20.0]['stiffness_fluctuation']:.3f} "
+                     "(the paper's claim: > 1 and < 1).")
+    return section(title, fig, table(rows), notes)
+
+
+def fig_6(cases: dict[float, Any], ctx: Any) -> str:
+    """Fig. 6: K_m for drive pressure angles 25-40 deg."""
+    chosen = {a: c for a, c in cases.items() if a >= 25.0}
+    if not chosen:
+        return ""
+    title = "Fig. 6: mesh stiffness against the drive-side pressure angle"
+    fig, rows, m = _stiffness_figure(title, chosen, ctx)
+    trend = ", ".join(f"{a:g} deg: {v['mean_stiffness']:.3g} / {v['stiffness_fluctuation']:.3g}" for a, v in sorted(m.items()))
+    notes = [f"Paper: {paper.CLAIMS['Fig. 6']}.", f"Ours, mean / peak-to-peak (N/m): {trend}.", _FIT_NOTE]
+    return section(title, fig, table(rows), notes)
+
+
+@dataclass(frozen=True)
+class Motion:
+    """A steady response read back from the dynamics stage's files (SI).
+
+    t, y, dy : shown window of the time history (s, m, m/s); force : (N) over it
+    poincare : (k, 2) settled Poincare points (m, m/s); steady : the stage's summary
+    numbers for this run (``displacement_pp_um``, ``poincare_spread_um``, ...)
+    """
+
+    t: Any
+    y: Any
+    dy: Any
+    force: Any
+    poincare: Any
+    steady: dict[str, Any]
+
+
+def motion(case: Any, ctx: Any, impact: bool) -> Motion:
+    """The with- or without-impact run of ``case`` from ``<runs>/<case>/dynamics/``.
+
+    The stage stores no velocity of the run without impact: it is the finite-difference
+    derivative of the stored displacement, and that run's Poincare points are its samples at
+    the starts of the mesh periods.
+    """
+    import json
+
+    import numpy as np
+
+    from pipelines.io import read_npz
+
+    folder = ctx.stage_dir(case, "dynamics")
+    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    data = read_npz(folder / "response.npz")
+    period = 1.0 / summary["mesh_frequency_hz"]
+    steady = summary if impact else summary["without_impact"]
+    first = int(steady["settled_after_periods"])
+    if impact:
+        t, y, dy, force = data["t_s"], data["y_m"], data["dy_m_per_s"], data["force_N"]
+        poincare = data["poincare"][first:]
+    else:
+        t, y, force = data["t_without_impact_s"], data["y_without_impact_m"], data["force_without_impact_N"]
+        dy = np.gradient(y, t)
+        starts = t[0] + period * np.arange(first, int(round((t[-1] - t[0]) / period)))
+        poincare = np.column_stack([np.interp(starts, t, y), np.interp(starts, t, dy)])
+    t0 = t[0] + first * period
+    keep = (t >= t0 - 1e-12 * period) & (t <= t0 + case.dynamics.history_periods * period)
+    return Motion(t[keep], y[keep], dy[keep], force[keep], poincare, steady)
+
+
+def _response_grid(title: str, motions: Sequence[tuple[str, Motion]]) -> Figure:
+    """One row per case: a time history, b phase portrait, c Poincare map (the paper's layout)."""
+    fig, axes = plt.subplots(len(motions), 3, figsize=(12.0, 2.9 * len(motions)), squeeze=False, constrained_layout=True)
+    for (label, m), (a, b, c) in zip(motions, axes):
+        a.plot((m.t - m.t[0]) * 1e3, m.y * 1e6, lw=0.8)
+        a.set(xlabel="time (ms)", ylabel="displacement (um)", title=f"{label}: a - time history")
+        b.plot(m.y * 1e6, m.dy * 1e3, lw=0.6)
+        b.set(xlabel="displacement (um)", ylabel="velocity (mm/s)", title="b - phase portrait")
+        c.plot(m.poincare[:, 0] * 1e6, m.poincare[:, 1] * 1e3, ".", ms=3)
+        c.set(xlabel="displacement (um)", ylabel="velocity (mm/s)", title="c - Poincare map")
+    fig.suptitle(title)
+    return fig
+
+
+def _dynamics_section(title: str, cases: dict[float, Any], ctx: Any, impact: bool, claim_keys: Sequence[str]) -> str:
+    chosen = sorted(cases.items())
+    if not chosen:
+        return ""
+    motions = [(a, c, motion(c, ctx, impact)) for a, c in chosen]
+    rows = []
+    for a, c, m in motions:
+        rows.append(Row.of(f"peak-to-peak displacement, {_label(c)}", "pp_displacement", a, m.steady["displacement_pp_um"] * 1e-6, impact))
+        rows.append(Row.of(f"Poincare spread, {_label(c)}", "poincare_spread", a, m.steady["poincare_spread_um"] * 1e-6, impact))
+    fig = _response_grid(title, [(_label(c), m) for _, c, m in motions])
+    state = ", ".join(f"{_label(c)}: {m.steady['periodicity']}" for _, c, m in motions)
+    notes = [*(f"Paper, {k}: {paper.CLAIMS[k]}." for k in claim_keys), f"Ours, periodicity of the settled response: {state}.",
+             "Displacement: delta_12 along the line of action (Eq. 11), after the transient has settled; "
+             f"{'with' if impact else 'without'} the meshing-in impact."]
+    return section(title, fig, table(rows), notes)
+
+
+def fig_4_5(cases: dict[float, Any], ctx: Any) -> str:
+    """Figs. 4-5: symmetric vs asymmetric pair, without impact."""
+    return _dynamics_section("Figs. 4-5: dynamic response, symmetric 20/20 and asymmetric 25/20 (no impact)",
+                             {a: c for a, c in cases.items() if a in (20.0, 25.0)}, ctx, False, ["Figs. 4-5"])
+
+
+def fig_7_9(cases: dict[float, Any], ctx: Any) -> str:
+    """Figs. 7-9: 30, 35, 40 deg without impact."""
+    return _dynamics_section("Figs. 7-9: dynamic response at 30, 35 and 40 deg (no impact)",
+                             {a: c for a, c in cases.items() if a in (30.0, 35.0, 40.0)}, ctx, False, ["Figs. 7-9"])
+
+
+def fig_11_14(cases: dict[float, Any], ctx: Any) -> str:
+    """Figs. 11-14: 25-40 deg with the meshing-in impact."""
+    return _dynamics_section("Figs. 11-14: dynamic response with the meshing-in impact, 25-40 deg",
+                             {a: c for a, c in cases.items() if a >= 25.0}, ctx, True, ["Figs. 11-14"])
+
+
+def fig_10(cases: dict[float, Any], ctx: Any) -> str:
+    """Fig. 10: dynamic mesh load with impact, 25-40 deg; F_s against the paper's peak impact load."""
+    from pipelines.commands import impact as impact_stage
+
+    chosen = sorted((a, c) for a, c in cases.items() if a >= 25.0)
+    if not chosen:
+        return ""
+    title = "Fig. 10: dynamic mesh load with the meshing-in impact"
+    fig, ax = plt.subplots(figsize=(8.0, 4.2))
+    rows = []
+    for a, c in chosen:
+        m = motion(c, ctx, True)
+        ax.plot((m.t - m.t[0]) * 1e3, m.force, lw=0.8, label=_label(c))
+        rec = impact_stage.result(c, ctx)
+        rows.append(Row.of(f"impact force F_s (Eq. 9), {_label(c)}", "peak_impact_load", a, float(rec.impact_force), True))
+        rows.append(Row(f"peak dynamic mesh load, {_label(c)}", "peak_impact_load", m.steady["dynamic_load_max_N"]))
+    ax.set(xlabel="time (ms)", ylabel="normal mesh load (N)", title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    notes = [f"Paper: {paper.CLAIMS['Fig. 10']}.",
+             "The paper's 'peak meshing impact' is compared with the impact force F_s of Eq. 9 (our reading); the peak "
+             "of the total dynamic mesh load (static load + vibration + pulse) is shown beside it without a paper value."]
+    return section(title, fig, table(rows), notes)
+
+
+def fig_15(cases: dict[float, Any], ctx: Any) -> str:
+    """Fig. 15: vibration amplitude with and without impact against the drive pressure angle."""
+    chosen = sorted(cases.items())
+    if not chosen:
+        return ""
+    amp = {flag: [motion(c, ctx, flag).steady["displacement_pp_um"] for _, c in chosen] for flag in (False, True)}
+    angles = [a for a, _ in chosen]
+    fig = _against_angle(
+        "Fig. 15: vibration amplitude with and without meshing impact", "peak-to-peak displacement (um)",
+        {"without impact": (angles, amp[False]), "with impact": (angles, amp[True])},
+        {"without impact": _paper_series("pp_displacement", False, 1e6), "with impact": _paper_series("pp_displacement", True, 1e6)},
+    )
+    rows = [Row.of(f"peak-to-peak, {'with' if flag else 'without'} impact, {a:g} deg", "pp_displacement", a, v * 1e-6, flag)
+            for flag in (False, True) for a, v in zip(angles, amp[flag])]
+    least = {flag: angles[min(range(len(angles)), key=amp[flag].__getitem__)] for flag in (False, True)}
+    gain = ", ".join(f"{a:g}: {w / wo:.2f}" for a, w, wo in zip(angles, amp[True], amp[False]) if wo > 0)
+    notes = [f"Paper: {paper.CLAIMS['Fig. 15']}.",
+             f"Ours: least amplitude at {least[False]:g} deg without impact and {least[True]:g} deg with impact "
+             f"(among the cases run); with/without ratio by angle: {gain}."]
+    return section("Fig. 15: vibration amplitude with and without the meshing-in impact", fig, table(rows), notes)
+
+
 #: Section builders of the paper report, in the paper's order: (cases by drive angle, ctx) -> HTML.
-PAPER_SECTIONS: tuple[Callable[[dict[float, Any], Any], str], ...] = (table_3,)
+#: Each with the stages whose outputs it reads; it is built only when they all ran.
+PAPER_SECTIONS: tuple[tuple[Callable[[dict[float, Any], Any], str], tuple[str, ...]], ...] = (
+    (table_3, ("geometry",)),
+    (fig_3, ("ltca", "stiffness")),
+    (fig_4_5, ("dynamics",)),
+    (fig_6, ("ltca", "stiffness")),
+    (fig_7_9, ("dynamics",)),
+    (fig_10, ("impact", "dynamics")),
+    (fig_11_14, ("dynamics",)),
+    (fig_15, ("dynamics",)),
+)
 
 
 def paper_report(cases: Sequence[Any], runs: Sequence[Any], ctx: Any) -> str:
     """The paper case-study report (HTML) for the cases that ran through.
 
-    cases : loaded cases; runs : their :class:`pipelines.orchestrate.CaseRun`; ctx : StageContext
+    cases : loaded cases; runs : their :class:`pipelines.orchestrate.CaseRun`; ctx : StageContext.
+    A section whose stages were not run is listed as not built; a section that fails shows
+    its error and the others are still built.
     """
     ok = {drive_angle_deg(c): c for c, r in zip(cases, runs) if r.ok}
+    ran = set.intersection(*({s.stage for s in r.stages} for r in runs if r.ok)) if ok else set()
     failed = [r for r in runs if not r.ok]
     intro = [
         "Reproduction of the case study of 'Influence of Pressure Angle on the Dynamic Characteristics of Asymmetric "
@@ -330,7 +553,18 @@ def paper_report(cases: Sequence[Any], runs: Sequence[Any], ctx: Any) -> str:
         "them, and ratio = ours / paper. Nothing is tuned to the paper's numbers.",
         f"Cases: {', '.join(c.name for c in cases)}." + (f" Failed: {', '.join(f'{r.name} ({r.error})' for r in failed)}." if failed else ""),
     ]
-    parts = [builder(ok, ctx) for builder in PAPER_SECTIONS]
+    parts, skipped = [], []
+    for builder, needs in PAPER_SECTIONS:
+        name = (builder.__doc__ or builder.__name__).split(":")[0]
+        if not set(needs) <= ran:
+            skipped.append(f"{name} (needs {', '.join(sorted(set(needs) - ran))})")
+            continue
+        try:
+            parts.append(builder(ok, ctx))
+        except Exception as exc:  # noqa: BLE001 - one broken figure must not lose the report
+            parts.append(section(f"{name}: not built", None, f"<p>{html.escape(type(exc).__name__)}: {html.escape(str(exc))}</p>"))
+    if skipped:
+        intro.append("Not built (stages not run): " + "; ".join(skipped) + ".")
     parts.append(section("Assumptions", None, assumptions(cases)))
     parts.append(section("Run", None, run_table(runs)))
     return page("asymgear: paper case study", intro, parts)
