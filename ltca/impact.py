@@ -8,9 +8,9 @@ T2 = (r_b1, -L), gear centre O2 = (r_b1 + r_b2, -L), L = |T1 T2| = a sin(alpha_w
 
 Off-line meshing-in: under load the engaged pairs deflect; the gear lags its rigid
 position by the loaded transmission error. The entering pair then overlaps by
-``approach`` (m, transverse, along the line of action): the loaded TE at the meshing-in
-instant less the entering pair's own flank deviation there (pitch deviation, tip
-relief). Its flanks touch before the theoretical start B (the gear tip circle on the line
+``approach`` (m, transverse, along the line of action): the rigid approach of the other
+engaged pairs at the meshing-in instant (for a helical pair the loaded TE there) less the
+entering pair's own flank deviation (pitch deviation, tip relief). Its flanks touch before the theoretical start B (the gear tip circle on the line
 of action): the gear's tip corner meets the pinion flank at D, off the line of action.
 The contact normal at D is the pinion flank's normal, tangent to the pinion base circle;
 it makes the angle theta with the line of action, and passes at ``r'_b2`` (the equivalent
@@ -131,7 +131,7 @@ def mesh_in_point(r_b1: float, r_b2: float, r_a2: float, centre_distance: float,
     r_a2 : m, gear tip radius
     centre_distance : m
     approach : m, overlap of the entering pair along the transverse line of action
-        (loaded TE at the meshing-in instant less the pair's own flank deviation); <= 0
+        (rigid approach of the other pairs less the pair's own flank deviation); <= 0
         means the pair meets on the line of action at B (no impact)
     """
     mesh = _Mesh(r_b1, r_b2, r_a2, centre_distance)
