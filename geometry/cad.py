@@ -7,7 +7,7 @@ import math
 import os
 import sys
 import tempfile
-from typing import Iterator
+from typing import Iterator, Sequence
 
 import numpy as np
 
@@ -63,42 +63,68 @@ def _pieces(gear: GearGeometry, n_involute: int, n_fillet: int) -> list[np.ndarr
     return [prof.points[a : b + 1] for a, b in zip(cuts[:-1], cuts[1:])]
 
 
-def step_bytes(gear: GearGeometry, n_involute: int = 30, n_fillet: int = 12, n_sections: int = 5, scale: float = 1e3) -> bytes:
-    """STEP file (bytes) of the whole helical gear with its bore, coordinates times ``scale`` (m -> mm).
+def boundary_runs(gear: GearGeometry, n_involute: int, n_fillet: int, offsets: Sequence[int] | None = None) -> list[np.ndarray]:
+    """Closed transverse boundary as smooth runs of points (m), each ending where the next starts.
 
-    Each smooth run of the profile (fillet + root, involute, tip land) is a spline; the solid
-    is lofted (OCC ThruSections) through ``n_sections`` turned copies of the outline along
-    the face width, then the bore cylinder is cut out.
+    Whole gear (``offsets=None``): the outer outline, clockwise (the bore is cut separately).
+    Sector of consecutive teeth ``offsets``: their outline, a radial line down to
+    ``gear.inner_radius``, the inner arc back, and a radial line up to the start.
     """
     pieces = _pieces(gear, n_involute, n_fillet)
     pitch_angle = 2 * math.pi / gear.teeth
+    ks = range(0, -gear.teeth, -1) if offsets is None else sorted(set(int(k) for k in offsets), reverse=True)
+    runs = [rotate(run, k * pitch_angle) for k in ks for run in pieces]
+    if offsets is not None:
+        start, end = runs[0][0], runs[-1][-1]
+        a0, a1 = math.atan2(start[1], start[0]), math.atan2(end[1], end[0])
+        a0 += 2 * math.pi * (a0 < a1)
+        ri = gear.inner_radius
+        arc = ri * np.stack([np.cos(t := np.linspace(a1, a0, max(8, 4 * len(ks)))), np.sin(t)], axis=-1)
+        runs += [np.array([end, arc[0]]), arc, np.array([arc[-1], start])]
+    return runs
+
+
+def step_bytes(
+    gear: GearGeometry,
+    n_involute: int = 30,
+    n_fillet: int = 12,
+    n_sections: int = 5,
+    offsets: Sequence[int] | None = None,
+    scale: float = 1e3,
+) -> bytes:
+    """STEP file (bytes) of the whole helical gear with its bore, or of a sector of teeth
+    ``offsets`` down to the inner radius; coordinates times ``scale`` (m -> mm).
+
+    Each smooth run of the boundary (:func:`boundary_runs`) is a spline; the solid is lofted
+    (OCC ThruSections) through ``n_sections`` turned copies along the face width; for the
+    whole gear the bore cylinder is then cut out. The loft re-approximates the sections:
+    its volume is within about 1e-3 of the exact section integral (a few um on the flanks);
+    use :meth:`GearGeometry.surface` for exact flank points.
+    """
+    runs = boundary_runs(gear, n_involute, n_fillet, offsets)
     z = np.linspace(-0.5 * gear.face_width, 0.5 * gear.face_width, n_sections)
     with gmsh_session("gear") as gmsh:
         occ = gmsh.model.occ
         wires = []
         for zz in z:
             turn = gear.twist_rate * zz
+            first = prev = None
             curves = []
-            first_tag = None
-            prev_tag = None
-            for k in range(gear.teeth):
-                for j, run in enumerate(pieces):
-                    pts = rotate(run, turn - k * pitch_angle) * scale
-                    tags = []
-                    for m_i, (x, y) in enumerate(pts):
-                        if m_i == 0 and prev_tag is not None:
-                            tags.append(prev_tag)
-                            continue
-                        last_overall = k == gear.teeth - 1 and j == len(pieces) - 1 and m_i == len(pts) - 1
-                        tags.append(first_tag if last_overall else occ.addPoint(x, y, zz * scale))
-                    if first_tag is None:
-                        first_tag = tags[0]
-                    prev_tag = tags[-1]
-                    curves.append(occ.addSpline(tags) if len(tags) > 2 else occ.addLine(*tags))
+            for j, run in enumerate(runs):
+                pts = rotate(run, turn) * scale
+                tags = [prev] if prev is not None else []
+                for x, y in pts[len(tags) : len(pts) - (j == len(runs) - 1)]:
+                    tags.append(occ.addPoint(x, y, zz * scale))
+                if j == len(runs) - 1:
+                    tags.append(first)
+                first = tags[0] if first is None else first
+                prev = tags[-1]
+                curves.append(occ.addSpline(tags) if len(tags) > 2 else occ.addLine(*tags))
             wires.append(occ.addWire(curves, checkClosed=True))
         body = occ.addThruSections(wires, makeSolid=True, makeRuled=False)
-        bore = occ.addCylinder(0, 0, (z[0] - gear.face_width) * scale, 0, 0, 3 * gear.face_width * scale, gear.inner_radius * scale)
-        occ.cut(body, [(3, bore)])
+        if offsets is None:
+            bore = occ.addCylinder(0, 0, (z[0] - gear.face_width) * scale, 0, 0, 3 * gear.face_width * scale, gear.inner_radius * scale)
+            occ.cut(body, [(3, bore)])
         occ.synchronize()
         fd, path = tempfile.mkstemp(suffix=".step")
         os.close(fd)

@@ -315,6 +315,27 @@ def test_triangulated_solid_converges_to_profile_integration(asym, offsets) -> N
         assert err[-1] < 2e-4
 
 
+def test_step_sector_volume(asym, tmp_path) -> None:
+    """STEP of a 3-tooth sector (gmsh OCC loft), read back, has the volume of the triangulated sector."""
+    import gmsh
+
+    from geometry.cad import step_bytes
+
+    g = asym.pinion
+    data = step_bytes(g, 16, 8, offsets=(-1, 0, 1))
+    path = tmp_path / "sector.step"
+    path.write_bytes(data)
+    gmsh.initialize(readConfigFiles=False)
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        tags = gmsh.model.occ.importShapes(str(path))
+        gmsh.model.occ.synchronize()
+        vol = sum(gmsh.model.occ.getMass(d, t) for d, t in tags if d == 3) * 1e-9
+    finally:
+        gmsh.finalize()
+    assert vol == pytest.approx(solid_mesh(g, 40, 16, 33, offsets=(-1, 0, 1)).volume, rel=5e-4)
+
+
 def test_spec_checks_raise_input_error() -> None:
     from geometry.errors import InputError
 
