@@ -304,8 +304,8 @@ def table_3(cases: dict[float, Any], ctx: Any) -> str:
         {q.replace("_", " "): _paper_series(q) for q in ("total_contact_ratio", "transverse_contact_ratio")},
     )
     notes = [
-        "Ours: the standard contact-ratio formulas on the generated geometry (transverse = path of contact / "
-        "transverse base pitch, total = transverse + overlap b tan(beta_b) / p_bt... as in ISO 21771).",
+        "Ours: the standard formulas on the generated geometry: transverse = path of contact / transverse base "
+        "pitch, total = transverse + overlap ratio b sin(beta) / (pi m_n).",
         "DESIGN.md: the paper's 20 and 25 deg rows follow from the stated geometry; its 30-40 deg transverse rows do not "
         "(the formula gives about 1.25, 1.19, 1.16). The geometry is not tuned to match.",
         "Overlap ratio (ours): " + ", ".join(f"{a:g} deg {m['overlap_ratio']:.3f}" for a, m in ours.items()) + ".",
