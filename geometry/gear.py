@@ -136,27 +136,34 @@ class GearGeometry:
         sign = -1.0 if self.hand == "right" else 1.0
         return sign * math.tan(self.helix_angle) / self.pitch_radius
 
+    def sweep(self, points: np.ndarray, axial: np.ndarray) -> np.ndarray:
+        """Transverse points (n, 2) m swept along the helix to the axial positions (m,) m: (n, m, 3) m.
+
+        The z = 0 point is turned by ``twist_rate * z`` about +z (docs/CONTRACTS.md); e.g.
+        ``sweep(profile(...).points, axial)`` is the whole tooth surface, fillet included.
+        """
+        p = np.asarray(points, dtype=float)
+        z = np.asarray(axial, dtype=float)
+        out = np.empty((len(p), len(z), 3))
+        out[..., :2] = rotate(np.broadcast_to(p[:, None, :], out[..., :2].shape), self.twist_rate * z[None, :])
+        out[..., 2] = z[None, :]
+        return out
+
     def surface(self, side: Side, radii: np.ndarray, axial: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Helical flank surface of tooth 0: points (n, m, 3) m and outward unit normals (n, m, 3).
 
-        radii : (n,) m on the involute; axial : (m,) m, z in [-b/2, b/2].
-        The z = 0 profile is turned by ``twist_rate * z`` about +z (docs/CONTRACTS.md).
+        radii : (n,) m on the involute; axial : (m,) m, z in [-b/2, b/2] (see :meth:`sweep`).
         """
         p2, n2 = self.flank(side, radii)
         z = np.asarray(axial, dtype=float)
-        g = self.twist_rate
-        # a normal to the helicoid: in-plane flank normal plus -g (P x n) along z
-        nz = -g * (p2[:, 0] * n2[:, 1] - p2[:, 1] * n2[:, 0])
+        # a normal to the helicoid: the in-plane flank normal plus -g (P x n) along z
+        nz = -self.twist_rate * (p2[:, 0] * n2[:, 1] - p2[:, 1] * n2[:, 0])
         n3 = np.concatenate([n2, nz[:, None]], axis=1)
         n3 /= np.linalg.norm(n3, axis=1, keepdims=True)
-        angle = g * z[None, :]
-        pts = np.empty((len(p2), len(z), 3))
-        nrm = np.empty_like(pts)
-        pts[..., :2] = rotate(np.broadcast_to(p2[:, None, :], pts[..., :2].shape), angle)
-        pts[..., 2] = z[None, :]
-        nrm[..., :2] = rotate(np.broadcast_to(n3[:, None, :2], pts[..., :2].shape), angle)
+        nrm = np.empty((len(p2), len(z), 3))
+        nrm[..., :2] = rotate(np.broadcast_to(n3[:, None, :2], nrm[..., :2].shape), self.twist_rate * z[None, :])
         nrm[..., 2] = n3[:, None, 2]
-        return pts, nrm
+        return self.sweep(p2, z), nrm
 
     # ---- rack tip round and fillet -----------------------------------------------------
     def round_centre(self, side: Side) -> np.ndarray:

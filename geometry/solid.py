@@ -52,10 +52,8 @@ def solid_mesh(
     inner = gear.inner_radius * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
     z = np.linspace(-0.5 * gear.face_width, 0.5 * gear.face_width, n_axial)
     n = len(chain)
-    twist = gear.twist_rate * z
-    outer_v = np.concatenate([np.column_stack([rotate(chain, t), np.full(n, zz)]) for t, zz in zip(twist, z)])
-    inner_v = np.concatenate([np.column_stack([rotate(inner, t), np.full(n, zz)]) for t, zz in zip(twist, z)])
-    vertices = np.concatenate([outer_v, inner_v])
+    # vertex (layer j, point i) at j * n + i: outer points first, then the bore
+    vertices = np.concatenate([gear.sweep(c, z).transpose(1, 0, 2).reshape(-1, 3) for c in (chain, inner)])
 
     def vo(j: np.ndarray | int, i: np.ndarray | int) -> np.ndarray:
         return np.asarray(j) * n + np.asarray(i) % n
