@@ -1,11 +1,13 @@
-"""Helical solids meshed by gmsh: a transverse outline swept along the face width with a twist.
+"""Helical solids: a transverse outline meshed by gmsh and swept along the face width with a twist.
 
 Two element layouts, one refinement parameter each way:
 
-- ``"hex"``: the 2D outline is meshed with quadrilaterals (recombined), then extruded in
-  structured layers with a combined translation and rotation (gmsh ``geo.twist``), so the
-  mesh follows the helix exactly and nodes sit on constant-z layers;
-- ``"tet"``: the same twisted solid meshed with unstructured tetrahedra.
+- ``"hex"``: gmsh meshes the section with quadrilaterals only (recombined, then split into
+  quadrilaterals), and the section is swept in structured layers with the rotation
+  proportional to z (the map of gmsh's ``geo.twist``), so the mesh follows the helix exactly
+  and nodes sit on constant-z layers. The sweep is done here, not by ``geo.twist`` with
+  ``recombine``: that one leaves prisms wherever recombination leaves a triangle;
+- ``"tet"``: the solid twisted by ``geo.twist`` and meshed with unstructured tetrahedra.
 
 The meshes are linear in geometry (corner nodes on the true surfaces); the quadratic
 fields live in the finite element (20-node serendipity hexahedra, 10-node tetrahedra) that
@@ -15,6 +17,7 @@ lateral surface), plus the two end faces ``face_minus`` (z = -b/2) and ``face_pl
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -53,7 +56,7 @@ class Outline:
         if not (len(self.kinds) == len(self.groups) == len(self.sizes) == n) or n < 3:
             raise ValueError("outline: curves, kinds, groups and sizes must have the same length >= 3")
         for a, b in zip(self.curves, self.curves[1:] + self.curves[:1]):
-            if not np.allclose(a[-1], b[0], rtol=0.0, atol=1e-12):
+            if not np.allclose(a[-1], b[0], rtol=0.0, atol=1e-9):
                 raise ValueError("outline: curves are not connected end to start")
 
 
@@ -108,9 +111,141 @@ def _quad_cycle(p: np.ndarray, quads: np.ndarray) -> np.ndarray:
     return np.take_along_axis(quads, np.argsort(ang, axis=1), axis=1)
 
 
+def _curve_length(points: np.ndarray, kind: str) -> float:
+    """Length of an outline curve, m (arcs about the origin)."""
+    p = np.asarray(points, dtype=float)
+    if kind == "arc":
+        a0, a1 = np.arctan2(p[0, 1], p[0, 0]), np.arctan2(p[-1, 1], p[-1, 0])
+        return float(np.hypot(*p[0]) * abs(np.angle(np.exp(1j * (a1 - a0)))))
+    if kind == "line":
+        p = p[[0, -1]]
+    return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
+
+
 def _rotate(xy: np.ndarray, angle: float) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     return xy @ np.array([[c, s], [-s, c]])
+
+
+def _add_outline(outline: Outline, z: float, angle: float, even: bool) -> list[int]:
+    """Create the outline (turned by ``angle``) at height ``z`` in gmsh's geo kernel; curve tags.
+
+    even : give every curve an even number of segments (transfinite) so the quad
+        subdivision keeps each curve's node count predictable
+    """
+    geo = gmsh.model.geo
+    tags: list[int] = []
+    first_point: int | None = None
+    prev_point: int | None = None
+    centre = geo.addPoint(0.0, 0.0, z)
+    for i, (pts, ck, size) in enumerate(zip(outline.curves, outline.kinds, outline.sizes)):
+        p = _rotate(np.asarray(pts, dtype=float), angle)
+        if ck != "spline":
+            p = p[[0, -1]]
+        ids = [prev_point] if prev_point is not None else []
+        closing = i == len(outline.curves) - 1
+        for j in range(len(ids), len(p) - 1 if closing else len(p)):
+            ids.append(geo.addPoint(p[j, 0], p[j, 1], z, size))
+        if closing:
+            ids.append(first_point)
+        if first_point is None:
+            first_point = ids[0]
+        prev_point = ids[-1]
+        if ck == "line":
+            tags.append(geo.addLine(ids[0], ids[-1]))
+        elif ck == "arc":
+            tags.append(geo.addCircleArc(ids[0], centre, ids[-1]))
+        else:
+            tags.append(geo.addSpline(ids))
+        if even:
+            segments = max(1, math.ceil(_curve_length(pts, ck) / (2.0 * size)))
+            geo.mesh.setTransfiniteCurve(tags[-1], segments + 1)
+    return tags
+
+
+def _set_size_options() -> None:
+    opt = gmsh.option.setNumber
+    opt("Mesh.MeshSizeExtendFromBoundary", 1)
+    opt("Mesh.MeshSizeFromPoints", 1)
+    opt("Mesh.MeshSizeFromCurvature", 0)
+
+
+def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """All-quadrilateral mesh of the outline's section.
+
+    gmsh meshes at twice the target size (frontal-Delaunay for quads, blossom recombination)
+    and splits every element into quadrilaterals (``Mesh.SubdivisionAlgorithm = 1``), which
+    leaves no triangle whatever the boundary; every curve gets ``2 ceil(L / 2h)`` segments.
+
+    returns : points (n, 2) m, quads (m, 4) int (counter-clockwise), and per physical group
+        its boundary edges (k, 2) int
+    """
+    with gmsh_session("section"):
+        tags = _add_outline(outline, 0.0, 0.0, even=True)
+        surface = gmsh.model.geo.addPlaneSurface([gmsh.model.geo.addCurveLoop(tags)])
+        gmsh.model.geo.synchronize()
+        _set_size_options()
+        opt = gmsh.option.setNumber
+        opt("Mesh.RecombineAll", 1)
+        opt("Mesh.Algorithm", 8)
+        opt("Mesh.RecombinationAlgorithm", 1)
+        opt("Mesh.SubdivisionAlgorithm", 1)
+        gmsh.model.mesh.generate(2)
+        node_tags, coords, _ = gmsh.model.mesh.getNodes()
+        index = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
+        index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
+        types = set(gmsh.model.mesh.getElementTypes(2, surface))
+        if types != {3}:
+            raise RuntimeError(f"gmsh left element types {sorted(types)} in the quadrilateral section")
+        quads = index[gmsh.model.mesh.getElementsByType(3, surface)[1].astype(np.int64)].reshape(-1, 4)
+        edges: dict[str, list[np.ndarray]] = {}
+        for tag, name in zip(tags, outline.groups):
+            conn = gmsh.model.mesh.getElementsByType(1, tag)[1]
+            edges.setdefault(name, []).append(index[conn.astype(np.int64)].reshape(-1, 2))
+        points = coords.reshape(-1, 3)[:, :2]
+    p = points[quads]
+    area = 0.5 * np.sum(p[:, :, 0] * np.roll(p[:, :, 1], -1, axis=1) - np.roll(p[:, :, 0], -1, axis=1) * p[:, :, 1], axis=1)
+    quads = np.where((area < 0)[:, None], quads[:, ::-1], quads)
+    return points, quads, {k: np.concatenate(v) for k, v in edges.items()}
+
+
+def _extrude(
+    points: np.ndarray, quads: np.ndarray, edges: dict[str, np.ndarray], face_width: float, twist: float, layers: int
+) -> BodyMesh:
+    """Sweep a quad section into hexahedral layers, turning by ``twist`` over the face width."""
+    n = len(points)
+    z = np.linspace(-0.5 * face_width, 0.5 * face_width, layers + 1)
+    nodes = np.concatenate([
+        np.column_stack([_rotate(points, twist * zl / face_width), np.full(n, zl)]) for zl in z
+    ])
+    lay = np.arange(layers)[:, None, None] * n
+    hexes = np.concatenate([quads[None] + lay, quads[None] + lay + n], axis=2).reshape(-1, 8)
+    blocks: dict[str, np.ndarray] = {
+        name: np.concatenate([e[None] + lay, e[None, :, ::-1] + lay + n], axis=2).reshape(-1, 4)
+        for name, e in edges.items()
+    }
+    blocks["face_minus"] = quads
+    blocks["face_plus"] = quads + layers * n
+    return _to_skfem(nodes, "hex", hexes, blocks)
+
+
+def _to_skfem(nodes: np.ndarray, kind: str, volume: np.ndarray, blocks: dict[str, np.ndarray]) -> BodyMesh:
+    """skfem mesh of ``volume`` cells with ``blocks`` of boundary facets as named boundaries."""
+    used = np.unique(volume)
+    renumber = np.full(len(nodes), -1, dtype=np.int64)
+    renumber[used] = np.arange(len(used))
+    facet_type = "quad" if kind == "hex" else "triangle"
+    names = list(blocks)
+    offsets = np.cumsum([0] + [len(blocks[k]) for k in names])
+    cells = [
+        meshio.CellBlock("hexahedron" if kind == "hex" else "tetra", renumber[volume]),
+        meshio.CellBlock(facet_type, renumber[np.concatenate([blocks[k] for k in names])]),
+    ]
+    cell_sets = {
+        name: [np.array([], dtype=np.int64), np.arange(offsets[i], offsets[i + 1])] for i, name in enumerate(names)
+    }
+    m = meshio.Mesh(nodes[used], cells, cell_sets=cell_sets)
+    return BodyMesh(mesh=from_meshio(m, ignore_orientation=True), kind=kind)
 
 
 def mesh_solid(
@@ -132,100 +267,38 @@ def mesh_solid(
         raise ValueError(f"mesh kind must be one of {MESH_KINDS}, got {kind!r}")
     if not abs(twist) < np.pi:
         raise ValueError("twist must be below pi in magnitude")
+    if kind == "hex":
+        return _extrude(*quad_section(outline), face_width, twist, layers)
     with gmsh_session("solid"):
         geo = gmsh.model.geo
-        start = -0.5 * twist
-        tags: list[int] = []
-        first_point: int | None = None
-        prev_point: int | None = None
-        centre = geo.addPoint(0.0, 0.0, -0.5 * face_width)
-        for i, (pts, ck, size) in enumerate(zip(outline.curves, outline.kinds, outline.sizes)):
-            p = _rotate(np.asarray(pts, dtype=float), start)
-            ids = [prev_point] if prev_point is not None else []
-            last = len(p) - 1
-            for j in range(len(ids), len(p)):
-                if i == len(outline.curves) - 1 and j == last:
-                    ids.append(first_point)
-                    break
-                ids.append(geo.addPoint(p[j, 0], p[j, 1], -0.5 * face_width, size))
-            if first_point is None:
-                first_point = ids[0]
-            prev_point = ids[-1]
-            if ck == "line":
-                tags.append(geo.addLine(ids[0], ids[-1]))
-            elif ck == "arc":
-                tags.append(geo.addCircleArc(ids[0], centre, ids[-1]))
-            else:
-                tags.append(geo.addSpline(ids))
-        loop = geo.addCurveLoop(tags)
-        surface = geo.addPlaneSurface([loop])
-        hex_layers = kind == "hex"
-        out = geo.twist(
-            [(2, surface)], 0.0, 0.0, -0.5 * face_width, 0.0, 0.0, face_width, 0.0, 0.0, 1.0, twist,
-            numElements=[layers] if hex_layers else [], recombine=hex_layers,
-        )
+        tags = _add_outline(outline, -0.5 * face_width, -0.5 * twist, even=False)
+        surface = geo.addPlaneSurface([geo.addCurveLoop(tags)])
+        out = geo.twist([(2, surface)], 0.0, 0.0, -0.5 * face_width, 0.0, 0.0, face_width, 0.0, 0.0, 1.0, twist)
         geo.synchronize()
         top, volume, lateral = out[0][1], out[1][1], [t for d, t in out[2:] if d == 2]
         if len(lateral) != len(tags):
             raise RuntimeError("gmsh twist returned an unexpected number of lateral surfaces")
-        for name in dict.fromkeys(outline.groups):
-            members = [s for s, g in zip(lateral, outline.groups) if g == name]
-            gmsh.model.addPhysicalGroup(2, members, name=name)
-        gmsh.model.addPhysicalGroup(2, [surface], name="face_minus")
-        gmsh.model.addPhysicalGroup(2, [top], name="face_plus")
-        gmsh.model.addPhysicalGroup(3, [volume], name="body")
-        opt = gmsh.option.setNumber
-        opt("Mesh.MeshSizeExtendFromBoundary", 1)
-        opt("Mesh.MeshSizeFromPoints", 1)
-        opt("Mesh.MeshSizeFromCurvature", 0)
-        if hex_layers:
-            opt("Mesh.RecombineAll", 1)
-            opt("Mesh.Algorithm", 8)  # frontal-Delaunay for quads
-            opt("Mesh.RecombinationAlgorithm", 3)  # blossom full-quad: no triangles left
-            opt("Mesh.SubdivisionAlgorithm", 0)
-        else:
-            opt("Mesh.MeshSizeMax", face_width / layers)
-            opt("Mesh.Algorithm3D", 10)  # HXT
+        surfaces: dict[str, list[int]] = {"face_minus": [surface], "face_plus": [top]}
+        for s_tag, name in zip(lateral, outline.groups):
+            surfaces.setdefault(name, []).append(s_tag)
+        _set_size_options()
+        gmsh.option.setNumber("Mesh.MeshSizeMax", face_width / layers)
+        gmsh.option.setNumber("Mesh.Algorithm3D", 10)  # HXT
         gmsh.model.mesh.generate(3)
-        return _collect(kind, volume)
+        node_tags, coords, _ = gmsh.model.mesh.getNodes()
+        index = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
+        index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
+        types = set(gmsh.model.mesh.getElementTypes(3, volume))
+        if types != {4}:
+            raise RuntimeError(f"gmsh produced element types {sorted(types)} for a tet mesh")
+        tets = index[gmsh.model.mesh.getElementsByType(4, volume)[1].astype(np.int64)].reshape(-1, 4)
+        blocks = {
+            name: np.concatenate([
+                index[gmsh.model.mesh.getElementsByType(2, t)[1].astype(np.int64)].reshape(-1, 3) for t in tag_list
+            ])
+            for name, tag_list in surfaces.items()
+        }
+        nodes = coords.reshape(-1, 3)
+    return _to_skfem(nodes, "tet", tets, blocks)
 
 
-def _collect(kind: str, volume: int) -> BodyMesh:
-    """Read the generated mesh out of gmsh into skfem with its physical groups."""
-    node_tags, coords, _ = gmsh.model.mesh.getNodes()
-    index = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
-    index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
-    points = coords.reshape(-1, 3)
-    vol_type = 5 if kind == "hex" else 4
-    fac_type = 3 if kind == "hex" else 2
-    nper = 8 if kind == "hex" else 4
-    types = set(gmsh.model.mesh.getElementTypes(3, volume))
-    if types != {vol_type}:
-        raise RuntimeError(f"gmsh produced element types {sorted(types)} for a {kind} mesh (check the outline and sizes)")
-    _, enodes = gmsh.model.mesh.getElementsByType(vol_type, volume)
-    cells = [meshio.CellBlock("hexahedron" if kind == "hex" else "tetra", index[enodes.astype(np.int64)].reshape(-1, nper))]
-    sets: dict[str, list[np.ndarray | None]] = {}
-    blocks: list[np.ndarray] = []
-    for dim, ptag in gmsh.model.getPhysicalGroups(2):
-        name = gmsh.model.getPhysicalName(dim, ptag)
-        conn = [
-            gmsh.model.mesh.getElementsByType(fac_type, ent)[1]
-            for ent in gmsh.model.getEntitiesForPhysicalGroup(dim, ptag)
-        ]
-        nf = 4 if kind == "hex" else 3
-        conn_arr = index[np.concatenate(conn).astype(np.int64)].reshape(-1, nf)
-        blocks.append(conn_arr)
-        sets[name] = [None, np.arange(len(conn_arr))]
-    offsets = np.cumsum([0] + [len(b) for b in blocks])
-    facet_type = "quad" if kind == "hex" else "triangle"
-    cells.append(meshio.CellBlock(facet_type, np.concatenate(blocks)))
-    cell_sets = {
-        name: [np.array([], dtype=np.int64), np.arange(offsets[k], offsets[k + 1])]
-        for k, name in enumerate(sets)
-    }
-    used = np.unique(cells[0].data)
-    renumber = np.full(len(points), -1, dtype=np.int64)
-    renumber[used] = np.arange(len(used))
-    cells = [meshio.CellBlock(c.type, renumber[c.data]) for c in cells]
-    m = meshio.Mesh(points[used], cells, cell_sets=cell_sets)
-    return BodyMesh(mesh=from_meshio(m, ignore_orientation=True), kind=kind)

@@ -1,0 +1,67 @@
+"""Boussinesq half-space: mean normal displacement of one rectangle under uniform load on another.
+
+For a uniform normal pressure of total force 1 N on rectangle j of an elastic half-space
+(E, nu), the normal surface displacement averaged over rectangle i is
+
+    w_ij = (1 - nu^2) / (pi E) * 1 / (A_i A_j) * int_i int_j dA_p dA_q / |p - q|.
+
+The four-fold integral is exact in closed form: with the primitive
+``F(x, y) = x^2 y / 2 asinh(y / x) + x y^2 / 2 asinh(x / y) - r^3 / 6`` (``F_xxyy = 1 / r``),
+it is the sum of F over the 16 corner differences with alternating signs (rectangles with
+parallel sides in one plane).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _primitive(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """F(|x|, |y|) with F_xxyy = 1/r, even in x and y, C1 across the axes."""
+    x, y = np.abs(x), np.abs(y)
+    r = np.sqrt(x * x + y * y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1 = np.where(x > 0, 0.5 * x * x * y * np.arcsinh(y / np.where(x > 0, x, 1.0)), 0.0)
+        t2 = np.where(y > 0, 0.5 * x * y * y * np.arcsinh(x / np.where(y > 0, y, 1.0)), 0.0)
+    return t1 + t2 - r**3 / 6.0
+
+
+def _interval_pairs(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray) -> list[tuple[np.ndarray, float]]:
+    """Differences and signs for int_{p0}^{p1} int_{q0}^{q1} G''(p - q) dq dp = sum s G(d)."""
+    return [(p1 - q0, 1.0), (p1 - q1, -1.0), (p0 - q0, -1.0), (p0 - q1, 1.0)]
+
+
+def rectangle_integral(
+    dx: np.ndarray, dy: np.ndarray, ai: np.ndarray, bi: np.ndarray, aj: np.ndarray, bj: np.ndarray
+) -> np.ndarray:
+    """int_i int_j 1/|p - q| dA dA, m^3, for rectangles with parallel sides.
+
+    dx, dy : offset of the centre of i from the centre of j along the two side directions, m
+    ai, bi : side lengths of rectangle i along x and y, m; aj, bj : of rectangle j
+    (all broadcast together)
+    """
+    xs = _interval_pairs(dx - 0.5 * ai, dx + 0.5 * ai, -0.5 * aj, 0.5 * aj)
+    ys = _interval_pairs(dy - 0.5 * bi, dy + 0.5 * bi, -0.5 * bj, 0.5 * bj)
+    total = np.zeros(np.broadcast(dx, dy, ai, bi, aj, bj).shape)
+    for x, sx in xs:
+        for y, sy in ys:
+            total = total + sx * sy * _primitive(x, y)
+    return total
+
+
+def patch_compliance(
+    dx: np.ndarray,
+    dy: np.ndarray,
+    ai: np.ndarray,
+    bi: np.ndarray,
+    aj: np.ndarray,
+    bj: np.ndarray,
+    youngs_modulus: float,
+    poisson_ratio: float,
+) -> np.ndarray:
+    """w_ij, m/N: mean normal displacement of rectangle i per newton spread uniformly on j.
+
+    Arguments as in :func:`rectangle_integral`; E in Pa.
+    """
+    factor = (1.0 - poisson_ratio**2) / (np.pi * youngs_modulus)
+    return factor * rectangle_integral(dx, dy, ai, bi, aj, bj) / (ai * bi * aj * bj)

@@ -1,0 +1,187 @@
+"""The transverse outline of a gear sector and the load grid on the drive flank.
+
+A sector holds teeth -m .. +m (tooth k turned by k 2 pi / z about +z), is cut radially at
+the middle of the root spaces beyond the outer teeth and reaches down to the body's inner
+radius (hub, or root minus rim). The drive involute of the loaded tooth 0 is split at the
+grid's tile edges, so mesh nodes sit on every tile boundary and each of its flank facets
+lies in exactly one tile (exact patch integration).
+
+Grid: the drive flank from the form radius to the tip is cut into ``n_profile`` tiles of
+equal roll angle (equal steps along the line of action) and the face width into
+``n_axial`` equal tiles; grid points are the tile centres (roll and axial midpoints).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fem.mesh import Outline
+from geometry import LABELS, GearGeometry, Profile
+
+#: Points per tile on a split involute (spline control points, tile ends included).
+_TILE_POINTS = 6
+
+
+@dataclass(frozen=True)
+class FlankGrid:
+    """Tiles and grid points on the drive flank (the same on every tooth, in its own frame).
+
+    base_radius : r_b of the drive flank, m
+    roll_edges : (nr + 1,) roll angles of the tile edges, rad (form .. tip)
+    axial_edges : (nz + 1,) m, -b/2 .. b/2
+    """
+
+    base_radius: float
+    roll_edges: np.ndarray
+    axial_edges: np.ndarray
+
+    @property
+    def roll_angles(self) -> np.ndarray:
+        """(nr,) roll angles of the grid points, rad."""
+        return 0.5 * (self.roll_edges[1:] + self.roll_edges[:-1])
+
+    @property
+    def radii(self) -> np.ndarray:
+        """(nr,) radii of the grid points, m."""
+        return self.base_radius * np.sqrt(1.0 + self.roll_angles**2)
+
+    @property
+    def radius_edges(self) -> np.ndarray:
+        """(nr + 1,) radii of the tile edges, m."""
+        return self.base_radius * np.sqrt(1.0 + self.roll_edges**2)
+
+    @property
+    def axial(self) -> np.ndarray:
+        """(nz,) axial positions of the grid points, m."""
+        return 0.5 * (self.axial_edges[1:] + self.axial_edges[:-1])
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(nr, nz)."""
+        return len(self.roll_edges) - 1, len(self.axial_edges) - 1
+
+    @property
+    def profile_lengths(self) -> np.ndarray:
+        """(nr,) transverse involute arc length of each profile tile, m (r_b (e2^2 - e1^2) / 2)."""
+        return 0.5 * self.base_radius * np.diff(self.roll_edges**2)
+
+
+def flank_grid(gear: GearGeometry, n_profile: int, n_axial: int) -> FlankGrid:
+    """The :class:`FlankGrid` of ``gear``'s drive flank, form radius .. tip."""
+    rb = gear.base_radius_drive
+
+    def roll(r: float) -> float:
+        return math.sqrt(max(r * r - rb * rb, 0.0)) / rb
+
+    edges = np.linspace(roll(gear.form_radius_drive), roll(gear.tip_radius), n_profile + 1)
+    b = gear.face_width
+    return FlankGrid(rb, edges, np.linspace(-0.5 * b, 0.5 * b, n_axial + 1))
+
+
+def _rotate(xy: np.ndarray, angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return xy @ np.array([[c, s], [-s, c]])
+
+
+@dataclass(frozen=True)
+class SectorSizes:
+    """Target element sizes, m.
+
+    loaded_flank : drive involute of tooth 0
+    loaded_tooth : the rest of tooth 0 (coast side, tip, fillets, adjacent root)
+    measured : drive involutes of the other measured teeth
+    other : everything else on the teeth
+    body : at the inner radius
+    """
+
+    loaded_flank: float
+    loaded_tooth: float
+    measured: float
+    other: float
+    body: float
+
+
+def sector_outline(
+    gear: GearGeometry,
+    profile: Profile,
+    grid: FlankGrid,
+    teeth_each_side: int,
+    measured: int,
+    sizes: SectorSizes,
+) -> Outline:
+    """Outline of teeth -m..m (m = ``teeth_each_side``) down to ``gear.inner_radius``.
+
+    measured : teeth -measured..measured (other than 0) get the ``measured`` size on their
+        drive involute
+    Physical groups: ``drive_flank_<k>`` / ``coast_flank_<k>`` (k = tooth offset),
+    ``drive_fillet``, ``coast_fillet``, ``tip``, ``root``, ``cut_faces``, ``bore``.
+    """
+    pitch = 2.0 * math.pi / gear.teeth
+    pts, lab = profile.points, profile.labels
+    runs = np.split(np.arange(len(lab)), np.flatnonzero(np.diff(lab)) + 1)
+    names = [LABELS[lab[r[0]]] for r in runs]
+    expected = ["root", "coast_fillet", "coast_involute", "tip", "drive_involute", "drive_fillet", "root"]
+    if names != expected:
+        raise ValueError(f"unexpected profile label order {names}")
+    coast_root, coast_fillet, coast_inv, _, drive_inv, drive_fillet, drive_root = runs
+    corner_d = gear.flank("drive", np.array([gear.tip_radius]))[0][0]
+    edges = grid.radius_edges
+    curves: list[np.ndarray] = []
+    kinds: list[str] = []
+    groups: list[str] = []
+    csizes: list[float] = []
+
+    def add(points: np.ndarray, kind: str, group: str, size: float) -> None:
+        curves.append(points)
+        kinds.append(kind)
+        groups.append(group)
+        csizes.append(size)
+
+    root_tail: np.ndarray | None = None  # drive-side root points of the previous tooth
+    for k in range(teeth_each_side, -teeth_each_side - 1, -1):
+        turn = k * pitch
+
+        def rot(p: np.ndarray) -> np.ndarray:
+            return _rotate(np.atleast_2d(p), turn)
+
+        loaded = k == 0
+        near = abs(k) <= 1
+        tooth_size = sizes.loaded_tooth if loaded else sizes.other
+        root_pts = rot(pts[coast_root])
+        if root_tail is not None:
+            root_pts = np.vstack([root_tail, root_pts])
+        add(root_pts, "arc", "root", sizes.loaded_tooth if near else sizes.other)
+        add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", tooth_size)
+        add(rot(pts[np.r_[coast_fillet[-1], coast_inv]]), "spline", f"coast_flank_{k}", tooth_size)
+        add(rot(np.vstack([pts[coast_inv[-1]], corner_d])), "arc", "tip", tooth_size)
+        if loaded:
+            for hi, lo in zip(edges[::-1][:-1], edges[::-1][1:]):
+                r = np.linspace(hi, lo, _TILE_POINTS)
+                add(gear.flank("drive", r)[0], "spline", "drive_flank_0", sizes.loaded_flank)
+            r_form = float(np.hypot(*pts[drive_inv[-1]]))
+            if r_form < edges[0] * (1.0 - 1e-9):
+                # the grid starts above the profile's form point: close the involute
+                r = np.linspace(edges[0], r_form, _TILE_POINTS)
+                add(gear.flank("drive", r)[0], "spline", "drive_flank_0", sizes.loaded_flank)
+        else:
+            size = sizes.measured if abs(k) <= measured else sizes.other
+            add(rot(np.vstack([corner_d, pts[drive_inv]])), "spline", f"drive_flank_{k}", size)
+        add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", tooth_size)
+        root_tail = rot(pts[np.r_[drive_fillet[-1], drive_root]])
+    add(root_tail, "arc", "root", sizes.other)
+    ri = gear.inner_radius
+    end = curves[-1][-1]
+    start = curves[0][0]
+    a_end, a_start = math.atan2(end[1], end[0]), math.atan2(start[1], start[0])
+    bottom_end = ri * np.array([math.cos(a_end), math.sin(a_end)])
+    bottom_start = ri * np.array([math.cos(a_start), math.sin(a_start)])
+    mid = 0.5 * (a_end + a_start)
+    bottom_mid = ri * np.array([math.cos(mid), math.sin(mid)])
+    add(np.vstack([end, bottom_end]), "line", "cut_faces", sizes.body)
+    add(np.vstack([bottom_end, bottom_mid]), "arc", "bore", sizes.body)
+    add(np.vstack([bottom_mid, bottom_start]), "arc", "bore", sizes.body)
+    add(np.vstack([bottom_start, start]), "line", "cut_faces", sizes.other)
+    return Outline(tuple(curves), tuple(kinds), tuple(groups), tuple(csizes))  # type: ignore[arg-type]
