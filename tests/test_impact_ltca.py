@@ -68,6 +68,10 @@ def test_impact_force_grows_with_the_entering_tooth_pitch_error() -> None:
     assert np.all(np.diff(forces) > 0.0)
     approach = [_impact(mods=Modifications(pitch_deviation=(-e,)))[0].approach for e in errors]
     np.testing.assert_allclose(np.diff(approach), np.diff(errors), rtol=1e-9)  # the others carry the load at tau = 0
+    # a late tooth ahead of it (pair 1) leaves more load to the others: the gear lags more
+    late_ahead = [_impact(mods=Modifications(pitch_deviation=(0.0, e)))[0] for e in errors]
+    assert np.all(np.diff([r.impact_force for r in late_ahead]) > 0.0)
+    assert np.all(np.diff([r.approach for r in late_ahead]) < np.diff(errors))
 
 
 def test_gear_tip_relief_beyond_the_deflection_removes_the_impact() -> None:
