@@ -108,7 +108,11 @@ def _db_error(exc: sqlite3.Error) -> CacheError:
     return CacheError(f"not a readable SQLite database ({text}); delete it or choose another --cache")
 
 
-_HEADER = "SELECT a.application_id, v.user_version, (SELECT count(*) FROM sqlite_master) FROM pragma_application_id a, pragma_user_version v"
+_HEADER = (
+    "SELECT a.application_id, v.user_version, (SELECT count(*) FROM sqlite_master), "
+    "(SELECT count(*) FROM sqlite_master WHERE type IN ('trigger', 'view')) "
+    "FROM pragma_application_id a, pragma_user_version v"
+)
 
 
 def _check_header(conn: sqlite3.Connection) -> bool:
@@ -116,11 +120,13 @@ def _check_header(conn: sqlite3.Connection) -> bool:
 
     One statement, so one consistent snapshot while another process initializes the file.
     """
-    app, version, tables = conn.execute(_HEADER).fetchone()
-    if app == 0 and version == 0 and tables == 0:
+    app, version, objects, active = conn.execute(_HEADER).fetchone()
+    if app == 0 and version == 0 and objects == 0:
         return False
     if app != APPLICATION_ID:
         raise CacheError("an SQLite database of another application, not an asymgear cache")
+    if active:
+        raise CacheError("holds triggers or views that asymgear never writes; refused")
     if version != SCHEMA_VERSION:
         raise CacheError(
             f"cache schema version {version}, this asymgear reads version {SCHEMA_VERSION}; "

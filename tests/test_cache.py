@@ -182,6 +182,12 @@ def _other_schema(path: Path) -> None:
         conn.execute(f"PRAGMA user_version={cache.SCHEMA_VERSION + 1}")
 
 
+def _trigger(path: Path) -> None:
+    fetch(path, "k", {}, Counter())
+    with sqlite3.connect(path) as conn:
+        conn.execute("CREATE TRIGGER t AFTER INSERT ON entries BEGIN DELETE FROM entries; END")
+
+
 def _truncated(path: Path) -> None:
     for i in range(30):
         fetch(path, "k", {"i": i}, lambda: {"a": np.random.default_rng(i).random(5000)})
@@ -195,9 +201,10 @@ def _truncated(path: Path) -> None:
         (lambda p: p.write_bytes(b"this is not a database at all" * 100), "not a readable SQLite database"),
         (_foreign, "another application"),
         (_other_schema, "schema version 2"),
+        (_trigger, "triggers or views"),
         (_truncated, "SQLite database"),
     ],
-    ids=["garbage", "foreign", "other-schema", "corrupt-pages"],
+    ids=["garbage", "foreign", "other-schema", "trigger", "corrupt-pages"],
 )
 def test_bad_files_raise_cache_error(tmp_path: Path, make, message: str) -> None:
     db = tmp_path / "c.sqlite"
