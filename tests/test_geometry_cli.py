@@ -102,3 +102,17 @@ def test_bad_design_one_line_exit_2(capsys, tmp_path, command, overrides, needle
     _one_line_error(capsys, argv, needle)
     if command == "geometry":
         assert not any(tmp_path.iterdir())
+
+
+def test_run_stage_writes_into_the_stage_folder(tmp_path: Path) -> None:
+    from pipelines.commands import geometry as stage
+    from pipelines.commands.common import StageContext
+    from pipelines.config import load_case
+
+    case = load_case(CASE, ["pair.gear_teeth=27", "bodies.gear_hub_radius_mm=10"])
+    ctx = StageContext(tmp_path / "runs", tmp_path / "cache.sqlite")
+    info = stage.run_stage(case, ctx)
+    folder = tmp_path / "runs" / case.name / "geometry"
+    assert {Path(f).parent for f in info["files"]} == {folder}
+    assert json.loads((folder / "summary.json").read_text())["centre_distance_mm"] == pytest.approx(info["centre_distance_mm"])
+    assert stage.result(case, ctx).gear.teeth == 27
