@@ -47,6 +47,8 @@ def test_impact_command_json_cache_and_files(run, tmp_path: Path) -> None:
     assert KEYS <= first.keys() and first["source"] == "computed"
     assert first["impact_force_N"] > 0 and first["impact_velocity_m_per_s"] > 0 and first["q_s_m_per_N"] > first["q_q_m_per_N"]
     assert first["by_inertia"]["solid"]["impact_force_N"] == pytest.approx(first["impact_force_N"])
+    period = 2 * np.pi / (26 * 10000 * 2 * np.pi / 60)  # s, one mesh period of the 26-tooth pinion
+    assert first["impact_duration_mesh_periods"] == pytest.approx(first["impact_duration_s"] / period)
     second = run()
     assert second == {**first, "source": "cache"}
     saved = json.loads((tmp_path / "runs" / "paper_asymmetric_25" / "impact" / "impact.json").read_text())

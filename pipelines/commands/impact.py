@@ -83,6 +83,7 @@ def summary(case: Case, ctx: common.StageContext, r: ImpactResult, source: str) 
         "impact_velocity_m_per_s": r.impact_velocity,
         "impact_force_N": r.impact_force,
         "impact_duration_s": r.impact_duration,
+        "impact_duration_mesh_periods": r.impact_duration * pair.pinion.teeth * r.pinion_speed / (2.0 * math.pi),
         "kinetic_energy_J": r.kinetic_energy,
         "theta_deg": math.degrees(r.theta),
         "q_s_m_per_N": r.q_s,
