@@ -149,6 +149,16 @@ def test_paper_table3_20_degree_row() -> None:
     assert round(pair.transverse_contact_ratio["drive"], 3) + round(pair.overlap_ratio, 3) == pytest.approx(3.300, abs=1e-12)
 
 
+def test_table3_trend_drive_contact_ratio_falls_with_pressure_angle() -> None:
+    """Table 3's trend: the drive-flank transverse contact ratio falls as alpha_d grows; the
+    coast flank (20 deg) keeps the symmetric value. Tip rounds small enough for the 40 deg rack."""
+    rows = [_pair("paper_asymmetric_25", f"rack.pressure_angle_drive_deg={a}", "rack.tip_radius_coefficient_drive=0.05",
+                  "rack.tip_radius_coefficient_coast=0.05") for a in (20, 25, 30, 35, 40)]
+    drive = [p.transverse_contact_ratio["drive"] for p in rows]
+    assert all(b < a for a, b in zip(drive, drive[1:]))
+    assert all(p.transverse_contact_ratio["coast"] == pytest.approx(drive[0], rel=1e-12) for p in rows)
+
+
 def _backlash_on_coast_line(pair) -> float:
     """Gap along the coast line of action between pinion tooth 0 and gear tooth -1 with drive flanks touching."""
     phi1, phi2 = mesh_rotations(pair)
