@@ -172,19 +172,22 @@ def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poinc
 
 
 @numba.njit(cache=True, parallel=True)
-def run_batch(x0, v0, ks, cs, mu, g, f0, scal, steps, h, node, mid, n_periods, poincare, stats):
+def run_batch(x0, v0, ks, cs, mu, g, f0, scal, steps, h, node, mid, n_periods, poincare, stats, threads):
     """:func:`run` for m parameter sets (speeds) at once, in parallel (prange).
 
     steps : (m,) steps per period of each set; h : (m, S_max); node : (m, 4, S_max + 1);
     mid : (m, 4, S_max), padded; poincare : (m, n_periods, 2) out; stats : (m, n_periods, 6) out
+    threads : number of workers; set i goes to worker i % threads (round robin), which
+        balances a sweep whose cost per set varies smoothly (steps per period ~ 1 / speed)
     """
     m = steps.size
-    for i in numba.prange(m):
-        s = steps[i]
-        x = x0.copy()
-        v = v0.copy()
-        empty = np.empty((0, 3))
-        run(x, v, ks, cs, mu, g, f0, scal, h[i, :s], node[i, :, : s + 1], mid[i, :, :s], n_periods, n_periods, poincare[i], stats[i], empty)
+    for t in numba.prange(threads):
+        for i in range(t, m, threads):
+            s = steps[i]
+            x = x0.copy()
+            v = v0.copy()
+            empty = np.empty((0, 3))
+            run(x, v, ks, cs, mu, g, f0, scal, h[i, :s], node[i, :, : s + 1], mid[i, :, :s], n_periods, n_periods, poincare[i], stats[i], empty)
 
 
 @numba.njit(cache=True)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -188,7 +189,7 @@ def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics =
     s = ds[0].scaled
     poincare = np.empty((m, periods, 2))
     stats = np.empty((m, periods, len(integrate.STATS)))
-    integrate.run_batch(x0, v0, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), steps, h, node, mid, periods, poincare, stats)
+    integrate.run_batch(x0, v0, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), steps, h, node, mid, periods, poincare, stats, numba.get_num_threads())
     return Sweep(
         speeds=speeds,
         poincare=_poincare_si(poincare, system, numerics),

@@ -10,7 +10,7 @@ import pytest
 from dynamics import analysis, integrate
 from dynamics.discretize import Numerics, discretize, period_grid
 from dynamics.model import Impact, modes, reduce, stiffness_matrix
-from dynamics.simulate import reference, simulate
+from dynamics.simulate import reference, simulate, sweep
 from dynamics.synthetic import SPEED, fit, pair
 from geometry.errors import InputError
 
@@ -267,3 +267,14 @@ def test_settling_and_steady_metrics_of_a_damped_run() -> None:
     assert m["displacement_pp"] == pytest.approx(np.ptp(tail), rel=1e-3)
     assert m["dynamic_load_mean"] == pytest.approx(system.static_load, rel=1e-3)
     assert m["poincare_spread"] < 1e-5 * m["displacement_pp"]
+
+
+def test_parallel_sweep_equals_single_runs() -> None:
+    system = reduce(pair())
+    speeds = np.array([3000.0, 10000.0, 6500.0]) * math.pi / 30  # uneven grids: padded tables
+    sw = sweep(system, speeds, 12)
+    for i, w in enumerate(speeds):
+        r = simulate(system, w, 12)
+        assert np.allclose(sw.stats[i], r.stats, rtol=1e-12, atol=0.0)
+        assert np.allclose(sw.poincare[i], r.poincare, rtol=1e-12, atol=0.0)
+    assert sw.impact_force[1] == pytest.approx(500.0) and sw.impact_force[0] == pytest.approx(150.0)
