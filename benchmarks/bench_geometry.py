@@ -1,7 +1,7 @@
 """Geometry benchmark: build_pair + profile + solid export at the default resolution, side by
 side with a dense baseline (10x profile points, 4x solid points and layers), same run.
 
-Prints median wall times of 5 repeats, their ratio, and the relative volume error of each
+Prints median wall times of 5 repeats (STEP: 3), their ratio, and the relative volume error of each
 STL solid against the exact section integral (what the resolution buys).
 Run: .venv/bin/python benchmarks/bench_geometry.py [CASE]
 """
@@ -49,7 +49,7 @@ def main() -> None:
             ("STEP (gmsh OCC loft)", lambda r: step_bytes(g, *r)),
         ):
             key = {"profile": "profile", "STL solid + export": "solid", "STEP (gmsh OCC loft)": "step"}[task]
-            reps = 1 if key == "step" else REPEATS
+            reps = 3 if key == "step" else REPEATS
             t0, _ = median_time(lambda: run(default[key]), reps)
             t1, _ = median_time(lambda: run(dense[key]), reps)
             extra = ""
@@ -60,7 +60,7 @@ def main() -> None:
             rows.append(f"{g.name + ' ' + task:34} {t0:10.4f} {t1:10.4f} {t1 / t0:14.1f}{extra}")
         print("\n".join(rows))
     print(f"(default: profile {default['profile']}, STL {default['solid']} (involute, fillet, layers), STEP {default['step']};"
-          f" dense: {dense['profile']}, {dense['solid']}, {dense['step']}; medians of {REPEATS}, STEP of 1)")
+          f" dense: {dense['profile']}, {dense['solid']}, {dense['step']}; medians of {REPEATS}, STEP of 3)")
 
 
 if __name__ == "__main__":
