@@ -79,6 +79,16 @@ def numerics(case: Case) -> Numerics:
     )
 
 
+def numerics_record(num: Numerics) -> dict[str, float]:
+    """The step and scale choices for the JSON ``model`` record (units in the names)."""
+    return {
+        "steps_per_natural_period": num.steps_per_natural_period,
+        "steps_per_pulse": num.steps_per_pulse,
+        "steps_per_harmonic": num.steps_per_harmonic,
+        "displacement_scale_m": num.displacement_scale,
+    }
+
+
 def save_figure(path: Path, fig: Figure) -> str:
     """Write ``fig`` as PNG atomically; its file name."""
     buf = io.BytesIO()
@@ -188,7 +198,7 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
         "speed_rpm": res.speed * 30 / math.pi,
         "periods": case.dynamics.periods,
         "impact_force_at_speed_N": r.discrete.impact_force,
-        "displacement_scale_m": res.numerics.displacement_scale,
+        "numerics": numerics_record(res.numerics),
         "steps_per_mesh_period": grid.steps,
         "largest_step_s": float(grid.h.max() / system.w_n),
         "integrator": "RK4, fixed steps, pulse start/end on step boundaries",

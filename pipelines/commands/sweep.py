@@ -17,7 +17,7 @@ from dynamics.model import modes, model_parameters, reduce
 from dynamics.simulate import sweep
 from geometry.errors import InputError
 from pipelines.commands import common
-from pipelines.commands.dynamics import gear_pair, in_units, numerics, save_figure
+from pipelines.commands.dynamics import gear_pair, in_units, numerics, numerics_record, save_figure
 from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
 
@@ -71,7 +71,7 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     })
     files.append("sweep.npz")
     model = model_parameters(system)
-    model.update({"sweep_periods": dyn.sweep_periods, "displacement_scale_m": num.displacement_scale,
+    model.update({"sweep_periods": dyn.sweep_periods, "numerics": numerics_record(num),
                   "impact_scaling": "F_s proportional to speed (Eq. 9), duration fixed"})
     summary = {
         "speed_rpm": rpm,
