@@ -24,8 +24,8 @@ import numpy as np
 from geometry.errors import InputError
 from geometry.pair import PairGeometry
 
-#: Segments shorter than this fraction of the face width carry no point.
-MIN_SEGMENT = 1e-9
+#: Line pieces shorter than this fraction of an axial cell carry no point.
+MIN_PIECE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -150,32 +150,34 @@ def _segment(plane: PlaneOfAction, c: float) -> tuple[float, float]:
         return (-half, half) if plane.start <= c <= plane.end else (0.0, 0.0)
     a, b = (plane.start - c) / slope, (plane.end - c) / slope
     lo, hi = max(min(a, b), -half), min(max(a, b), half)
-    return (lo, hi) if hi > lo else (0.0, 0.0)
+    return (lo, hi) if hi > lo else (0.0, 0.0)  # empty: no cell piece survives
 
 
 def contact_points(plane: PlaneOfAction, tau: float, axial_points: int) -> ContactPoints:
     """Points on every contact line at phase ``tau``.
 
-    Each line is clipped to the zone of action (start <= s <= end, |z| <= b/2) and cut into
-    ceil(axial extent / (b / axial_points)) equal pieces, one point at the middle of each.
-    axial_points : points across the full face width (a line spanning the face gets this many)
+    The face width is cut into ``axial_points`` equal cells, fixed in z. Each line, clipped
+    to the zone of action (start <= s <= end, |z| <= b/2), gets one point per cell it
+    crosses, at the middle of its piece in that cell; pieces shorter than MIN_PIECE of a
+    cell are dropped. Points move and lengths change continuously with tau, so the LTCA
+    has no jumps from re-discretization.
     """
     if axial_points < 1:
         raise InputError("ltca.axial_points", f"must be >= 1, got {axial_points}")
     slope = plane.helix_sign * math.tan(plane.base_helix_angle)
-    step = plane.face_width / axial_points
+    edges = np.linspace(-0.5 * plane.face_width, 0.5 * plane.face_width, axial_points + 1)
+    shortest = MIN_PIECE * plane.face_width / axial_points
     s_all, z_all, l_all, p_all = [], [], [], []
     for k in range(plane.pairs):
         c = plane.line_offset(tau, k)
         lo, hi = _segment(plane, c)
-        if hi - lo <= MIN_SEGMENT * plane.face_width:
-            continue
-        n = max(1, math.ceil((hi - lo) / step - 1e-9))
-        z = lo + (np.arange(n) + 0.5) * (hi - lo) / n
+        a, b = np.maximum(edges[:-1], lo), np.minimum(edges[1:], hi)
+        keep = b - a > shortest
+        z = 0.5 * (a[keep] + b[keep])
         s_all.append(c + slope * z)
         z_all.append(z)
-        l_all.append(np.full(n, (hi - lo) / n / math.cos(plane.base_helix_angle)))
-        p_all.append(np.full(n, k, dtype=int))
-    if not s_all:  # pragma: no cover - impossible for eps_gamma >= 1 (checked by callers)
+        l_all.append((b[keep] - a[keep]) / math.cos(plane.base_helix_angle))
+        p_all.append(np.full(z.size, k, dtype=int))
+    if not any(z.size for z in z_all):  # pragma: no cover - impossible for eps_gamma >= 1 (checked by callers)
         raise InputError("ltca.plane", f"no contact line at tau = {tau:g}")
     return ContactPoints(np.concatenate(s_all), np.concatenate(z_all), np.concatenate(l_all), np.concatenate(p_all))

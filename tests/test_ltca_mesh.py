@@ -136,7 +136,7 @@ def test_helix_slope_sets_unloaded_te_and_crowning_centres_load() -> None:
     force = sol.solution.force
     np.testing.assert_allclose(force, force[::-1], atol=1e-9 * force.sum())  # symmetric about mid face
     assert force[0] == 0.0 and force[15] > 0.0  # ends lifted, centre loaded
-    assert sol.gap.min() == 0.0
+    assert sol.gap.min() == pytest.approx(0.0, abs=1e-15)
 
 
 def test_tip_relief_unloads_the_relieved_pair() -> None:
