@@ -17,6 +17,7 @@ Compile time is excluded (a warm-up run first; the compile is cached on disk any
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -97,6 +98,7 @@ def sweep_bench(n_speeds: int, periods: int) -> None:
     print(f"   batch on {threads} threads: {t_all:6.2f} s (median of 3; of which tables/grids {t_disc:.2f} s)   target <= 10 s")
     print(f"   same batch on 1 thread:    {t_one:6.2f} s   parallel speed-up {t_one / t_all:.2f}x")
     print(f"   steady analysis of all speeds (settling, metrics, periodicity): {t_an:.2f} s")
+    print(f"   load average after: {os.getloadavg()[0]:.2f}")
 
 
 def main() -> None:
@@ -105,7 +107,7 @@ def main() -> None:
     parser.add_argument("--speeds", type=int, default=1000)
     parser.add_argument("--sweep-periods", type=int, default=300)
     args = parser.parse_args()
-    print(f"machine: {numba.config.NUMBA_NUM_THREADS} numba threads")
+    print(f"machine: {numba.config.NUMBA_NUM_THREADS} numba threads, load average {os.getloadavg()[0]:.2f} (other jobs)")
     single(args.periods)
     sweep_bench(args.speeds, args.sweep_periods)
 
