@@ -39,11 +39,6 @@ class PositionResult:
     residual: float
     iterations: int
 
-    @property
-    def elastic_approach(self) -> float:
-        """delta - min(gap), m (normal)."""
-        return self.solution.approach - float(self.gap.min())
-
 
 @dataclass(frozen=True)
 class LTCAModel:
@@ -82,9 +77,9 @@ class LTCAModel:
         """The near-field strips of the points (None when hertz is off)."""
         if not self.hertz:
             return None
-        r1, r2 = self.plane.curvature_radii(points.s)
         along = points.z / math.cos(self.plane.base_helix_angle)
-        return nearfield.LineStrips(along, points.length, r1 * r2 / (r1 + r2), points.pair, self.youngs_modulus, self.poisson_ratio)
+        radius = self.plane.effective_radius(points.s)
+        return nearfield.LineStrips(along, points.length, radius, points.pair, self.youngs_modulus, self.poisson_ratio)
 
     def solve(self, tau: float, pairs: tuple[int, ...] | None = None) -> PositionResult:
         """Contact at phase ``tau``; ``pairs`` restricts it to those pair indices (None: all)."""
@@ -95,8 +90,8 @@ class LTCAModel:
         gap = gaps(self.plane, points, self.modifications)
         out = nearfield.solve(self.fe_matrix(points), gap, self.normal_force, self.strips(points))
         line_load = out.solution.force / points.length
-        r1, r2 = self.plane.curvature_radii(points.s)
-        pressure = hertz.max_pressure(line_load, r1 * r2 / (r1 + r2), self.youngs_modulus, self.poisson_ratio)
+        radius = self.plane.effective_radius(points.s)
+        pressure = hertz.max_pressure(line_load, radius, self.youngs_modulus, self.poisson_ratio)
         return PositionResult(points, gap, out.solution, line_load, pressure, out.residual, out.iterations)
 
 

@@ -95,15 +95,14 @@ class PlaneOfAction:
         """Roll angle (rad) on the gear drive flank: (T1T2 - s) / r_b2."""
         return (self.length - np.asarray(s)) / self.gear_base_radius
 
-    def curvature_radii(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Flank curvature radii (m) of pinion and gear in the normal section across the line.
+    def effective_radius(self, s: np.ndarray) -> np.ndarray:
+        """Effective radius R (m), 1/R = 1/R1 + 1/R2, across the contact line at roll distances s.
 
-        The transverse involute radius is the roll distance (s, T1T2 - s); across a helical
-        contact line it is that divided by cos(beta_b).
+        The flank curvature radii in the transverse section are the roll distances (s and
+        T1T2 - s); across a helical contact line they are those divided by cos(beta_b).
         """
-        c = math.cos(self.base_helix_angle)
         s = np.asarray(s)
-        return s / c, (self.length - s) / c
+        return s * (self.length - s) / (self.length * math.cos(self.base_helix_angle))
 
 
 def plane_of_action(pair: PairGeometry) -> PlaneOfAction:
