@@ -213,7 +213,7 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
             )
         pulse = (p.impact.tau, width)
         end = (p.impact.tau + width) % 1.0
-        breaks = [(p.impact.tau, 2), (end, 1)]
+        breaks = [(p.impact.tau, 2), (end, 1)]  # even steps over the pulse: its peak is a node
         h_max = width * period / numerics.steps_per_pulse
         imp = (p.impact.force_at(speed), p.impact.tau, width)
     n_harm = max(harmonics(p.stiffness), harmonics(p.transmission_error))
@@ -226,8 +226,7 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
         raise InputError("stiffness", f"mesh stiffness must stay positive over the period (min {k_probe.min():.3e} N/m)")
     f_top = float(modes(system, float(k_probe.max()))[0][-1])
     h_max = min(h_max, system.w_n / (f_top * numerics.steps_per_natural_period))
-    # a pulse start shared with a period boundary keeps its multiple of 2
-    grid = period_grid(period, h_max, [(b % 1.0, m) for b, m in breaks])
+    grid = period_grid(period, h_max, breaks)
     b = numerics.displacement_scale
     node = _excitation(system, grid.tau, f_mesh, b, imp)
     mid = _excitation(system, grid.tau_mid, f_mesh, b, imp)
