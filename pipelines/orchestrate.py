@@ -1,7 +1,7 @@
 """Run cases through the stages: resumable, timed, serial or on a Dask cluster.
 
 A stage is a command module of ``pipelines.commands`` with ``run_stage(case, ctx) -> dict``.
-After a stage returns, a stamp ``.stage.json`` is written atomically into its stage folder:
+After a stage returns, a stamp ``.stage-<name>.json`` is written atomically into its folder:
 the fingerprint of its inputs (every case value and the source of every stage module), its
 summary, and the size of every file it wrote. A later run skips a stage whose stamp matches
 and whose files are all there, so an interrupted pipeline resumes at the stage it was in;
@@ -38,12 +38,23 @@ from pipelines.io import atomic_write_json
 class Stage:
     """One pipeline stage.
 
-    name : stage name (CLI subcommand and run sub-folder)
-    module : dotted module exposing ``run_stage(case, ctx) -> dict``
+    name : stage name (CLI subcommand)
+    module : dotted module exposing ``run_stage(case, ctx) -> dict`` and ``result(case, ctx)``
+    folder : run sub-folder it writes (its name unless the stage shares another's)
     """
 
     name: str
     module: str
+    folder: str = ""
+
+    @property
+    def stamp(self) -> str:
+        """File name of its stamp inside :attr:`folder`."""
+        return f"{STAMP_PREFIX}{self.name}.json"
+
+    def directory(self, ctx: StageContext, case: Case) -> Path:
+        """``<runs>/<case>/<folder>/``, created."""
+        return ctx.stage_dir(case, self.folder or self.name)
 
     def run(self, case: Case, ctx: StageContext) -> dict[str, Any]:
         """The stage's JSON summary; its files go to ``ctx.stage_dir(case, name)``."""
@@ -53,13 +64,21 @@ class Stage:
         """The stage's typed record (from the cache where the stage has one); no files."""
         return importlib.import_module(self.module).result(case, ctx)
 
+    @property
+    def has_result(self) -> bool:
+        """Whether the stage makes a record (``mesh`` only writes files)."""
+        return hasattr(importlib.import_module(self.module), "result")
+
+
+STAMP_PREFIX = ".stage-"
 
 #: The stages in pipeline order (each reads its predecessors via their cached results).
-STAGES: tuple[Stage, ...] = tuple(
-    Stage(name, f"pipelines.commands.{name}") for name in ("geometry", "ltca", "stiffness", "impact", "dynamics")
+#: ``mesh`` writes the FE meshes into the fem folder; the stages after it need only fem's result.
+STAGES: tuple[Stage, ...] = (
+    Stage("geometry", "pipelines.commands.geometry"),
+    Stage("mesh", "pipelines.commands.mesh", "fem"),
+    *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics")),
 )
-
-STAMP = ".stage.json"
 
 #: Files of ``pipelines`` that cannot change what a stage writes (orchestration, report).
 _NOT_STAGE_SOURCE = frozenset(
@@ -89,18 +108,20 @@ def stage_fingerprint(case: Case, stage: Stage) -> str:
 
 
 def _files(folder: Path) -> dict[str, int]:
-    """Relative path -> size in bytes of every file below ``folder`` except the stamp."""
+    """Relative path -> size in bytes of every file below ``folder`` except stamps."""
     return {
         str(p.relative_to(folder)): p.stat().st_size
         for p in sorted(folder.rglob("*"))
-        if p.is_file() and p.name != STAMP and not p.name.endswith(".tmp")
+        if p.is_file() and not p.name.startswith(STAMP_PREFIX) and not p.name.endswith(".tmp")
     }
 
 
-def read_stamp(folder: Path, fingerprint: str) -> dict[str, Any] | None:
-    """The stored summary when ``folder`` holds a complete output for ``fingerprint``, else None."""
+def read_stamp(path: Path, fingerprint: str) -> dict[str, Any] | None:
+    """The stored summary when the stamp at ``path`` matches ``fingerprint`` and every file
+    it lists (beside it) is there with its size; else None."""
+    folder = path.parent
     try:
-        stamp = json.loads((folder / STAMP).read_text(encoding="utf-8"))
+        stamp = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
     if not isinstance(stamp, dict) or stamp.get("fingerprint") != fingerprint:
@@ -267,13 +288,13 @@ def run_case(
 
     def step(stage: Stage) -> tuple[str, dict[str, Any]]:
         fingerprint = stage_fingerprint(case, stage)
-        folder = ctx.stage_dir(case, stage.name)
-        summary = None if rerun[0] else read_stamp(folder, fingerprint)
+        folder = stage.directory(ctx, case)
+        summary = None if rerun[0] else read_stamp(folder / stage.stamp, fingerprint)
         if summary is not None:
             return "skipped", summary
         rerun[0] = True
         summary = to_jsonable(stage.run(case, ctx))
-        atomic_write_json(folder / STAMP, {"fingerprint": fingerprint, "summary": summary, "files": _files(folder)})
+        atomic_write_json(folder / stage.stamp, {"fingerprint": fingerprint, "summary": summary, "files": _files(folder)})
         return "ran", summary
 
     return _through(case, stages, step, progress)
@@ -295,6 +316,7 @@ def measure_case(
 ) -> CaseRun:
     """One case's typed stage results (``result``: cached, no stage files) and their metrics.
 
+    stages : those without a ``result`` (files only) are left out
     collect : (case, ctx, {stage name: record}) -> metrics dict (JSON-ready), run after the
         last stage. The metrics are stamped in ``<runs>/<case>/metrics.json``; a later call
         with the same case values, source and stages returns them without computing.
@@ -303,6 +325,7 @@ def measure_case(
     if isinstance(loaded, CaseRun):
         return loaded
     case, ctx = loaded, StageContext(runs, cache)
+    stages = [s for s in stages if s.has_result]
     stamp = ctx.runs / case.name / METRICS_STAMP
     fingerprint = hashlib.sha256(
         json.dumps({"stages": [s.name for s in stages], "case": case.raw, "source": source_fingerprint()}, sort_keys=True).encode()
