@@ -5,7 +5,7 @@ from pipelines.config import Field
 SECTION: dict[str, Field] = {
     "mesh_damping_ratio": Field(float, default=0.1, ge=0.0, lt=1.0, doc="mesh damping ratio xi_12 of Eq. 14 (paper: 0.1)"),
     "impact": Field(bool, default=True, doc="apply the meshing-in impact pulse F_s once per mesh period (CLI --no-impact turns it off)"),
-    "backlash_um": Field(float, "um", default=0.0, ge=0.0, doc="total normal backlash (dead zone); 0 = the teeth never separate"),
+    "backlash_um": Field(float, "um", default=0.0, ge=0.0, doc="total normal backlash: one-sided flank contacts with a dead zone; 0 = linear bilateral mesh"),
     "te_excitation": Field(bool, default=False, doc="excite by the unloaded static TE e = TE_loaded - W/k(tau) from ltca"),
     "pinion_installation_error_um": Field(list, "um", default=[0.0, 0.0, 0.0], length=3, doc="Eq. 11 (Delta x1, Delta y1, Delta z1) in the model frame"),
     "gear_installation_error_um": Field(list, "um", default=[0.0, 0.0, 0.0], length=3, doc="Eq. 11 (Delta x2, Delta y2, Delta z2) in the model frame"),
