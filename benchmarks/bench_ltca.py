@@ -58,7 +58,7 @@ def synthetic_model(case) -> LTCAModel:
     pinion, gear = (exponential_compliance(np.linspace(lo, hi, 12), plane.face_width, 25, 2.8e10, 2e-3, 2.0, 0.2) for lo, hi in rolls)
     force = case.operating.pinion_torque / (plane.pinion_base_radius * math.cos(plane.base_helix_angle))
     return LTCAModel(plane, pinion, gear, ltca_stage.modifications(case), case.material.youngs_modulus,
-                     case.material.poisson_ratio, force, case.ltca.axial_points, case.ltca.hertz)
+                     case.material.poisson_ratio, force, case.ltca.axial_points)
 
 
 def main() -> None:

@@ -47,7 +47,9 @@ class LTCAModel:
     plane : PlaneOfAction; pinion, gear : GridCompliance (FE far field, m/N)
     modifications : Modifications; youngs_modulus : Pa; poisson_ratio
     normal_force : N; axial_points : points across the face width per contact line
-    hertz : add the near field of the Hertz bands (ltca.nearfield; False: FE only)
+    hertz : add the near field of the Hertz bands (ltca.nearfield). False (FE only) is for
+        compliances that are well conditioned by themselves (analytic ones in tests): an
+        interpolated FE far field is smooth and nearly singular without it
     """
 
     plane: PlaneOfAction

@@ -65,7 +65,7 @@ def model(case: Case, ctx: common.StageContext) -> LTCAModel:
     normal_force = case.operating.pinion_torque / (plane.pinion_base_radius * math.cos(plane.base_helix_angle))
     return LTCAModel(
         plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
-        normal_force, case.ltca.axial_points, case.ltca.hertz,
+        normal_force, case.ltca.axial_points,
     )
 
 

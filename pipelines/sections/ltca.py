@@ -22,7 +22,6 @@ SECTION: dict[str, Field] = {
     "dense_positions": Field(int, default=64, ge=64, le=4096, doc="positions of the dense LTCA the fit error is measured against"),
     "axial_points": Field(int, default=40, ge=4, le=1000, doc="contact points across the face width per contact line"),
     "harmonics": Field(int, default=3, ge=0, le=64, doc="Fourier harmonics of the stiffness fit (capped at (positions - 1) // 2)"),
-    "hertz": Field(bool, default=True, doc="add the Hertzian (Weber) local contact compliance to the FE compliance"),
     "relief_shape": Field(str, default="linear", choices=("linear", "parabolic"), doc="shape of tip and root reliefs"),
     **_RELIEFS,
     "crowning_um": Field(float, "um", default=0.0, ge=0.0, doc="lead crowning C_beta: (2 z / b)^2 C_beta"),
