@@ -2,7 +2,7 @@
 
 A stage is a command module of ``pipelines.commands`` with ``run_stage(case, ctx) -> dict``.
 After a stage returns, a stamp ``.stage-<name>.json`` is written atomically into its folder:
-the fingerprint of its inputs (every case value and the source of every stage module), its
+the fingerprint of its inputs (the case sections it reads and the source of the stage packages), its
 summary, and the size of every file it wrote. A later run skips a stage whose stamp matches
 and whose files are all there, so an interrupted pipeline resumes at the stage it was in;
 the expensive results also come from the SQLite cache (``pipelines.cache``).
@@ -101,9 +101,24 @@ def source_fingerprint() -> str:
     return digest.hexdigest()
 
 
+#: Case sections each stage reads (directly or through the stages before it); a stage not
+#: listed depends on every section.
+_FE = ("pair", "rack", "material", "bodies", "geometry", "fem")
+STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
+    "geometry": ("pair", "rack", "material", "bodies", "geometry"),
+    "mesh": _FE,
+    "fem": _FE,
+    "ltca": (*_FE, "operating", "ltca"),
+    "stiffness": (*_FE, "operating", "ltca"),
+    "impact": (*_FE, "operating", "ltca", "impact"),
+}
+
+
 def stage_fingerprint(case: Case, stage: Stage) -> str:
-    """SHA-256 of what a stage's output depends on: its name, every case value, the source."""
-    text = json.dumps({"stage": stage.name, "case": case.raw, "source": source_fingerprint()}, sort_keys=True)
+    """SHA-256 of what a stage's output depends on: its name, the case sections it reads
+    (:data:`STAGE_SECTIONS`), the source of the stage packages."""
+    sections = STAGE_SECTIONS.get(stage.name, tuple(case.raw))
+    text = json.dumps({"stage": stage.name, "case": case.fingerprint(*sections), "source": source_fingerprint()}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
 

@@ -435,8 +435,10 @@ def _response_grid(title: str, motions: Sequence[tuple[str, Motion]]) -> Figure:
         a.set(xlabel="time (ms)", ylabel="displacement (um)", title=f"{label}: a - time history")
         b.plot(m.y * 1e6, m.dy * 1e3, lw=0.6)
         b.set(xlabel="displacement (um)", ylabel="velocity (mm/s)", title="b - phase portrait")
-        c.plot(m.poincare[:, 0] * 1e6, m.poincare[:, 1] * 1e3, ".", ms=3)
-        c.set(xlabel="displacement (um)", ylabel="velocity (mm/s)", title="c - Poincare map")
+        y0, v0 = m.poincare.mean(axis=0)
+        c.plot((m.poincare[:, 0] - y0) * 1e9, (m.poincare[:, 1] - v0) * 1e6, ".", ms=3)
+        c.set(xlabel=f"displacement - {y0 * 1e6:.4f} um (nm)", ylabel=f"velocity - {v0 * 1e3:.3g} mm/s (um/s)",
+              title="c - Poincare map (once per mesh period)")
     fig.suptitle(title)
     return fig
 
