@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import sqlite3
 import subprocess
 import sys
@@ -224,6 +225,8 @@ def test_cli_db_commands(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
     assert main(["db", "list", "--cache", str(db)]) == 0
     out = capsys.readouterr().out
     assert key[:12] in out and "2 entries" in out
+    assert main(["db", "list", "--kind", "ltca.result", "--json", "--cache", str(db)]) == 0
+    assert [e["kind"] for e in json.loads(capsys.readouterr().out)] == ["ltca.result"]
     assert main(["db", "show", key[:6], "--cache", str(db)]) == 0
     out = capsys.readouterr().out
     assert "checksum: ok" in out and "matrix: shape (3, 4)" in out and '"teeth": 26' in out

@@ -29,7 +29,7 @@ def _summary(entry: cache.Entry) -> dict:
 
 
 def _list(args: argparse.Namespace) -> int:
-    items = cache.entries(args.cache)
+    items = [e for e in cache.entries(args.cache) if args.kind in (None, e.kind)]
     if args.json:
         emit_json([_summary(e) for e in items])
         return 0
@@ -92,7 +92,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         p.set_defaults(func=func)
         return p
 
-    action("list", "list the entries", _list, json_flag=True)
+    listing = action("list", "list the entries", _list, json_flag=True)
+    listing.add_argument("--kind", help="list only the entries of this kind")
     action("show", "show one entry's metadata and inputs (checksum verified)", _show, key=True, json_flag=True)
     export = action("export", "write one entry's arrays to an .npz file", _export, key=True)
     export.add_argument("-o", "--output", metavar="FILE", help="output .npz (default: KIND-KEY.npz)")
