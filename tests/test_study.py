@@ -44,7 +44,7 @@ cases = ["BASE"]
 def test_shipped_study_is_the_paper_range() -> None:
     s = study.load_study(ROOT / "studies" / "pressure_angle.toml")
     angles = sorted({v.load().raw["rack"]["pressure_angle_drive_deg"] for v in s.variants})
-    assert angles == [float(a) for a in range(20, 41)]
+    assert angles == [float(a) for a in range(20, 45)]  # past 40: the limit shows
 
 
 def test_case_list_without_grid(tmp_path: Path) -> None:
