@@ -2,9 +2,26 @@
 
 Public API (docs/CONTRACTS.md): :func:`build_pair` -> :class:`PairGeometry` with
 ``.pinion`` / ``.gear`` :class:`GearGeometry`; :class:`Profile` and :data:`LABELS`.
+Imported lazily, so ``geometry.errors`` (needed by every command) stays cheap.
 """
 
-from geometry.gear import LABELS, GearGeometry, Profile
-from geometry.pair import PairGeometry, build_pair
+from __future__ import annotations
 
-__all__ = ["LABELS", "GearGeometry", "PairGeometry", "Profile", "build_pair"]
+import importlib
+from typing import Any
+
+_EXPORTS = {
+    "LABELS": "geometry.gear",
+    "GearGeometry": "geometry.gear",
+    "Profile": "geometry.gear",
+    "PairGeometry": "geometry.pair",
+    "build_pair": "geometry.pair",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'geometry' has no attribute {name!r}")

@@ -18,25 +18,31 @@ from pipelines.cache import CacheError
 from pipelines.config import CaseError
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The parser with every command module's subcommands registered."""
+def command_names() -> list[str]:
+    """Subcommand names: one module of ``pipelines.commands`` each, named like its command."""
+    return sorted(
+        m.name for m in pkgutil.iter_modules(commands.__path__) if not m.name.startswith("_") and m.name != "common"
+    )
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser with the subcommands registered: all, or just ``only`` (fast start-up)."""
     parser = argparse.ArgumentParser(
         prog="asymgear",
         description="Asymmetric helical gear pairs: geometry, FE compliance, LTCA, mesh stiffness, "
         "meshing-in impact and nonlinear dynamics.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
-        if info.name.startswith("_") or info.name == "common":
-            continue
-        module = importlib.import_module(f"pipelines.commands.{info.name}")
-        module.register(sub)
+    for name in [only] if only else command_names():
+        importlib.import_module(f"pipelines.commands.{name}").register(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code."""
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    first = argv[0] if argv else None
+    parser = build_parser(first if first in command_names() else None)
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
