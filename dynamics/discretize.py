@@ -125,9 +125,14 @@ def mesh_frequency(system: System, speed: float) -> float:
 
 
 def pulse_shape(tau: np.ndarray, start: float, width: float) -> np.ndarray:
-    """Unit half sine of ``width`` mesh periods starting at phase ``start``, periodic in tau."""
+    """Unit half sines of ``width`` mesh periods starting at phase ``start`` once per period;
+    pulses longer than a period overlap and add."""
     s = np.mod(np.asarray(tau, dtype=float) - start, 1.0)
-    return np.where(s < width, np.sin(math.pi * np.clip(s / width, 0.0, 1.0)), 0.0)
+    total = np.zeros_like(s)
+    for m in range(math.ceil(width)):
+        u = (s + m) / width
+        total += np.where(u < 1.0, np.sin(math.pi * np.clip(u, 0.0, 1.0)), 0.0)
+    return total
 
 
 def period_grid(period: float, h_max: float, breaks: list[tuple[float, int]]) -> Grid:
@@ -206,11 +211,6 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
     imp = None
     if impact and p.impact is not None:
         width = p.impact.duration * f_mesh
-        if width >= 1.0:
-            raise InputError(
-                "impact.impact_duration",
-                f"the pulse ({p.impact.duration:.3e} s) lasts {width:.2f} mesh periods at {speed * 30 / math.pi:.0f} rpm; it must be shorter than one",
-            )
         pulse = (p.impact.tau, width)
         end = (p.impact.tau + width) % 1.0
         breaks = [(p.impact.tau, 2), (end, 1)]  # even steps over the pulse: its peak is a node

@@ -9,8 +9,9 @@ and end node. While integrating, the kernels reduce every mesh period to a few n
 
 with ``y = g . x + e0`` the displacement along the line of action (delta_12, scaled),
 ``F`` the scaled normal mesh force (impact included); extrema of ``y`` between nodes come
-from the cubic Hermite interpolant of (y, y') (fourth-order accurate), integrals from the
-trapezoidal rule. The Poincare section is the state at the start of every mesh period.
+from the cubic Hermite interpolant of (y, y') and its integrals from the end-corrected
+trapezoidal rule (both fourth order); the integral of ``F`` (no slope at hand) from the
+trapezoidal rule (second order). The Poincare section is the state at the start of every mesh period.
 """
 
 from __future__ import annotations
@@ -89,8 +90,9 @@ def accumulate(stats, k, y0, y1, d0, d1, f0, f1, h):
     lo, hi = _hermite_extrema(y0, y1, d0, d1, h)
     stats[k, 0] = min(stats[k, 0], lo)
     stats[k, 1] = max(stats[k, 1], hi)
-    stats[k, 2] += 0.5 * h * (y0 + y1)
-    stats[k, 3] += 0.5 * h * (y0 * y0 + y1 * y1)
+    # trapezoid with the Hermite end correction h^2 (f'0 - f'1) / 12 (fourth order)
+    stats[k, 2] += 0.5 * h * (y0 + y1) + h * h * (d0 - d1) / 12.0
+    stats[k, 3] += 0.5 * h * (y0 * y0 + y1 * y1) + h * h * (y0 * d0 - y1 * d1) / 6.0
     stats[k, 4] = max(stats[k, 4], max(f0, f1))
     stats[k, 5] += 0.5 * h * (f0 + f1)
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from dynamics import analysis, integrate
-from dynamics.discretize import Numerics, discretize, period_grid
+from dynamics.discretize import Numerics, discretize, period_grid, pulse_shape
 from dynamics.model import Impact, modes, reduce, stiffness_matrix
 from dynamics.simulate import reference, simulate, sweep
 from dynamics.synthetic import SPEED, fit, pair
@@ -210,7 +210,7 @@ def test_static_te_excitation_reproduces_loaded_te_quasi_statically() -> None:
         (dict(inertia=(2.1e-4, -1.0)), "gear.polar_inertia"),
         (dict(stiffness=fit(7e8, [np.nan], [0.0])), "stiffness"),
         (dict(stiffness=fit(7e8, [8e8], [0.0])), "stiffness"),
-        (dict(impact=Impact(500.0, 5e-4, 0.3, SPEED)), "impact.impact_duration"),
+        (dict(impact=Impact(500.0, -5e-5, 0.3, SPEED)), "impact.impact_duration"),
     ],
 )
 def test_bad_input_is_reported(changes: dict, field: str) -> None:
@@ -278,3 +278,17 @@ def test_parallel_sweep_equals_single_runs() -> None:
         assert np.allclose(sw.stats[i], r.stats, rtol=1e-12, atol=0.0)
         assert np.allclose(sw.poincare[i], r.poincare, rtol=1e-12, atol=0.0)
     assert sw.impact_force[1] == pytest.approx(500.0) and sw.impact_force[0] == pytest.approx(150.0)
+
+
+@pytest.mark.parametrize("width", [0.3, 1.0, 1.7])
+def test_pulse_train_mean_and_overlap(width: float) -> None:
+    # mean of a half sine train: (2 / pi) x duty, overlapping pulses included
+    tau = (np.arange(20000) + 0.5) / 20000
+    shape = pulse_shape(tau, 0.8, width)
+    assert shape.mean() == pytest.approx(2 / math.pi * width, rel=1e-6)
+    # with impact the time-mean mesh load still balances the torque: W (the pulse alone
+    # adds 2/pi x width x 800 N, 5-30 % of W); trapezoidal mean, hence rel 2e-4
+    system = reduce(pair(impact=Impact(800.0, width / (26 * SPEED / (2 * math.pi)), 0.8, SPEED)))
+    r = simulate(system, SPEED, 60)
+    m = analysis.steady(r.poincare, r.stats, r.period, system.static_load, 1e-6, 1e-3)
+    assert m["dynamic_load_mean"] == pytest.approx(system.static_load, rel=2e-4)
