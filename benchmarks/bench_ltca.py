@@ -1,10 +1,10 @@
 """LTCA benchmark: one position's contact solve and a whole 8-position LTCA, beside baselines.
 
-    .venv/bin/python benchmarks/bench_ltca.py [CASE] [--fe] [--repeats N]
+    .venv/bin/python benchmarks/bench_ltca.py [CASE] [--fe] [--repeats N] [--set S.K=V] [--cache PATH]
 
 CASE defaults to the paper's asymmetric 25/20 pair. Without --fe the FE compliance is the
 analytic stand-in (ltca.synthetic, same grid size as the FE default); with --fe it is the
-fem stage's (computed or taken from the cache: .asymgear/cache.sqlite).
+fem stage's (computed, or taken from the cache given by --cache).
 Figures (medians of N repeats, same run, same machine):
 - contact solve of one position (block pivoting inside Newton on the near field);
 - one linear contact solve (block pivoting, cold start) against the baseline scipy NNLS on
@@ -13,6 +13,12 @@ Figures (medians of N repeats, same run, same machine):
 """
 
 from __future__ import annotations
+
+import os
+
+# Small dense solves: OpenBLAS threads only contend on a shared 2-core machine (measured
+# 50x slower under load). Set before numpy loads; an explicit setting wins.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse
 import math
@@ -66,11 +72,14 @@ def main() -> None:
     parser.add_argument("case", nargs="?", default="cases/paper_asymmetric_25.toml")
     parser.add_argument("--fe", action="store_true", help="use the fem stage's compliance")
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE")
+    parser.add_argument("--cache", default=common.DEFAULT_CACHE, help="stiffness database holding the FE compliance")
     args = parser.parse_args()
-    case = load_case(args.case)
-    ctx = common.StageContext("runs", common.DEFAULT_CACHE)
+    case = load_case(args.case, args.overrides)
+    ctx = common.StageContext("runs", args.cache)
     start = time.perf_counter()
     model = ltca_stage.model(case, ctx) if args.fe else synthetic_model(case)
+    print(f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}")
     print(f"case {case.name}, compliance: {'FE (fem stage)' if args.fe else 'synthetic'} ({time.perf_counter() - start:.2f} s to get it)")
     tau = 0.3
     pts = contact_points(model.plane, tau, model.axial_points)

@@ -152,14 +152,30 @@ def _segment(plane: PlaneOfAction, c: float) -> tuple[float, float]:
     return (lo, hi) if hi > lo else (0.0, 0.0)  # empty: no cell piece survives
 
 
+def _pieces(edges: np.ndarray, lo: float, hi: float, shortest: float) -> tuple[np.ndarray, np.ndarray]:
+    """(start, end) z of the line's pieces in the cells: clipped cells, a partial end cell
+    shorter than half a cell merged into its neighbour, pieces below ``shortest`` dropped."""
+    a, b = np.maximum(edges[:-1], lo), np.minimum(edges[1:], hi)
+    keep = b - a > shortest
+    a, b = a[keep], b[keep]
+    half = 0.5 * (edges[1] - edges[0])
+    if a.size > 1 and b[0] - a[0] < half:
+        a, b = a[1:], b[1:]
+        a[0] = max(lo, edges[0])
+    if a.size > 1 and b[-1] - a[-1] < half:
+        a, b = a[:-1], b[:-1]
+        b[-1] = min(hi, edges[-1])
+    return a, b
+
+
 def contact_points(plane: PlaneOfAction, tau: float, axial_points: int) -> ContactPoints:
     """Points on every contact line at phase ``tau``.
 
     The face width is cut into ``axial_points`` equal cells, fixed in z. Each line, clipped
     to the zone of action (start <= s <= end, |z| <= b/2), gets one point per cell it
-    crosses, at the middle of its piece in that cell; pieces shorter than MIN_PIECE of a
-    cell are dropped. Points move and lengths change continuously with tau, so the LTCA
-    has no jumps from re-discretization.
+    crosses, at the middle of its piece in that cell (a partial end piece under half a cell
+    joins its neighbour; pieces under MIN_PIECE of a cell are dropped). Points move and
+    lengths change continuously with tau, so the LTCA has no jumps from re-discretization.
     """
     if axial_points < 1:
         raise InputError("ltca.axial_points", f"must be >= 1, got {axial_points}")
@@ -169,13 +185,11 @@ def contact_points(plane: PlaneOfAction, tau: float, axial_points: int) -> Conta
     s_all, z_all, l_all, p_all = [], [], [], []
     for k in range(plane.pairs):
         c = plane.line_offset(tau, k)
-        lo, hi = _segment(plane, c)
-        a, b = np.maximum(edges[:-1], lo), np.minimum(edges[1:], hi)
-        keep = b - a > shortest
-        z = 0.5 * (a[keep] + b[keep])
+        a, b = _pieces(edges, *_segment(plane, c), shortest)
+        z = 0.5 * (a + b)
         s_all.append(c + slope * z)
         z_all.append(z)
-        l_all.append((b[keep] - a[keep]) / math.cos(plane.base_helix_angle))
+        l_all.append((b - a) / math.cos(plane.base_helix_angle))
         p_all.append(np.full(z.size, k, dtype=int))
     if not any(z.size for z in z_all):  # pragma: no cover - impossible for eps_gamma >= 1 (checked by callers)
         raise InputError("ltca.plane", f"no contact line at tau = {tau:g}")
