@@ -28,7 +28,7 @@ from pipelines.config import Case
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
 
 #: Bump when the LTCA computes something different for the same inputs.
-ALGORITHM_VERSION = 1
+ALGORITHM_VERSION = 2
 #: [ltca] keys that do not change an LTCA (only the fit or which LTCAs are run).
 _FIT_KEYS = ("positions", "dense_positions", "harmonics")
 UM = 1e6
