@@ -427,6 +427,7 @@ def run_cases(
         return [task(s, runs, cache, *args, force=force, progress=progress) for s in specs]
     from distributed import as_completed
 
+    specs = [replace(s, path=str(Path(s.path).resolve())) for s in specs]
     futures: list[Any] = []
     for spec, leader in zip(specs, _leaders(specs)):
         after = futures[leader] if leader is not None else None

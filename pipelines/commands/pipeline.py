@@ -46,6 +46,8 @@ def add_cluster_argument(parser: argparse.ArgumentParser) -> None:
 def run_specs(specs: list[orchestrate.CaseSpec], args: argparse.Namespace, collect=None) -> list[orchestrate.CaseRun]:
     """Run the specs serially or on ``args.dask``, with a tqdm bar on stderr."""
     stages = stages_until(args.until)
+    if collect is not None:  # measure mode leaves out the stages that only write files
+        stages = tuple(s for s in stages if s.has_result)
     client = orchestrate.client_for(args.dask)
     per_case = 1 if client is not None else len(stages)
     try:
