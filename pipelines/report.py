@@ -143,34 +143,45 @@ def _quantity(metric: str) -> tuple[str, bool]:
     return metric, metric == "peak_impact_load"
 
 
-def _study_figure(title: str, metrics: Sequence[str], groups: dict[str, list[dict[str, Any]]], axis: str) -> tuple[Figure, list[Row]]:
+_STYLES = ("-", "--", ":")
+_PAPER_MARKERS = ("x", "+", "1")
+
+
+def _study_figure(title: str, metrics: Sequence[str], groups: dict[str, list[dict[str, Any]]], axis: str,
+                  optima: dict[str, dict[str, Any]]) -> tuple[Figure, list[Row]]:
+    """One metric family against the axis: a colour per series, a line style per metric,
+    the paper's values as black markers, infeasible variants shaded, each series' optimum starred."""
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
     rows: list[Row] = []
-    unit = paper.QUANTITIES[_quantity(metrics[0])[0]][0]
-    scale = paper.QUANTITIES[_quantity(metrics[0])[0]][1]
-    for series, group in groups.items():
-        for metric in metrics:
+    unit, scale, _ = paper.QUANTITIES[_quantity(metrics[0])[0]]
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, (series, group) in enumerate(groups.items()):
+        colour = colours[i % len(colours)]
+        for metric, style in zip(metrics, _STYLES):
             pts = [(r["axis"], r["metrics"][metric]) for r in group if r["ok"] and metric in r["metrics"]]
             if not pts:
                 continue
             quantity, impact = _quantity(metric)
-            label = f"{metric.replace('_', ' ')}" + ("" if len(groups) == 1 else f" [{series}]")
-            ax.plot([p[0] for p in pts], [p[1] * scale for p in pts], "o-", ms=3, label=label)
+            label = metric.replace("_", " ") + ("" if len(groups) == 1 else f" [{series}]")
+            ax.plot([p[0] for p in pts], [p[1] * scale for p in pts], style, marker="o", ms=3, color=colour, label=label)
+            best = optima.get(series, {})
+            if best.get("metric") == metric and best.get("axis") is not None:
+                ax.plot([best["axis"]], [best["value"] * scale], "*", ms=13, color=colour, mec="k")
             for x, y in pts:
                 ref = paper.value(quantity, x, impact) if axis == _DRIVE_ANGLE else None
                 if ref is not None or len(pts) <= 12:
                     rows.append(Row(f"{metric.replace('_', ' ')}, {x:g} [{series}]", quantity, y,
                                     None if ref is None else ref.value, "" if ref is None else ref.source))
     if axis == _DRIVE_ANGLE:
-        for metric in metrics:
+        for metric, marker in zip(metrics, _PAPER_MARKERS):
             quantity, impact = _quantity(metric)
             refs = [v for v in paper.VALUES if v.quantity == quantity and v.impact == impact]
             if refs:
-                ax.plot([v.angle_deg for v in refs], [v.value * scale for v in refs], "kx", ms=7, label=f"paper: {metric.replace('_', ' ')}")
-    for group in groups.values():
-        for r in group:
-            if r["limit"] and r["axis"] is not None:
-                ax.axvline(r["axis"], color="r", alpha=0.25, lw=4)
+                ax.plot([v.angle_deg for v in refs], [v.value * scale for v in refs], marker, color="k", ms=8,
+                        ls="none", label=f"paper: {metric.replace('_', ' ')}")
+    bad = sorted({r["axis"] for g in groups.values() for r in g if r["limit"] and r["axis"] is not None})
+    for j, x in enumerate(bad):
+        ax.axvspan(x - 0.5, x + 0.5, color="r", alpha=0.12, lw=0, label="infeasible (geometric limit)" if j == 0 else None)
     ax.set_xlabel(axis)
     ax.set_ylabel(unit)
     ax.set_title(title, fontsize=10)
@@ -196,8 +207,10 @@ def study_report(spec: Any, rows: Sequence[dict[str, Any]], optima: dict[str, di
     for title, metrics in STUDY_FIGURES:
         drawn = tuple(m for m in metrics if m in present)
         if drawn:
-            fig, table_rows = _study_figure(title, drawn, groups, spec.axis)
-            parts.append(section(title, fig, table(table_rows), ["red bands: infeasible variants (geometric limit)"]))
+            fig, table_rows = _study_figure(title, drawn, groups, spec.axis, optima)
+            notes = ["Red bands: infeasible variants (geometric limit); stars: least vibration of each series.",
+                     "The paper's values (black markers) are for its own, unstated torque."]
+            parts.append(section(title, fig, table(table_rows), notes))
     failed = [[r["name"], f"{r['axis']:g}" if isinstance(r["axis"], (int, float)) else "-", r["limit"] or "crash", r["error"]] for r in rows if not r["ok"]]
     if failed:
         parts.append(section("Variants that did not run through", None, plain_table(["variant", spec.axis, "limit", "reason"], failed)))
