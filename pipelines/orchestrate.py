@@ -3,9 +3,10 @@
 A stage is a command module of ``pipelines.commands`` with ``run_stage(case, ctx) -> dict``.
 After a stage returns, a stamp ``.stage-<name>.json`` is written atomically into its folder:
 the fingerprint of its inputs (the case sections it reads and the source of the stage packages), its
-summary, and the size of every file it wrote. A later run skips a stage whose stamp matches
-and whose files are all there, so an interrupted pipeline resumes at the stage it was in;
-the expensive results also come from the SQLite cache (``pipelines.cache``).
+summary, and the size of every file it wrote. A later run skips a stage whose stamp matches,
+whose files are all there and whose predecessors were all skipped, so an interrupted pipeline
+resumes at the stage it was in; the expensive results also come from the SQLite cache
+(``pipelines.cache``).
 
 A study needs each variant's numbers, not its files: :func:`measure_case` calls each
 stage's typed ``result(case, ctx)`` (cached) and a ``collect`` function, and stamps the
@@ -26,7 +27,7 @@ import traceback
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any, Callable, Sequence
 
 from geometry.errors import InputError
 from pipelines.commands.common import StageContext, to_jsonable
@@ -80,17 +81,15 @@ STAGES: tuple[Stage, ...] = (
     *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics")),
 )
 
-#: Files of ``pipelines`` that cannot change what a stage writes (orchestration, report).
-_NOT_STAGE_SOURCE = frozenset(
-    {"orchestrate.py", "report.py", "study.py", "paper.py", "cli.py", "run.py", "pipeline.py", "keys.py"}
-)
+#: Files of ``pipelines`` that cannot change what a stage writes or a study measures.
+_NOT_STAGE_SOURCE = frozenset({"orchestrate.py", "report.py", "paper.py", "cli.py", "run.py", "pipeline.py", "keys.py"})
 _ROOT = Path(__file__).resolve().parents[1]
 _STAGE_PACKAGES = ("geometry", "fem", "ltca", "dynamics", "pipelines")
 
 
 @lru_cache(maxsize=1)
 def source_fingerprint() -> str:
-    """SHA-256 of the source of every stage package (orchestration and report files excluded)."""
+    """SHA-256 of the source of the stage packages and the study metrics (orchestration and report excluded)."""
     digest = hashlib.sha256()
     for package in _STAGE_PACKAGES:
         for path in sorted((_ROOT / package).rglob("*.py")):
@@ -101,16 +100,17 @@ def source_fingerprint() -> str:
     return digest.hexdigest()
 
 
+#: Sections that the FE compliance depends on; cases equal on these share its cache entry.
+FE_SECTIONS = ("pair", "rack", "material", "bodies", "geometry", "fem")
 #: Case sections each stage reads (directly or through the stages before it); a stage not
 #: listed depends on every section.
-_FE = ("pair", "rack", "material", "bodies", "geometry", "fem")
 STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
     "geometry": ("pair", "rack", "material", "bodies", "geometry"),
-    "mesh": _FE,
-    "fem": _FE,
-    "ltca": (*_FE, "operating", "ltca"),
-    "stiffness": (*_FE, "operating", "ltca"),
-    "impact": (*_FE, "operating", "ltca", "impact"),
+    "mesh": FE_SECTIONS,
+    "fem": FE_SECTIONS,
+    "ltca": (*FE_SECTIONS, "operating", "ltca"),
+    "stiffness": (*FE_SECTIONS, "operating", "ltca"),
+    "impact": (*FE_SECTIONS, "operating", "ltca", "impact"),
 }
 
 
@@ -373,22 +373,13 @@ def measure_case(
     return replace(run, metrics=metrics)
 
 
-def share_key(spec: CaseSpec, sections: Iterable[str]) -> str:
-    """Fingerprint of the named sections: cases that agree on it share cached upstream work."""
-    return spec.load().fingerprint(*sections)
-
-
-#: Sections that the FE compliance depends on; cases equal on these reuse its cache entry.
-FE_SECTIONS = ("pair", "rack", "material", "bodies", "geometry", "fem")
-
-
 def _leaders(specs: Sequence[CaseSpec]) -> list[int | None]:
     """For each spec, the index of an earlier spec with the same FE inputs (or None)."""
     first: dict[str, int] = {}
     out: list[int | None] = []
     for i, spec in enumerate(specs):
         try:
-            key = share_key(spec, FE_SECTIONS)
+            key = spec.load().fingerprint(*FE_SECTIONS)
         except (CaseError, InputError):
             out.append(None)
             continue
@@ -440,8 +431,13 @@ def run_cases(
     index = {f.key: i for i, f in enumerate(futures)}
     results: list[CaseRun | None] = [None] * len(specs)
     for future in as_completed(futures):
-        run = future.result()
-        results[index[future.key]] = run
+        i = index[future.key]
+        try:
+            run = future.result()
+        except Exception as exc:  # noqa: BLE001 - a lost worker loses this case only
+            line, bad, key, detail = _failure(exc)
+            run = CaseRun(specs[i].label, specs[i].path, (), f"cluster: {line}", bad, key, detail)
+        results[i] = run
         if progress:
             progress(run.name, "")
     return [r for r in results if r is not None]
