@@ -1,6 +1,7 @@
 """Run the model: the compiled RK4 (one speed or a batch of speeds) and the solve_ivp reference.
 
-Every run starts from the static equilibrium of the mean system and returns SI values.
+Runs start at rest from the static equilibrium of the mean system unless told otherwise;
+results are in SI.
 """
 
 from __future__ import annotations
