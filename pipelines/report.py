@@ -364,6 +364,17 @@ def _stiffness_figure(title: str, cases: dict[float, Any], ctx: Any) -> tuple[Fi
 _FIT_NOTE = "Lines: the periodic (Fourier) fit the dynamics uses; dots: the LTCA positions it is fitted to."
 
 
+def iso_note(cases: dict[float, Any], ctx: Any) -> str:
+    """Independent check: mean K_m against ISO 6336-1 method B (c_gamma_alpha b), from the stiffness stage's JSON."""
+    import json
+
+    parts = []
+    for a, case in sorted(cases.items()):
+        iso = json.loads((ctx.stage_dir(case, "stiffness") / "stiffness.json").read_text(encoding="utf-8"))["iso6336"]
+        parts.append(f"{_label(case)}: {iso['mesh_N_per_m']:.3g} N/m, ours/ISO {iso['ratio_mean_K_m_to_c_gamma_alpha']:.2f}")
+    return "ISO 6336-1 method B mesh stiffness c_gamma_alpha b (independent of the FE): " + "; ".join(parts) + "."
+
+
 def fig_3(cases: dict[float, Any], ctx: Any) -> str:
     """Fig. 3: K_m of the symmetric 20/20 and the asymmetric 25/20 pair."""
     chosen = {a: c for a, c in cases.items() if a in (20.0, 25.0)}
@@ -371,7 +382,7 @@ def fig_3(cases: dict[float, Any], ctx: Any) -> str:
         return ""
     title = "Fig. 3: mesh stiffness, symmetric and asymmetric pair"
     fig, rows, m = _stiffness_figure(title, chosen, ctx)
-    notes = [f"Paper: {paper.CLAIMS['Fig. 3']}.", _FIT_NOTE]
+    notes = [f"Paper: {paper.CLAIMS['Fig. 3']}.", _FIT_NOTE, iso_note(chosen, ctx)]
     if len(m) == 2:
         notes.append(f"Ours: mean 25/20 over 20/20 = {m[25.0]['mean_stiffness'] / m[20.0]['mean_stiffness']:.3f}, "
                      f"peak-to-peak 25/20 over 20/20 = {m[25.0]['stiffness_fluctuation'] / m[20.0]['stiffness_fluctuation']:.3f} "
@@ -387,7 +398,7 @@ def fig_6(cases: dict[float, Any], ctx: Any) -> str:
     title = "Fig. 6: mesh stiffness against the drive-side pressure angle"
     fig, rows, m = _stiffness_figure(title, chosen, ctx)
     trend = ", ".join(f"{a:g} deg: {v['mean_stiffness']:.3g} / {v['stiffness_fluctuation']:.3g}" for a, v in sorted(m.items()))
-    notes = [f"Paper: {paper.CLAIMS['Fig. 6']}.", f"Ours, mean / peak-to-peak (N/m): {trend}.", _FIT_NOTE]
+    notes = [f"Paper: {paper.CLAIMS['Fig. 6']}.", f"Ours, mean / peak-to-peak (N/m): {trend}.", _FIT_NOTE, iso_note(chosen, ctx)]
     return section(title, fig, table(rows), notes)
 
 
