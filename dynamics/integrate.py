@@ -91,8 +91,9 @@ def accumulate(stats, k, y0, y1, d0, d1, f0, f1, h):
     stats[k, 0] = min(stats[k, 0], lo)
     stats[k, 1] = max(stats[k, 1], hi)
     # trapezoid with the Hermite end correction h^2 (f'0 - f'1) / 12 (fourth order)
-    stats[k, 2] += 0.5 * h * (y0 + y1) + h * h * (d0 - d1) / 12.0
-    stats[k, 3] += 0.5 * h * (y0 * y0 + y1 * y1) + h * h * (y0 * d0 - y1 * d1) / 6.0
+    c = h * h * (1.0 / 12.0)
+    stats[k, 2] += 0.5 * h * (y0 + y1) + c * (d0 - d1)
+    stats[k, 3] += 0.5 * h * (y0 * y0 + y1 * y1) + 2.0 * c * (y0 * d0 - y1 * d1)
     stats[k, 4] = max(stats[k, 4], max(f0, f1))
     stats[k, 5] += 0.5 * h * (f0 + f1)
 
@@ -168,9 +169,10 @@ def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poinc
                 xs[i] = x[i] + hj * (v[i] + half * a2[i])
                 vs[i] = v[i] + hj * a3[i]
             accel(xs, vs, node[0, j + 1], node[1, j + 1], node[2, j + 1], node[3, j + 1], ks, cs, mu, g, f0, scal, a4)
+            sixth = hj / 6.0
             for i in range(n):
-                x[i] += hj * (v[i] + hj * (a1[i] + a2[i] + a3[i]) / 6.0)
-                v[i] += hj * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]) / 6.0
+                x[i] += hj * (v[i] + sixth * (a1[i] + a2[i] + a3[i]))
+                v[i] += sixth * (a1[i] + 2.0 * (a2[i] + a3[i]) + a4[i])
 
 
 @numba.njit(cache=True, parallel=True)
