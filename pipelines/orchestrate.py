@@ -22,6 +22,7 @@ from __future__ import annotations
 import hashlib
 import importlib
 import json
+import logging
 import time
 import traceback
 from dataclasses import dataclass, field, replace
@@ -456,7 +457,9 @@ def client_for(address: str | None) -> Any:
             raise CaseError("--dask", address, "expected local:N with an integer N") from None
         if workers < 1:
             raise CaseError("--dask", address, "N must be >= 1")
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        )
         return Client(cluster)
     return Client(address)
 
