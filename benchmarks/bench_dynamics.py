@@ -10,7 +10,8 @@ Figures, measured side by side in this run:
    on the scaled state), restarted at the pulse kinks. The RK4 is timed at the coarsest
    resolution of a ladder whose pp error is <= the baseline's, and at the default.
 2. Sweep of M (1000) speeds x P (300) periods, batched and parallel (numba prange) on all
-   cores, and the same batch on one thread.
+   cores, and the same batch on one thread; the batch's CPU time shows what it costs when
+   other jobs share the cores.
 Compile time is excluded (a warm-up run first; the compile is cached on disk anyway).
 """
 
@@ -88,7 +89,9 @@ def sweep_bench(n_speeds: int, periods: int) -> None:
     sweep(system, speeds[:4], 8)  # compile / load the cache
     t_disc, _ = timed(lambda: [discretize(system, w, DEFAULT) for w in speeds], 1)
     threads = numba.get_num_threads()
+    cpu0 = time.process_time()
     t_all, sw = timed(lambda: sweep(system, speeds, periods), 3)
+    cpu = (time.process_time() - cpu0) / 3
     t_an, _ = timed(lambda: [analysis.steady(sw.poincare[i], sw.stats[i], sw.periods_s[i], system.static_load, 1e-6, 1e-3) for i in range(n_speeds)], 1)
     numba.set_num_threads(1)
     t_one, _ = timed(lambda: sweep(system, speeds, periods), 1)
@@ -96,6 +99,7 @@ def sweep_bench(n_speeds: int, periods: int) -> None:
     steps = int(sw.steps.sum()) * periods
     print(f"2. sweep {n_speeds} speeds ({rpm[0]:.0f}-{rpm[-1]:.0f} rpm) x {periods} periods = {steps / 1e6:.1f} M RK4 steps")
     print(f"   batch on {threads} threads: {t_all:6.2f} s (median of 3; of which tables/grids {t_disc:.2f} s)   target <= 10 s")
+    print(f"   CPU time of that batch, all threads: {cpu:6.2f} s (mean of 3) -> {cpu / threads:.2f} s wall on {threads} idle cores")
     print(f"   same batch on 1 thread:    {t_one:6.2f} s   parallel speed-up {t_one / t_all:.2f}x")
     print(f"   steady analysis of all speeds (settling, metrics, periodicity): {t_an:.2f} s")
     print(f"   load average after: {os.getloadavg()[0]:.2f}")
