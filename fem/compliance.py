@@ -34,14 +34,15 @@ import scipy.sparse as sp
 from fem.elasticity import stiffness, vector_basis
 from fem.halfspace import patch_compliance
 from fem.loads import SurfaceQuadrature, surface_quadrature
-from fem.mesh import MESH_KINDS, BodyMesh, mesh_solid
+from fem.mesh import BodyMesh, mesh_solid
+from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
 from fem.sector import FlankGrid, SectorSizes, flank_grid, sector_outline
-from fem.solvers import SOLVER_CHOICES
+
 from fem.static import solve_fixed
 from geometry import GearGeometry
 from geometry.errors import InputError
 
-SUPPORTS: tuple[str, ...] = ("bore", "bore_and_cuts")
+
 
 #: Element sizes at refinement 1, in normal modules (see :class:`fem.sector.SectorSizes`).
 SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.4, "measured": 0.6, "other": 1.0, "body": 3.0}
@@ -174,57 +175,104 @@ def sector_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, Fl
     outline = sector_outline(
         gear, gear.profile(*PROFILE_POINTS), grid, settings.teeth_each_side, settings.max_offset, sizes
     )
-    tile = gear.face_width / settings.axial_points
-    per_tile = max(1, math.ceil(tile / (AXIAL_SIZE_IN_MODULE * h) - 1e-9))
     body = mesh_solid(outline, gear.face_width, gear.twist_rate * gear.face_width,
-                      settings.axial_points * per_tile, settings.element)  # type: ignore[arg-type]
+                      layer_levels(grid, AXIAL_SIZE_IN_MODULE * h), settings.element)  # type: ignore[arg-type]
     return body, grid
 
 
+def layer_levels(grid: FlankGrid, size: float) -> np.ndarray:
+    """z of the element layer boundaries, m: the face ends and every grid point's z (the
+    kinks of the axial load shapes), each interval split evenly to at most ``size``."""
+    knots = np.concatenate([grid.axial_edges[:1], grid.axial, grid.axial_edges[-1:]])
+    parts = [np.linspace(a, b, max(1, math.ceil((b - a) / size - 1e-9)) + 1)[:-1] for a, b in zip(knots[:-1], knots[1:])]
+    return np.concatenate([*parts, knots[-1:]])
+
+
 def _tile_weights(quad: SurfaceQuadrature, grid: FlankGrid, turn: float) -> sp.csr_matrix:
-    """(Q, np) sparse: 1 / A_j for quadrature points in tile j of the tooth turned by ``turn``."""
+    """(Q, np) sparse load shapes: p_j(q) = box_r(ir) tent_z(iz) / (its integral), 1/m^2.
+
+    Point j = ir nz + iz of the tooth turned by ``turn``: uniform across its profile tile,
+    a hat function in z peaking at the grid point and vanishing at the next grid points
+    (cut by the face ends), normalized to a total of 1 over the flank.
+    """
     c, s = math.cos(-turn), math.sin(-turn)
     x, y, z = quad.points.T
     r = np.hypot(c * x - s * y, s * x + c * y)
     nr, nz = grid.shape
     ir = np.searchsorted(grid.radius_edges, r) - 1
-    iz = np.clip(np.searchsorted(grid.axial_edges, z) - 1, 0, nz - 1)
-    inside = (ir >= 0) & (ir < nr)
-    q = np.flatnonzero(inside)
-    tile = ir[inside] * nz + iz[inside]
-    area = np.bincount(tile, weights=quad.weights[q], minlength=nr * nz)
-    if np.any(area <= 0.0):
-        raise RuntimeError("a flank tile received no quadrature point; refine the mesh")
-    return sp.csr_matrix((1.0 / area[tile], (q, tile)), shape=(len(quad.weights), nr * nz))
+    q = np.flatnonzero((ir >= 0) & (ir < nr))
+    rows, cols, vals = [], [], []
+    for iz in range(nz):
+        shape = grid.axial_shape(iz, z[q])
+        hit = shape > 0
+        rows.append(q[hit])
+        cols.append(ir[q[hit]] * nz + iz)
+        vals.append(shape[hit])
+    rows_a, cols_a, vals_a = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+    force = np.bincount(cols_a, weights=vals_a * quad.weights[rows_a], minlength=nr * nz)
+    if np.any(force <= 0.0):
+        raise RuntimeError("a flank grid point received no quadrature point; refine the mesh")
+    return sp.csr_matrix((vals_a / force[cols_a], (rows_a, cols_a)), shape=(len(quad.weights), nr * nz))
 
 
-def _near_field(gear: GearGeometry, grid: FlankGrid, areas: np.ndarray, youngs_modulus: float, poisson_ratio: float) -> np.ndarray:
-    """(np, np) half-space compliance of tooth 0's tiles, m/N (see the module docstring).
+#: Steps of the piecewise-constant stand-in for each axial hat in the half-space sums.
+HAT_STEPS = 16
 
-    Each tile is the rectangle of its profile arc length and of its true area; offsets are
-    the chords between tile centres, resolved in the tangent frame of the loaded tile.
+
+def _near_field(gear: GearGeometry, grid: FlankGrid, youngs_modulus: float, poisson_ratio: float) -> np.ndarray:
+    """(np, np) half-space compliance of tooth 0's load shapes, m/N (see the module docstring).
+
+    Each load shape is a row of :data:`HAT_STEPS` rectangles (its profile arc length by a
+    step of the axial hat, stretched by the helix) carrying the hat's force fractions; the
+    rectangles of a pair are compared in the tangent frame of the loaded one, their offsets
+    being the chords between their centres. Symmetrized.
     """
     nr, nz = grid.shape
-    pts, nrm = gear.surface("drive", grid.radii, grid.axial)
+    npts = nr * nz
+    # steps of each axial hat: centres (nz, K), force fractions (nz, K), widths (nz, K)
+    zc, frac, width = [], [], []
+    for iz in range(nz):
+        lo, hi = grid.axial_support(iz)
+        e = np.linspace(lo, hi, HAT_STEPS + 1)
+        mid = 0.5 * (e[1:] + e[:-1])
+        f = grid.axial_shape(iz, mid) * np.diff(e)
+        zc.append(mid)
+        frac.append(f / f.sum())
+        width.append(np.diff(e))
+    zc_a, frac_a, width_a = np.array(zc), np.array(frac), np.array(width)
+    radii = grid.radii
+    pts, nrm = gear.surface("drive", radii, zc_a.ravel())  # (nr, nz K, 3)
+    pts = pts.reshape(nr, nz, HAT_STEPS, 3)
+    nrm = nrm.reshape(nr, nz, HAT_STEPS, 3)
     dr = 1e-6 * gear.normal_module
-    ahead = gear.surface("drive", grid.radii + dr, grid.axial)[0]
-    x = pts.reshape(-1, 3)
-    n = nrm.reshape(-1, 3)
-    e1 = (ahead - pts).reshape(-1, 3)
-    e1 -= np.sum(e1 * n, axis=1)[:, None] * n
-    e1 /= np.linalg.norm(e1, axis=1)[:, None]
-    e2 = np.cross(n, e1)
-    a = np.repeat(grid.profile_lengths, nz)
-    b = areas / a
-    d = x[:, None, :] - x[None, :, :]  # (i, j, 3)
-    d1 = np.einsum("ijc,jc->ij", d, e1)
-    d2 = np.einsum("ijc,jc->ij", d, e2)
-    chord = np.linalg.norm(d, axis=2)
-    planar = np.hypot(d1, d2)
-    scale = np.where(planar > 0, chord / np.where(planar > 0, planar, 1.0), 1.0)
-    w = patch_compliance(d1 * scale, d2 * scale, a[:, None], b[:, None], a[None, :], b[None, :],
-                         youngs_modulus, poisson_ratio)
-    return 0.5 * (w + w.T)
+    ahead = gear.surface("drive", radii + dr, zc_a.ravel())[0].reshape(pts.shape)
+    e1 = ahead - pts
+    e1 -= np.sum(e1 * nrm, axis=-1, keepdims=True) * nrm
+    e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
+    e2 = np.cross(nrm, e1)
+    dz = 1e-6 * gear.normal_module
+    along = (gear.surface("drive", radii, zc_a.ravel() + dz)[0].reshape(pts.shape) - pts) / dz
+    stretch = np.linalg.norm(along - np.sum(along * e1, axis=-1, keepdims=True) * e1, axis=-1)
+    a = np.broadcast_to(grid.profile_lengths[:, None, None], stretch.shape)
+    b = width_a[None, :, :] * stretch
+    x = pts.reshape(npts, HAT_STEPS, 3)
+    f = np.broadcast_to(frac_a[None], (nr, nz, HAT_STEPS)).reshape(npts, HAT_STEPS)
+    a, b = a.reshape(npts, HAT_STEPS), b.reshape(npts, HAT_STEPS)
+    # frame of each loaded shape: that of its centre step
+    e1j = e1.reshape(npts, HAT_STEPS, 3)[:, HAT_STEPS // 2]
+    e2j = e2.reshape(npts, HAT_STEPS, 3)[:, HAT_STEPS // 2]
+    out = np.empty((npts, npts))
+    for i in range(npts):
+        d = x[i][None, :, None, :] - x[:, None, :, :]  # (j, k, l, 3)
+        d1 = np.einsum("jklc,jc->jkl", d, e1j)
+        d2 = np.einsum("jklc,jc->jkl", d, e2j)
+        chord = np.linalg.norm(d, axis=-1)
+        planar = np.hypot(d1, d2)
+        scale = np.where(planar > 0, chord / np.where(planar > 0, planar, 1.0), 1.0)
+        w = patch_compliance(d1 * scale, d2 * scale, a[i][None, :, None], b[i][None, :, None],
+                             a[:, None, :], b[:, None, :], youngs_modulus, poisson_ratio)
+        out[i] = np.einsum("k,jl,jkl->j", f[i], f, w)
+    return 0.5 * (out + out.T)
 
 
 def compliance(
@@ -245,7 +293,6 @@ def compliance(
     pitch = 2.0 * math.pi / gear.teeth
     offsets = np.arange(-settings.max_offset, settings.max_offset + 1)
     measures = []
-    areas = None
     # the other teeth's flank facets span several tiles: enough Gauss points for each tile
     coarse = SIZES_IN_MODULE["measured"] * gear.normal_module / settings.refinement
     coarse_order = max(FLANK_INTORDER, math.ceil(6.0 * coarse / grid.profile_lengths.min()))
@@ -254,20 +301,17 @@ def compliance(
         quad = surface_quadrature(basis, body.facets(f"drive_flank_{off}"), order)
         weights = _tile_weights(quad, grid, off * pitch)
         measures.append(sp.csc_matrix(quad.operator @ weights))
-        if off == 0:
-            areas = 1.0 / weights.max(axis=0).toarray().ravel()
     loads = measures[int(np.flatnonzero(offsets == 0)[0])].toarray()
     sol = solve_fixed(k, loads, fixed, basis.doflocs[:, ::3].T, settings.solver)
     t3 = time.perf_counter()
     matrix = np.stack([np.asarray(m.T @ sol.displacement) for m in measures])
-    assert areas is not None
-    matrix[offsets == 0] -= _near_field(gear, grid, areas, youngs_modulus, poisson_ratio)
+    matrix[offsets == 0] -= _near_field(gear, grid, youngs_modulus, poisson_ratio)
     result = Compliance(
         gear=gear.name, radii=grid.radii, roll_angles=grid.roll_angles, axial=grid.axial,
         offsets=offsets, matrix=matrix,
     )
     return FemRun(
-        compliance=result, body=body, grid=grid, dofs=basis.N, elements=body.mesh.t.shape[1],
+        compliance=result, body=body, grid=grid, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]),
         solver=sol.solver, mesh_s=t1 - t0, assemble_s=t2 - t1 + (t3 - t2 - sol.factor_s - sol.solve_s),
         factor_s=sol.factor_s, solve_s=sol.solve_s,
     )

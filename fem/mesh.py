@@ -28,10 +28,11 @@ from skfem import MeshHex1, MeshTet1
 from skfem.io.meshio import from_meshio
 
 from fem.gmsh_session import gmsh_session
+from fem.options import MESH_KINDS
 
 CurveKind = Literal["spline", "line", "arc"]
 MeshKind = Literal["hex", "tet"]
-MESH_KINDS: tuple[str, ...] = ("hex", "tet")
+
 
 
 @dataclass(frozen=True)
@@ -43,13 +44,16 @@ class Outline:
     kinds : "spline" (through the points), "line" (two points) or "arc" (circle arc about
         the origin from the first to the last point) per curve
     groups : physical group name per curve (several curves may share one)
-    sizes : target element size per curve, m (interpolated along and into the section)
+    sizes : target element size per curve, m: one number, or (start, end) for a curve graded
+        geometrically from its first to its last point; interpolated into the section
+    holes : closed outlines of holes inside this one
     """
 
     curves: tuple[np.ndarray, ...]
     kinds: tuple[CurveKind, ...]
     groups: tuple[str, ...]
-    sizes: tuple[float, ...]
+    sizes: tuple[float | tuple[float, float], ...]
+    holes: tuple["Outline", ...] = ()
 
     def __post_init__(self) -> None:
         n = len(self.curves)
@@ -96,7 +100,9 @@ class BodyMesh:
             tags.append(np.full(len(f), k, dtype=np.int32))
         field_data = {name: np.array([k, 2]) for k, name in enumerate(sorted(m.boundaries), start=1)}
         field_data["body"] = np.array([0, 3])
-        return meshio.Mesh(m.p.T, cells, cell_data={"gmsh:physical": tags}, field_data=field_data)
+        return meshio.Mesh(
+            m.p.T, cells, cell_data={"gmsh:physical": tags, "gmsh:geometrical": tags}, field_data=field_data
+        )
 
 
 def _quad_cycle(p: np.ndarray, quads: np.ndarray) -> np.ndarray:
@@ -122,30 +128,53 @@ def _curve_length(points: np.ndarray, kind: str) -> float:
     return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
 
 
+def _graded_segments(length: float, h0: float, h1: float) -> tuple[int, float]:
+    """(segments, progression ratio) for a curve of ``length`` graded from size h0 to h1, m.
+
+    Geometric sizes h0 q^k: the sum and the last size give q = (L - h0) / (L - h1).
+    """
+    if abs(h1 - h0) <= 1e-6 * h0 or length <= max(h0, h1):
+        return max(1, math.ceil(length / (0.5 * (h0 + h1)) - 1e-9)), 1.0
+    q = (length - h0) / (length - h1)
+    return max(1, round(math.log(h1 / h0) / math.log(q)) + 1), q
+
+
 def _rotate(xy: np.ndarray, angle: float) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     return xy @ np.array([[c, s], [-s, c]])
 
 
-def _add_outline(outline: Outline, z: float, angle: float, even: bool) -> list[int]:
-    """Create the outline (turned by ``angle``) at height ``z`` in gmsh's geo kernel; curve tags.
+def _add_outline(outline: Outline, z: float, angle: float, even: bool) -> tuple[list[int], list[int], list[str]]:
+    """Create the outline and its holes (turned by ``angle``) at height ``z`` in gmsh's geo kernel.
 
-    even : give every curve an even number of segments (transfinite) so the quad
-        subdivision keeps each curve's node count predictable
+    even : transfinite curves (``2 ceil(L / 2h)`` segments after the quad subdivision)
+    returns : curve-loop tags (outer first), curve tags and their group names (all loops)
     """
+    loops, tags, groups = [], [], []
+    for loop in (outline, *outline.holes):
+        t = _add_loop(loop, z, angle, even)
+        loops.append(gmsh.model.geo.addCurveLoop(t))
+        tags += t
+        groups += list(loop.groups)
+    return loops, tags, groups
+
+
+def _add_loop(outline: Outline, z: float, angle: float, even: bool) -> list[int]:
+    """The curves of one closed outline (no holes); their tags."""
     geo = gmsh.model.geo
     tags: list[int] = []
     first_point: int | None = None
     prev_point: int | None = None
     centre = geo.addPoint(0.0, 0.0, z)
     for i, (pts, ck, size) in enumerate(zip(outline.curves, outline.kinds, outline.sizes)):
+        h0, h1 = size if isinstance(size, tuple) else (size, size)
         p = _rotate(np.asarray(pts, dtype=float), angle)
         if ck != "spline":
             p = p[[0, -1]]
         ids = [prev_point] if prev_point is not None else []
         closing = i == len(outline.curves) - 1
         for j in range(len(ids), len(p) - 1 if closing else len(p)):
-            ids.append(geo.addPoint(p[j, 0], p[j, 1], z, size))
+            ids.append(geo.addPoint(p[j, 0], p[j, 1], z, h0 + (h1 - h0) * j / max(len(p) - 1, 1)))
         if closing:
             ids.append(first_point)
         if first_point is None:
@@ -158,8 +187,9 @@ def _add_outline(outline: Outline, z: float, angle: float, even: bool) -> list[i
         else:
             tags.append(geo.addSpline(ids))
         if even:
-            segments = max(1, math.ceil(_curve_length(pts, ck) / (2.0 * size)))
-            geo.mesh.setTransfiniteCurve(tags[-1], segments + 1)
+            # sizes are doubled here: the quad subdivision halves every segment afterwards
+            segments, ratio = _graded_segments(_curve_length(pts, ck), 2.0 * h0, 2.0 * h1)
+            geo.mesh.setTransfiniteCurve(tags[-1], segments + 1, "Progression", ratio)
     return tags
 
 
@@ -181,8 +211,8 @@ def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np
         its boundary edges (k, 2) int
     """
     with gmsh_session("section"):
-        tags = _add_outline(outline, 0.0, 0.0, even=True)
-        surface = gmsh.model.geo.addPlaneSurface([gmsh.model.geo.addCurveLoop(tags)])
+        loops, tags, groups = _add_outline(outline, 0.0, 0.0, even=True)
+        surface = gmsh.model.geo.addPlaneSurface(loops)
         gmsh.model.geo.synchronize()
         _set_size_options()
         opt = gmsh.option.setNumber
@@ -199,7 +229,7 @@ def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np
             raise RuntimeError(f"gmsh left element types {sorted(types)} in the quadrilateral section")
         quads = index[gmsh.model.mesh.getElementsByType(3, surface)[1].astype(np.int64)].reshape(-1, 4)
         edges: dict[str, list[np.ndarray]] = {}
-        for tag, name in zip(tags, outline.groups):
+        for tag, name in zip(tags, groups):
             conn = gmsh.model.mesh.getElementsByType(1, tag)[1]
             edges.setdefault(name, []).append(index[conn.astype(np.int64)].reshape(-1, 2))
         points = coords.reshape(-1, 3)[:, :2]
@@ -210,11 +240,12 @@ def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np
 
 
 def _extrude(
-    points: np.ndarray, quads: np.ndarray, edges: dict[str, np.ndarray], face_width: float, twist: float, layers: int
+    points: np.ndarray, quads: np.ndarray, edges: dict[str, np.ndarray], face_width: float, twist: float, z: np.ndarray
 ) -> BodyMesh:
-    """Sweep a quad section into hexahedral layers, turning by ``twist`` over the face width."""
+    """Sweep a quad section into hexahedral layers between the levels ``z`` (m), turning by
+    ``twist`` over the face width."""
     n = len(points)
-    z = np.linspace(-0.5 * face_width, 0.5 * face_width, layers + 1)
+    layers = len(z) - 1
     nodes = np.concatenate([
         np.column_stack([_rotate(points, twist * zl / face_width), np.full(n, zl)]) for zl in z
     ])
@@ -252,7 +283,7 @@ def mesh_solid(
     outline: Outline,
     face_width: float,
     twist: float,
-    layers: int,
+    levels: np.ndarray,
     kind: MeshKind = "hex",
 ) -> BodyMesh:
     """Mesh the outline swept from z = -b/2 to +b/2 while rotating by ``twist`` about +z.
@@ -260,29 +291,32 @@ def mesh_solid(
     face_width : b, m
     twist : rotation of the z = +b/2 section relative to z = -b/2, rad (|twist| < pi);
         the z = 0 section is the outline itself
-    layers : element layers along the face width ("hex"); for "tet" the axial size follows
-        the outline sizes and ``layers`` caps it at b / layers
+    levels : (L + 1,) increasing z of the element layer boundaries, -b/2 .. b/2, m ("hex");
+        for "tet" the sizes follow the outline and the largest layer caps them
     """
     if kind not in MESH_KINDS:
         raise ValueError(f"mesh kind must be one of {MESH_KINDS}, got {kind!r}")
     if not abs(twist) < np.pi:
         raise ValueError("twist must be below pi in magnitude")
     if kind == "hex":
-        return _extrude(*quad_section(outline), face_width, twist, layers)
+        z = np.asarray(levels, dtype=float)
+        if not (np.all(np.diff(z) > 0) and np.isclose(z[0], -0.5 * face_width) and np.isclose(z[-1], 0.5 * face_width)):
+            raise ValueError("levels must increase from -b/2 to b/2")
+        return _extrude(*quad_section(outline), face_width, twist, z)
     with gmsh_session("solid"):
         geo = gmsh.model.geo
-        tags = _add_outline(outline, -0.5 * face_width, -0.5 * twist, even=False)
-        surface = geo.addPlaneSurface([geo.addCurveLoop(tags)])
+        loops, tags, groups = _add_outline(outline, -0.5 * face_width, -0.5 * twist, even=False)
+        surface = geo.addPlaneSurface(loops)
         out = geo.twist([(2, surface)], 0.0, 0.0, -0.5 * face_width, 0.0, 0.0, face_width, 0.0, 0.0, 1.0, twist)
         geo.synchronize()
         top, volume, lateral = out[0][1], out[1][1], [t for d, t in out[2:] if d == 2]
         if len(lateral) != len(tags):
             raise RuntimeError("gmsh twist returned an unexpected number of lateral surfaces")
         surfaces: dict[str, list[int]] = {"face_minus": [surface], "face_plus": [top]}
-        for s_tag, name in zip(lateral, outline.groups):
+        for s_tag, name in zip(lateral, groups):
             surfaces.setdefault(name, []).append(s_tag)
         _set_size_options()
-        gmsh.option.setNumber("Mesh.MeshSizeMax", face_width / layers)
+        gmsh.option.setNumber("Mesh.MeshSizeMax", float(np.diff(levels).max()))
         gmsh.option.setNumber("Mesh.Algorithm3D", 10)  # HXT
         gmsh.model.mesh.generate(3)
         node_tags, coords, _ = gmsh.model.mesh.getNodes()

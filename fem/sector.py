@@ -1,14 +1,15 @@
-"""The transverse outline of a gear sector and the load grid on the drive flank.
+"""The transverse outline of a gear body and the load grid on the drive flank.
 
-A sector holds teeth -m .. +m (tooth k turned by k 2 pi / z about +z), is cut radially at
-the middle of the root spaces beyond the outer teeth and reaches down to the body's inner
-radius (hub, or root minus rim). The drive involute of the loaded tooth 0 is split at the
+The body is the full ring from the inner radius (hub, or root minus rim) to the root
+circle, with teeth -m .. +m on it (tooth k turned by k 2 pi / z about +z). The drive involute of the loaded tooth 0 is split at the
 grid's tile edges, so mesh nodes sit on every tile boundary and each of its flank facets
 lies in exactly one tile (exact patch integration).
 
 Grid: the drive flank from the form radius to the tip is cut into ``n_profile`` tiles of
 equal roll angle (equal steps along the line of action) and the face width into
 ``n_axial`` equal tiles; grid points are the tile centres (roll and axial midpoints).
+Load shape of a grid point: uniform across its profile tile, a hat in z from the previous
+to the next grid point (smooth enough for a few element layers per tile to resolve).
 """
 
 from __future__ import annotations
@@ -63,6 +64,18 @@ class FlankGrid:
         """(nr, nz)."""
         return len(self.roll_edges) - 1, len(self.axial_edges) - 1
 
+    def axial_support(self, iz: int) -> tuple[float, float]:
+        """z range (m) where the axial load shape of column ``iz`` is non-zero."""
+        z, c = self.axial, np.diff(self.axial_edges)
+        return max(self.axial_edges[0], z[iz] - c[iz]), min(self.axial_edges[-1], z[iz] + c[iz])
+
+    def axial_shape(self, iz: int, z: np.ndarray) -> np.ndarray:
+        """Hat function of column ``iz`` at ``z`` (m): 1 at its grid point, 0 at the next
+        grid points (one tile length away), cut at the face ends."""
+        zi, c = self.axial[iz], np.diff(self.axial_edges)[iz]
+        inside = (z >= self.axial_edges[0]) & (z <= self.axial_edges[-1])
+        return np.where(inside, np.clip(1.0 - np.abs(np.asarray(z) - zi) / c, 0.0, None), 0.0)
+
     @property
     def profile_lengths(self) -> np.ndarray:
         """(nr,) transverse involute arc length of each profile tile, m (r_b (e2^2 - e1^2) / 2)."""
@@ -94,7 +107,7 @@ class SectorSizes:
     loaded_tooth : the rest of tooth 0 (coast side, tip, fillets, adjacent root)
     measured : drive involutes of the other measured teeth
     other : everything else on the teeth
-    body : at the inner radius
+    body : at the inner radius and on the toothless rim
     """
 
     loaded_flank: float
@@ -112,12 +125,20 @@ def sector_outline(
     measured: int,
     sizes: SectorSizes,
 ) -> Outline:
-    """Outline of teeth -m..m (m = ``teeth_each_side``) down to ``gear.inner_radius``.
+    """Outline of the whole body with teeth -m..m (m = ``teeth_each_side``) on its rim.
+
+    The other teeth are left out: the rim between them is the root circle, and the body is
+    the full ring down to ``gear.inner_radius`` (a hole). A sector with cut faces would need
+    about 15 teeth each side on the paper's gear before its free (or clamped) cuts stop
+    mattering (the body deforms over a depth of r_f - r_h); the missing far teeth carry no
+    load and barely stiffen the rim (measured: one more tooth each side changes the centre
+    compliance by far less than 1 %, see the README).
 
     measured : teeth -measured..measured (other than 0) get the ``measured`` size on their
         drive involute
     Physical groups: ``drive_flank_<k>`` / ``coast_flank_<k>`` (k = tooth offset),
-    ``drive_fillet``, ``coast_fillet``, ``tip``, ``root``, ``cut_faces``, ``bore``.
+    ``drive_fillet``, ``coast_fillet``, ``tip``, ``root`` (between teeth), ``rim`` (the root
+    circle where teeth are left out), ``bore``.
     """
     pitch = 2.0 * math.pi / gear.teeth
     pts, lab = profile.points, profile.labels
@@ -132,9 +153,9 @@ def sector_outline(
     curves: list[np.ndarray] = []
     kinds: list[str] = []
     groups: list[str] = []
-    csizes: list[float] = []
+    csizes: list[float | tuple[float, float]] = []
 
-    def add(points: np.ndarray, kind: str, group: str, size: float) -> None:
+    def add(points: np.ndarray, kind: str, group: str, size: float | tuple[float, float]) -> None:
         curves.append(points)
         kinds.append(kind)
         groups.append(group)
@@ -172,16 +193,24 @@ def sector_outline(
         add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", tooth_size)
         root_tail = rot(pts[np.r_[drive_fillet[-1], drive_root]])
     add(root_tail, "arc", "root", sizes.other)
+    # the rest of the rim: the root circle, clockwise back to the first tooth, graded
+    end, start = curves[-1][-1], curves[0][0]
+    rf = float(np.hypot(*end))
+    a_end = math.atan2(end[1], end[0])
+    a_start = math.atan2(start[1], start[0])
+    sweep = (a_end - a_start) % (2.0 * math.pi)  # clockwise angle from end to start
+    pieces = max(3, math.ceil(sweep / (0.5 * math.pi)))
+    angles = a_end - sweep * np.arange(pieces + 1) / pieces
+    rim = rf * np.column_stack([np.cos(angles), np.sin(angles)])
+    rim[0], rim[-1] = end, start
+    for i in range(pieces):
+        size = (sizes.other, sizes.body) if i == 0 else (sizes.body, sizes.other) if i == pieces - 1 else sizes.body
+        add(rim[i : i + 2], "arc", "rim", size)
     ri = gear.inner_radius
-    end = curves[-1][-1]
-    start = curves[0][0]
-    a_end, a_start = math.atan2(end[1], end[0]), math.atan2(start[1], start[0])
-    bottom_end = ri * np.array([math.cos(a_end), math.sin(a_end)])
-    bottom_start = ri * np.array([math.cos(a_start), math.sin(a_start)])
-    mid = 0.5 * (a_end + a_start)
-    bottom_mid = ri * np.array([math.cos(mid), math.sin(mid)])
-    add(np.vstack([end, bottom_end]), "line", "cut_faces", sizes.body)
-    add(np.vstack([bottom_end, bottom_mid]), "arc", "bore", sizes.body)
-    add(np.vstack([bottom_mid, bottom_start]), "arc", "bore", sizes.body)
-    add(np.vstack([bottom_start, start]), "line", "cut_faces", sizes.other)
-    return Outline(tuple(curves), tuple(kinds), tuple(groups), tuple(csizes))  # type: ignore[arg-type]
+    a = np.linspace(0.0, 2.0 * math.pi, 5)
+    circle = ri * np.column_stack([np.cos(a), np.sin(a)])
+    circle[-1] = circle[0]
+    bore = Outline(
+        tuple(circle[i : i + 2] for i in range(4)), ("arc",) * 4, ("bore",) * 4, (sizes.body,) * 4
+    )
+    return Outline(tuple(curves), tuple(kinds), tuple(groups), tuple(csizes), holes=(bore,))  # type: ignore[arg-type]

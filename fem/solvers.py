@@ -21,7 +21,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-SOLVER_CHOICES: tuple[str, ...] = ("auto", "pardiso", "superlu")
+from fem.options import SOLVER_CHOICES
+
+
 
 
 class SingularMatrixError(RuntimeError):
@@ -61,7 +63,8 @@ def pardiso(matrix: sp.spmatrix) -> Factor:
         raise SingularMatrixError(str(exc)) from None
 
     def solve(rhs: np.ndarray) -> np.ndarray:
-        return solver.solve(upper, np.ascontiguousarray(rhs, dtype=float))
+        # column-major right-hand sides: MKL's block solve is about 3x faster on them
+        return solver.solve(upper, np.asfortranarray(rhs, dtype=float))
 
     return Factor(solve=solve, release=lambda: solver.free_memory(everything=True))
 

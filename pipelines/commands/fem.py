@@ -1,0 +1,139 @@
+"""``asymgear fem CASE [--json] [--solver NAME]``: FE tooth compliance of the pinion and the gear.
+
+Stage module: ``result(case, ctx)`` -> (pinion, gear) :class:`fem.compliance.Compliance`
+from the cache (computed on a miss); ``run_stage(case, ctx)`` writes
+``compliance_pinion.npz`` and ``compliance_gear.npz`` into ``ctx.stage_dir(case, "fem")``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from fem.compliance import Compliance, FemRun, FemSettings, compliance
+from fem.options import SOLVER_CHOICES
+from geometry import GearGeometry, build_pair
+from pipelines.cache import fetch
+from pipelines.commands import common
+from pipelines.config import Case, load_case
+from pipelines.io import atomic_write_npz
+from pipelines.specs import pair_spec
+
+GEARS = ("pinion", "gear")
+#: Cache entry kind; bump the version when the FE method changes what it computes.
+KIND = "fem.compliance"
+METHOD_VERSION = 1
+#: Run statistics stored beside each compliance in the cache entry.
+_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s")
+
+
+def settings(case: Case) -> FemSettings:
+    """The FE settings of ``case`` (its ``[fem]`` section)."""
+    f = case.fem
+    return FemSettings(
+        refinement=f.refinement, element=f.element, solver=f.solver, profile_points=f.profile_points,
+        axial_points=f.axial_points, max_offset=f.max_offset, teeth_each_side=f.teeth_each_side,
+        support=f.support,
+    )
+
+
+def cache_inputs(case: Case) -> dict[str, Any]:
+    """Every case value that affects the compliance (the solver only changes the speed)."""
+    fem_raw = {k: v for k, v in case.raw["fem"].items() if k != "solver"}
+    sections = {name: case.raw[name] for name in ("pair", "rack", "material", "bodies", "geometry")}
+    return {"method": METHOD_VERSION, **sections, "fem": fem_raw}
+
+
+def compute_body(case: Case, gear: GearGeometry) -> FemRun:
+    """The FE run of one body of ``case`` (no cache)."""
+    m = case.material
+    return compliance(gear, settings(case), m.youngs_modulus, m.poisson_ratio)
+
+
+def _compute(case: Case) -> dict[str, np.ndarray]:
+    pair = build_pair(pair_spec(case))
+    arrays: dict[str, np.ndarray] = {}
+    for name in GEARS:
+        run = compute_body(case, getattr(pair, name))
+        arrays.update({f"{name}.{k}": v for k, v in run.compliance.to_arrays().items()})
+        arrays.update({f"{name}.{k}": np.asarray(getattr(run, k)) for k in _STATS})
+        arrays[f"{name}.solver"] = np.str_(run.solver)
+    return arrays
+
+
+def _split(arrays: dict[str, np.ndarray], name: str) -> dict[str, np.ndarray]:
+    prefix = f"{name}."
+    return {k[len(prefix):]: v for k, v in arrays.items() if k.startswith(prefix)}
+
+
+def _fetch(case: Case, ctx: common.StageContext) -> tuple[dict[str, np.ndarray], str]:
+    return fetch(ctx.cache, KIND, cache_inputs(case), lambda: _compute(case))
+
+
+def result(case: Case, ctx: common.StageContext) -> tuple[Compliance, Compliance]:
+    """(pinion, gear) far-field compliance of ``case``, cached; raises InputError."""
+    arrays, _ = _fetch(case, ctx)
+    return tuple(Compliance.from_arrays(_split(arrays, name)) for name in GEARS)  # type: ignore[return-value]
+
+
+def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: float) -> dict[str, Any]:
+    """JSON summary of one body (keys of issue 3)."""
+    return {
+        "dofs": int(stats["dofs"]),
+        "elements": int(stats["elements"]),
+        "solver": str(stats["solver"]),
+        "mesh_s": float(stats["mesh_s"]),
+        "assemble_s": float(stats["assemble_s"]),
+        "factor_s": float(stats["factor_s"]),
+        "solve_s": float(stats["solve_s"]),
+        "load_points": int(c.matrix.shape[1]),
+        "grid": [len(c.radii), len(c.axial)],
+        "offsets": c.offsets.tolist(),
+        "pitch_point_compliance_m_per_N": c.point_compliance(pitch_radius, 0.0),
+    }
+
+
+def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
+    """Compliance of both bodies, written as ``compliance_<gear>.npz``; returns the summary."""
+    arrays, source = _fetch(case, ctx)
+    pair = build_pair(pair_spec(case))
+    out = ctx.stage_dir(case, "fem")
+    summary: dict[str, Any] = {"source": source}
+    for name in GEARS:
+        part = _split(arrays, name)
+        c = Compliance.from_arrays(part)
+        atomic_write_npz(out / f"compliance_{name}.npz", c.to_arrays())
+        summary[name] = body_summary(c, part, getattr(pair, name).pitch_radius)
+    return summary
+
+
+def load_with_solver(args: argparse.Namespace) -> Case:
+    """The case of ``args`` with ``--solver`` applied as ``fem.solver`` (validated like the file)."""
+    extra = [f'fem.solver="{args.solver}"'] if getattr(args, "solver", None) else []
+    return load_case(args.case, [*args.overrides, *extra])
+
+
+def _run(args: argparse.Namespace) -> int:
+    case = load_with_solver(args)
+    summary = run_stage(case, common.StageContext.from_args(args))
+    if args.json:
+        common.emit_json(summary)
+    else:
+        for name in GEARS:
+            s = summary[name]
+            print(
+                f"{name}: {s['dofs']} dofs, {s['elements']} elements, {s['solver']}: assemble {s['assemble_s']:.1f} s, "
+                f"factor {s['factor_s']:.1f} s, solve {s['solve_s']:.1f} s ({s['load_points']} loads); "
+                f"pitch-point compliance {s['pitch_point_compliance_m_per_N']:.4g} m/N"
+            )
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """``asymgear fem``."""
+    p = subparsers.add_parser("fem", help="FE tooth compliance of both bodies (cached)", description=__doc__)
+    common.add_case_arguments(p)
+    p.add_argument("--solver", choices=SOLVER_CHOICES, help="override [fem] solver")
+    p.set_defaults(func=_run)

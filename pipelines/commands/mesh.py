@@ -1,0 +1,84 @@
+"""``asymgear mesh CASE [--json]``: the FE sector meshes of both bodies as ``.msh`` and ``.vtu``.
+
+Writes ``sector_<gear>.msh`` (gmsh 2.2, physical groups named) and ``sector_<gear>.vtu``
+(ParaView; cell data ``gmsh:physical`` tags the groups) into ``<runs>/<case>/fem/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import meshio
+
+from fem.compliance import sector_mesh
+from fem.elasticity import vector_basis
+from geometry import build_pair
+from pipelines.commands import common
+from pipelines.commands.fem import GEARS, load_with_solver, settings
+from pipelines.config import Case
+from pipelines.specs import pair_spec
+
+FORMATS = {"msh": "gmsh22", "vtu": "vtu"}
+
+
+def _atomic_meshio(mesh: meshio.Mesh, path: Path, file_format: str) -> None:
+    """Write ``mesh`` to ``path`` via a temporary file in the same folder and a rename."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        meshio.write(tmp, mesh, file_format=file_format, **({"binary": False} if file_format == "gmsh22" else {}))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
+    """Mesh both bodies, write the files; the summary per body (nodes, elements, dofs, groups)."""
+    pair = build_pair(pair_spec(case))
+    out = ctx.stage_dir(case, "fem")
+    summary: dict[str, Any] = {}
+    for name in GEARS:
+        t0 = time.perf_counter()
+        body, grid = sector_mesh(getattr(pair, name), settings(case))
+        mesh_s = time.perf_counter() - t0
+        m = body.to_meshio()
+        files = []
+        for ext, fmt in FORMATS.items():
+            path = out / f"sector_{name}.{ext}"
+            _atomic_meshio(m, path, fmt)
+            files.append(path.name)
+        summary[name] = {
+            "element": body.kind,
+            "nodes": int(body.mesh.p.shape[1]),
+            "elements": int(body.mesh.t.shape[1]),
+            "dofs": int(vector_basis(body.mesh).N),
+            "mesh_s": mesh_s,
+            "groups": {g: int(len(body.facets(g))) for g in sorted(body.mesh.boundaries)},
+            "files": files,
+        }
+    return summary
+
+
+def _run(args: argparse.Namespace) -> int:
+    case = load_with_solver(args)
+    summary = run_stage(case, common.StageContext.from_args(args))
+    if args.json:
+        common.emit_json(summary)
+    else:
+        for name in GEARS:
+            s = summary[name]
+            print(f"{name}: {s['elements']} {s['element']} elements, {s['nodes']} nodes, {s['dofs']} dofs -> {', '.join(s['files'])}")
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """``asymgear mesh``."""
+    p = subparsers.add_parser("mesh", help="FE sector meshes of both bodies (.msh, .vtu)", description=__doc__)
+    common.add_case_arguments(p)
+    p.set_defaults(func=_run)

@@ -1,0 +1,129 @@
+"""Gear-body compliance on small meshes: groups, reciprocity, near-field split, sector size, CLI."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import meshio
+import numpy as np
+import pytest
+
+import fem.compliance as fc
+from fem.compliance import Compliance, FemSettings, compliance, sector_mesh
+from geometry import build_pair
+from geometry.errors import InputError
+from pipelines.cli import main
+from pipelines.config import load_case
+from pipelines.specs import pair_spec
+
+CASE = Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml"
+E, NU = 206e9, 0.3
+#: A small model that still has the physics: coarse mesh, 4 x 4 grid, 5-tooth sector.
+SMALL = FemSettings(refinement=0.5, profile_points=4, axial_points=4, max_offset=1, teeth_each_side=2)
+SMALL_KEYS = [
+    "fem.refinement=0.5", "fem.profile_points=4", "fem.axial_points=4", "fem.max_offset=1", "fem.teeth_each_side=2",
+]
+
+
+@pytest.fixture(scope="module")
+def pinion():
+    return build_pair(pair_spec(load_case(CASE))).pinion
+
+
+@pytest.fixture(scope="module")
+def small_run(pinion):
+    return compliance(pinion, SMALL, E, NU)
+
+
+def test_sector_mesh_groups(pinion, tmp_path: Path) -> None:
+    body, grid = sector_mesh(pinion, SMALL)
+    names = set(body.mesh.boundaries)
+    for k in range(-2, 3):
+        assert {f"drive_flank_{k}", f"coast_flank_{k}"} <= names
+    assert {"drive_fillet", "coast_fillet", "tip", "root", "bore", "cut_faces", "face_minus", "face_plus"} <= names
+    # bore facets lie on the inner radius, flank facets between the form and tip radii
+    p = body.mesh.p
+    bore = p[:, body.mesh.facets[:, body.facets("bore")]]
+    assert np.allclose(np.hypot(bore[0], bore[1]), pinion.inner_radius, rtol=1e-9)
+    flank = p[:, body.mesh.facets[:, body.facets("drive_flank_0")]]
+    r = np.hypot(flank[0], flank[1])
+    assert r.min() >= pinion.form_radius_drive * (1 - 1e-9) and r.max() <= pinion.tip_radius * (1 + 1e-9)
+    # corner nodes sit on the true helical flank: radius-angle relation of the involute
+    flank_pts = p[:, np.unique(body.mesh.facets[:, body.facets("drive_flank_0")])]
+    rr = np.hypot(flank_pts[0], flank_pts[1])
+    turn = pinion.twist_rate * flank_pts[2]
+    ang = np.arctan2(flank_pts[1], flank_pts[0]) - turn
+    true = pinion.flank("drive", rr)[0]
+    assert np.allclose(ang, np.arctan2(true[:, 1], true[:, 0]), atol=1e-9)
+    # export round trip
+    m = body.to_meshio()
+    for ext, fmt in (("vtu", "vtu"), ("msh", "gmsh22")):
+        path = tmp_path / f"s.{ext}"
+        meshio.write(path, m, file_format=fmt)
+        back = meshio.read(path)
+        assert sum(len(c.data) for c in back.cells) == sum(len(c.data) for c in m.cells)
+
+
+def test_reciprocity_and_signs(small_run) -> None:
+    c = small_run.compliance
+    g0 = c.matrix[list(c.offsets).index(0)]
+    assert np.abs(g0 - g0.T).max() <= 1e-6 * np.abs(g0).max()
+    assert np.all(np.diag(g0) > 0)
+    # a tooth deflects more under its own load than its neighbours do
+    mid = c.matrix.shape[1] // 2
+    assert np.all(c.matrix[:, mid, mid] <= g0[mid, mid])
+    assert np.all(c.matrix > -1e-3 * g0.max())
+
+
+def test_compliance_record_round_trip(small_run) -> None:
+    c = small_run.compliance
+    back = Compliance.from_arrays(c.to_arrays())
+    assert back.gear == "pinion" and np.array_equal(back.matrix, c.matrix)
+    assert np.allclose(np.sqrt(c.radii**2 / (1 + c.roll_angles**2)), c.radii[0] / math.sqrt(1 + c.roll_angles[0] ** 2))
+    assert c.axial.min() >= -0.015 and c.axial.max() <= 0.015
+
+
+def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
+    """The far field converges where the raw FE tile compliance does not (much) less."""
+    fine = compliance(pinion, FemSettings(**{**SMALL.__dict__, "refinement": 0.8}), E, NU)
+    a, b = small_run.compliance.diagonal(), fine.compliance.diagonal()
+    assert fine.dofs > 1.3 * small_run.dofs
+    inner = (slice(None, -1), slice(1, -1))  # away from the tip and the face ends
+    assert np.abs(a[inner] / b[inner] - 1).max() < 0.03
+
+
+def test_unsupported_settings_are_input_errors(pinion) -> None:
+    with pytest.raises(InputError, match="fem.max_offset"):
+        sector_mesh(pinion, FemSettings(max_offset=3, teeth_each_side=2))
+    with pytest.raises(InputError, match="fem.teeth_each_side"):
+        sector_mesh(pinion, FemSettings(teeth_each_side=7))
+
+
+def test_cli_fem_json_and_cache(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["fem", str(CASE), "--json", "--runs", str(tmp_path / "runs"), "--cache", str(tmp_path / "c.sqlite")]
+    for key in SMALL_KEYS:
+        args += ["--set", key]
+    assert main(args + ["--solver", "superlu"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    for name in ("pinion", "gear"):
+        s = first[name]
+        assert {"dofs", "elements", "solver", "assemble_s", "factor_s", "solve_s", "load_points",
+                "pitch_point_compliance_m_per_N"} <= set(s)
+        assert s["solver"] == "superlu" and s["load_points"] == 16
+        assert 1e-11 < s["pitch_point_compliance_m_per_N"] < 1e-8
+    assert first["source"] == "computed"
+    assert (tmp_path / "runs" / CASE.stem / "fem" / "compliance_gear.npz").is_file()
+    # the solver does not change the result: a second run is served from the cache
+    assert main(args) == 0
+    second = json.loads(capsys.readouterr().out)
+    assert second["source"] == "cache"
+    assert second["pinion"]["pitch_point_compliance_m_per_N"] == first["pinion"]["pitch_point_compliance_m_per_N"]
+
+
+def test_cli_bad_fem_setting_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["fem", str(CASE), "--runs", str(tmp_path), "--cache", str(tmp_path / "c.sqlite"),
+                 "--set", "fem.teeth_each_side=7"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "fem.teeth_each_side" in err[0]
