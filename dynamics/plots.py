@@ -11,10 +11,11 @@ from matplotlib.figure import Figure
 UM, MM_S, MS = 1e6, 1e3, 1e3
 
 
-def response_figure(t: np.ndarray, y: np.ndarray, dy: np.ndarray, poincare: np.ndarray, title: str) -> Figure:
+def response_figure(t: np.ndarray, y: np.ndarray, dy: np.ndarray, poincare: np.ndarray, title: str, note: str = "") -> Figure:
     """The paper's Figs. 4-5, 7-9, 11-14: a time history, b phase portrait, c Poincare map.
 
-    t, y, dy : steady node histories (s, m, m/s); poincare : (k, 2) settled (m, m/s)
+    t, y, dy : steady node histories (s, m, m/s); poincare : (k, 2) settled (m, m/s);
+    note : shown under the Poincare map's title (e.g. periodicity and spread)
     """
     fig = Figure(figsize=(13, 4), constrained_layout=True)
     a, b, c = fig.subplots(1, 3)
@@ -23,8 +24,8 @@ def response_figure(t: np.ndarray, y: np.ndarray, dy: np.ndarray, poincare: np.n
     b.plot(y * UM, dy * MM_S, lw=0.6)
     b.set(xlabel="displacement (um)", ylabel="velocity (mm/s)", title="b - phase portrait")
     c.plot(poincare[:, 0] * UM, poincare[:, 1] * MM_S, ".", ms=3)
-    c.set(xlabel="displacement (um)", ylabel="velocity (mm/s)", title="c - Poincare map (once per mesh period)")
-    c.ticklabel_format(useOffset=False)
+    c.set(xlabel="displacement (um)", ylabel="velocity (mm/s)", title="c - Poincare map (once per mesh period)" + (f"\n{note}" if note else ""))
+    c.locator_params(nbins=4)
     fig.suptitle(title)
     return fig
 

@@ -163,7 +163,8 @@ def _figures(case: Case, res: DynamicsResult, out: Path, spectrum: tuple[np.ndar
         first = int(steady["settled_after_periods"])
         show = _window(r, first, min(case.dynamics.history_periods, case.dynamics.periods - first))
         name = "response.png" if kind == next(iter(runs)) else "response_without_impact.png"
-        fig = plots.response_figure(r.t[show], r.y[show], r.dy[show], r.poincare[first:], _label(case, res, kind == "with"))
+        note = f"{steady['periodicity']}, spread {steady['poincare_spread'] * 1e6:.2e} um"
+        fig = plots.response_figure(r.t[show], r.y[show], r.dy[show], r.poincare[first:], _label(case, res, kind == "with"), note)
         files.append(save_figure(out / name, fig))
         loads[f"{kind} impact"] = (r.t[show], r.force[show])
     files.append(save_figure(out / "load.png", plots.load_figure(loads, res.system.static_load, f"dynamic mesh load, {case.name}")))
