@@ -19,7 +19,7 @@ import numpy as np
 
 from dynamics.integrate import STATS
 
-_Y_MIN, _Y_MAX, _Y_INT, _Y2_INT, _F_MAX, _F_INT = range(len(STATS))
+_Y_MIN, _Y_MAX, _Y_INT, _Y2_INT, _F_MAX, _F_INT, _F_MIN = range(len(STATS))
 
 
 @dataclass(frozen=True)
@@ -31,7 +31,7 @@ class Settling:
 
 
 def settle(poincare_y: np.ndarray, stats: np.ndarray, tol: float) -> Settling:
-    """Settling of a run from its Poincare displacements (periods,) m and stats (periods, 6)."""
+    """Settling of a run from its Poincare displacements (periods,) m and stats (periods, 7)."""
     n = poincare_y.size
     tail = max(n // 4, 1)
     ref = poincare_y[-tail:]
@@ -82,22 +82,30 @@ def periodicity(poincare: np.ndarray, scale: tuple[float, float], tol: float, n_
 def metrics(poincare: np.ndarray, stats: np.ndarray, period: float, static_load: float) -> dict[str, float]:
     """Steady metrics over the given (settled) periods, SI.
 
-    poincare : (k, 2) (m, m/s); stats : (k, 6) SI; period : mesh period, s;
+    poincare : (k, 2) (m, m/s); stats : (k, 7) SI; period : mesh period, s;
     static_load : W, N. Returns displacement_pp (m), displacement_rms (m, about the mean),
-    displacement_mean (m), poincare_spread (m), dynamic_load_max / _mean (N), dynamic_factor.
+    displacement_mean (m), poincare_spread (m), dynamic_load_max / _mean / _min (N),
+    dynamic_factor, displacement_min (m), contact_loss: delta_12 falls below zero (the flanks
+    separate, or the bilateral mesh without backlash pulls; with TE excitation delta_12 stands
+    for the compression delta_12 - e) or the total load reaches zero.
     """
     span = period * stats.shape[0]
     mean = float(stats[:, _Y_INT].sum() / span)
     mean_sq = float(stats[:, _Y2_INT].sum() / span)
     f_max = float(stats[:, _F_MAX].max())
+    f_min = float(stats[:, _F_MIN].min())
+    y_min = float(stats[:, _Y_MIN].min())
     return {
-        "displacement_pp": float(stats[:, _Y_MAX].max() - stats[:, _Y_MIN].min()),
+        "displacement_pp": float(stats[:, _Y_MAX].max() - y_min),
         "displacement_rms": float(np.sqrt(max(mean_sq - mean * mean, 0.0))),
         "displacement_mean": mean,
         "poincare_spread": float(np.ptp(poincare[:, 0])),
         "dynamic_load_max": f_max,
         "dynamic_load_mean": float(stats[:, _F_INT].sum() / span),
         "dynamic_factor": f_max / static_load,
+        "dynamic_load_min": f_min,
+        "displacement_min": y_min,
+        "contact_loss": bool(y_min < 0.0 or f_min <= 0.0),
     }
 
 

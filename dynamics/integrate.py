@@ -5,7 +5,7 @@ uses the tabulated excitation of :mod:`dynamics.discretize` at its start node, m
 and end node. While integrating, the kernels reduce every mesh period to a few numbers
 (:data:`STATS`), so a batch never stores a time history:
 
-    STATS = (min y, max y, int y dt, int y^2 dt, max F, int F dt)
+    STATS = (min y, max y, int y dt, int y^2 dt, max F, int F dt, min F)
 
 with ``y = g . x + e0`` the displacement along the line of action (delta_12, scaled),
 ``F`` the scaled normal mesh force (impact included); extrema of ``y`` between nodes come
@@ -19,7 +19,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-STATS: tuple[str, ...] = ("y_min", "y_max", "y_int", "y2_int", "F_max", "F_int")
+STATS: tuple[str, ...] = ("y_min", "y_max", "y_int", "y2_int", "F_max", "F_int", "F_min")
 
 
 @numba.njit(cache=True, inline="always")
@@ -96,6 +96,7 @@ def accumulate(stats, k, y0, y1, d0, d1, f0, f1, h):
     stats[k, 3] += 0.5 * h * (y0 * y0 + y1 * y1) + 2.0 * c * (y0 * d0 - y1 * d1)
     stats[k, 4] = max(stats[k, 4], max(f0, f1))
     stats[k, 5] += 0.5 * h * (f0 + f1)
+    stats[k, 6] = min(stats[k, 6], min(f0, f1))
 
 
 @numba.njit(cache=True, inline="always")
@@ -106,6 +107,7 @@ def _new_row(stats, k):
     stats[k, 3] = 0.0
     stats[k, 4] = -np.inf
     stats[k, 5] = 0.0
+    stats[k, 6] = np.inf
 
 
 @numba.njit(cache=True)
@@ -114,7 +116,7 @@ def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poinc
 
     h : (S,) steps; node : (4, S + 1) and mid : (4, S) excitation tables
     poincare : (n_periods, 2) out, (y, y') at each period start
-    stats : (n_periods, 6) out, :data:`STATS` per period
+    stats : (n_periods, 7) out, :data:`STATS` per period
     hist : ((n_periods - hist_from) * S + 1, 3) out, (y, y', F) at every node from period
         ``hist_from`` on (pass a (0, 3) array and hist_from = n_periods for none)
     """
@@ -180,7 +182,7 @@ def run_batch(x0, v0, ks, cs, mu, g, f0, scal, steps, h, node, mid, n_periods, p
     """:func:`run` for m parameter sets (speeds) at once, in parallel (prange).
 
     steps : (m,) steps per period of each set; h : (m, S_max); node : (m, 4, S_max + 1);
-    mid : (m, 4, S_max), padded; poincare : (m, n_periods, 2) out; stats : (m, n_periods, 6) out
+    mid : (m, 4, S_max), padded; poincare : (m, n_periods, 2) out; stats : (m, n_periods, 7) out
     threads : number of workers; set i goes to worker i % threads (round robin), which
         balances a sweep whose cost per set varies smoothly (steps per period ~ 1 / speed)
     """

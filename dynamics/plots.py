@@ -75,15 +75,20 @@ def modes_figure(freq_hz: np.ndarray, shapes: np.ndarray, names: tuple[str, ...]
     return fig
 
 
-def sweep_figure(speed_rpm: np.ndarray, poincare: list[np.ndarray], dynamic_factor: np.ndarray, pp: np.ndarray, resonance_rpm: np.ndarray, title: str) -> Figure:
+def sweep_figure(speed_rpm: np.ndarray, poincare: list[np.ndarray], dynamic_factor: np.ndarray, pp: np.ndarray,
+                 contact_loss: np.ndarray, resonance_rpm: np.ndarray, title: str) -> Figure:
     """Bifurcation diagram (settled Poincare displacements against speed), dynamic factor and
-    peak-to-peak displacement against speed; dotted lines where f_mesh = f_natural."""
+    peak-to-peak displacement against speed; dotted lines where f_mesh = f_natural, red
+    marks where the mesh load reaches zero (contact_loss, (m,) bool)."""
     fig = Figure(figsize=(10, 9), constrained_layout=True)
     a, b, c = fig.subplots(3, 1, sharex=True)
     for s, p in zip(speed_rpm, poincare):
         a.plot(np.full(p.size, s), p * UM, ",k")
     a.set(ylabel="Poincare displacement (um)", title="bifurcation diagram")
     b.plot(speed_rpm, dynamic_factor, lw=1)
+    if np.any(contact_loss):
+        b.plot(speed_rpm[contact_loss], dynamic_factor[contact_loss], "r.", ms=3, label="load reaches 0 (contact loss)")
+        b.legend()
     b.set(ylabel="dynamic factor F_max / W")
     c.plot(speed_rpm, pp * UM, lw=1)
     c.set(xlabel="pinion speed (rpm)", ylabel="peak-to-peak displacement (um)")

@@ -26,8 +26,8 @@ class Response:
     y : (N,) m, delta_12 (displacement along the line of action, Eq. 11)
     dy : (N,) m/s, its rate; force : (N,) N, normal mesh force (impact included)
     poincare : (periods, 2) (m, m/s), (y, y') at the start of every mesh period
-    stats : (periods, 6) per-period :data:`dynamics.integrate.STATS` in SI
-        (m, m, m s, m^2 s, N, N s)
+    stats : (periods, 7) per-period :data:`dynamics.integrate.STATS` in SI
+        (m, m, m s, m^2 s, N, N s, N)
     period : mesh period, s; discrete : the grid and tables used
     """
 
@@ -45,7 +45,7 @@ class Response:
 class Sweep:
     """A batch of speeds, SI.
 
-    speeds : (m,) rad/s; poincare : (m, periods, 2) (m, m/s); stats : (m, periods, 6) SI;
+    speeds : (m,) rad/s; poincare : (m, periods, 2) (m, m/s); stats : (m, periods, 7) SI;
     periods_s : (m,) mesh periods, s; impact_force : (m,) N; steps : (m,) steps per period
     """
 
@@ -59,7 +59,7 @@ class Sweep:
 
 def _stats_si(stats: np.ndarray, system: System, numerics: Numerics) -> np.ndarray:
     b, w, k = numerics.displacement_scale, system.w_n, system.k_mean
-    return stats * np.array([b, b, b / w, b * b / w, k * b, k * b / w])
+    return stats * np.array([b, b, b / w, b * b / w, k * b, k * b / w, k * b])
 
 
 def _poincare_si(p: np.ndarray, system: System, numerics: Numerics) -> np.ndarray:

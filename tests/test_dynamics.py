@@ -36,7 +36,7 @@ def _sdof(zeta: float, omega: float, f0: float, amp: float, h_max: float, period
     one = np.ones(1)
     x, v = np.zeros(1), np.zeros(1)
     poincare = np.empty((periods, 2))
-    stats = np.empty((periods, 6))
+    stats = np.empty((periods, 7))
     hist = np.empty((periods * grid.steps + 1, 3))
     integrate.run(x, v, np.zeros(1), np.zeros(1), one, one, np.array([f0]), np.array([2 * zeta, 0.0, 0.0]),
                   grid.h, node, mid, periods, 0, poincare, stats, hist)
@@ -85,7 +85,7 @@ def _rk4_growth(zeta: float, eps: float, omega: float) -> float:
     for col, (x0, v0) in enumerate(((1.0, 0.0), (0.0, 1.0))):
         x, v = np.array([x0]), np.array([v0])
         integrate.run(x, v, np.zeros(1), np.zeros(1), one, one, np.zeros(1), np.array([2 * zeta, 0.0, 0.0]),
-                      grid.h, node, mid, 1, 1, np.empty((1, 2)), np.empty((1, 6)), np.empty((0, 3)))
+                      grid.h, node, mid, 1, 1, np.empty((1, 2)), np.empty((1, 7)), np.empty((0, 3)))
         mono[:, col] = x[0], v[0]
     return float(np.log(np.abs(np.linalg.eigvals(mono)).max()) / grid.period)
 
@@ -119,7 +119,7 @@ def _energy_history(damping: float) -> tuple[np.ndarray, float]:
     energies = [_energy(system, x * b, v * b * w)]
     for _ in range(10):
         integrate.run(x, v, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), d.grid.h, d.node, d.mid, 4, 4,
-                      np.empty((4, 2)), np.empty((4, 6)), np.empty((0, 3)))
+                      np.empty((4, 2)), np.empty((4, 7)), np.empty((0, 3)))
         energies.append(_energy(system, x * b, v * b * w))
     static = np.linalg.solve(stiffness_matrix(system, system.k_mean), system.load)
     return np.array(energies), energies[0] - _energy(system, static, np.zeros(7))
@@ -189,6 +189,8 @@ def test_backlash_dead_zone_never_pulls() -> None:
     assert linear.force.min() < 0.0
     assert gap.force.min() >= -1e-9 * gap.force.max()
     assert np.any(gap.force[-5000:] == 0.0)
+    steady = analysis.metrics(gap.poincare[-20:], gap.stats[-20:], gap.period, 5.0 / (0.0254 * math.cos(math.radians(20.2))))
+    assert steady["contact_loss"] and steady["dynamic_load_min"] == 0.0
 
 
 def test_static_te_excitation_reproduces_loaded_te_quasi_statically() -> None:
@@ -231,7 +233,7 @@ def test_hermite_extrema_exact_for_cubics() -> None:
     t0, t1 = -1.0, 1.0
     p = lambda t: t**3 - t  # noqa: E731
     dp = lambda t: 3 * t**2 - 1  # noqa: E731
-    stats = np.array([[np.inf, -np.inf, 0, 0, -np.inf, 0]])
+    stats = np.array([[np.inf, -np.inf, 0, 0, -np.inf, 0, np.inf]])
     integrate.accumulate(stats, 0, p(t0), p(t1), dp(t0), dp(t1), 0.0, 0.0, t1 - t0)
     assert stats[0, 0] == pytest.approx(-2 / (3 * math.sqrt(3)), rel=1e-12)
     assert stats[0, 1] == pytest.approx(2 / (3 * math.sqrt(3)), rel=1e-12)
@@ -261,7 +263,7 @@ def test_settling_and_steady_metrics_of_a_damped_run() -> None:
     r = simulate(system, SPEED, 200, initial=np.zeros(7))
     m = analysis.steady(r.poincare, r.stats, r.period, system.static_load, 1e-6, 1e-3)
     assert m["settled"] and 0 < m["settled_after_periods"] < 100
-    assert m["periodicity"] == "period-1"
+    assert m["periodicity"] == "period-1" and not m["contact_loss"]
     # steady values agree with the raw history of the last 50 periods
     tail = r.y[-50 * r.discrete.grid.steps - 1 :]
     assert m["displacement_pp"] == pytest.approx(np.ptp(tail), rel=1e-3)

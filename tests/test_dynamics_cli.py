@@ -57,7 +57,8 @@ def test_dynamics_json_and_files(synthetic: None, tmp_path: Path, capsys: pytest
     assert len(out["natural_frequencies_hz"]) == 7
     assert out["impact"] and out["model"]["impact"]["force_N"] == 400.0
     assert out["periodicity"] == "period-1"
-    assert out["dynamic_load_max_N"] > out["dynamic_load_mean_N"] > 0
+    assert out["dynamic_load_max_N"] > out["dynamic_load_mean_N"] > out["dynamic_load_min_N"] > 0
+    assert not out["contact_loss"]
     # the steady mean load is the static normal load (time average of the torque balance)
     assert out["dynamic_load_mean_N"] == pytest.approx(out["model"]["static_normal_load_N"], rel=1e-3)
     folder = tmp_path / "paper_asymmetric_25" / "dynamics"

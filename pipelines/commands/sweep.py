@@ -63,7 +63,7 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     out = ctx.stage_dir(case, "sweep")
     columns = {key: [r[key] for r in rows] for key in rows[0]}
     fig = plots.sweep_figure(rpm, settled_points, np.array(columns["dynamic_factor"]), np.array(columns["displacement_pp_um"]) * 1e-6,
-                             resonance, f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
+                             np.array(columns["contact_loss"]), resonance, f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
     files = [save_figure(out / "sweep.png", fig)]
     atomic_write_npz(out / "sweep.npz", {
         "speed_rpm": rpm, "poincare": sw.poincare, "stats": sw.stats, "settled_after_periods": np.array(columns["settled_after_periods"]),
