@@ -51,9 +51,7 @@ def _equality_solve(A: np.ndarray, gap: np.ndarray, total: float, idx: np.ndarra
     return delta * u - v, float(delta)
 
 
-def solve_contact(
-    A: np.ndarray, gap: np.ndarray, total: float, active: np.ndarray | None = None, max_iter: int | None = None
-) -> ContactSolution:
+def solve_contact(A: np.ndarray, gap: np.ndarray, total: float, active: np.ndarray | None = None) -> ContactSolution:
     """Solve the contact problem (module docstring).
 
     A : (n, n) float, m/N, symmetric positive definite
@@ -66,7 +64,7 @@ def solve_contact(
         raise InputError("ltca.load", f"need a positive load and at least one point, got {total:g} N, {n} points")
     in_set = np.ones(n, bool) if active is None or not active.any() else active.copy()
     best, backup = n + 1, BACKUP
-    limit = max_iter or 10 * n + 50
+    limit = 10 * n + 50
     for iteration in range(1, limit + 1):
         idx = np.flatnonzero(in_set)
         z, delta = _equality_solve(A, gap, total, idx)
@@ -85,7 +83,5 @@ def solve_contact(
             backup -= 1
         else:
             wrong[: np.flatnonzero(wrong)[-1]] = False
-        in_set ^= wrong
-        if not in_set.any():  # every force negative cannot happen with sum = P > 0; keep one
-            in_set[int(np.argmin(gap))] = True
+        in_set ^= wrong  # a point with F > 0 is never wrong: the set never empties (sum F = P > 0)
     raise InputError("ltca.solver", f"block pivoting did not converge in {limit} steps")
