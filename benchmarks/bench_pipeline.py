@@ -5,13 +5,15 @@
 Each run is a fresh ``asymgear pipeline`` process (imports and numba loading included).
 Prints wall times beside the goals (cold <= 600 s, warm <= 30 s) and the per-stage table of
 the cold run; the warm figure is the median of the repeats. The baseline beside the warm
-figure is the cold run of the same session: warm/cold is the saving of cache and stamps.
+figure is the cold run of the same session: warm/cold is the saving of cache and stamps. Load average
+is printed because the machine is shared.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -58,10 +60,12 @@ def main() -> None:
         cold, summary = pipeline(out, extra)
         warm = [pipeline(out, extra)[0] for _ in range(args.warm_repeats)]
     median = statistics.median(warm)
+    print(f"load average at the end: {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
     print(f"paper case study, {len(summary['cases'])} cases{' on ' + args.dask if args.dask else ', serial'}")
     print(f"  cold: {cold:8.1f} s   (goal <= {GOAL_COLD_S:.0f} s) {'OK' if cold <= GOAL_COLD_S else 'OVER'}")
     print(f"  warm: {median:8.1f} s   (goal <= {GOAL_WARM_S:.0f} s) {'OK' if median <= GOAL_WARM_S else 'OVER'}"
-          f"  median of {len(warm)}: {', '.join(f'{w:.1f}' for w in warm)}")
+          f"  median of {len(warm)}: {', '.join(f'{w:.1f}' for w in warm)} (min {min(warm):.1f})")
+    print("  (a warm run re-runs the stages, from the cache, when stage source changed since the last run)")
     print(f"  warm / cold = {median / cold:.3f}")
     print(f"  report build (cold run): {summary['seconds']['report']:.1f} s")
     print("cold run, seconds per stage over all cases:")
