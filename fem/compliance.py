@@ -1,25 +1,29 @@
 """Tooth compliance of a gear body: FE far field on a grid of the drive flank.
 
-Method (after Andersson & Vedmar, J. Sound Vib. 260 (2003); Vijayakar's split of FE far
-field and analytic near field):
+Method (the split of Andersson & Vedmar, J. Sound Vib. 260 (2003), in the spirit of
+Vijayakar's FE far field + analytic near field):
 
-1. A sector of teeth -m..m is meshed (:mod:`fem.sector`, :mod:`fem.mesh`), clamped at its
-   inner radius (``support = "bore"``; ``"bore_and_cuts"`` also clamps the cut faces).
-2. Load j is a uniform inward pressure of total force 1 N on tile j of tooth 0's drive
-   flank (tiles: :class:`fem.sector.FlankGrid`). The tiles of tooth 0 are mesh-aligned, so
-   the load integrates exactly. The displacement is measured with the same weights: the
-   mean inward normal displacement over tile i of tooth k. Hence
-   ``G_FE[k] = W_k^T K^-1 W_0`` and ``G_FE[0]`` is symmetric (Maxwell-Betti) to solver
-   round-off.
-3. The local (near-field) part of ``G_FE[0]`` is the Boussinesq half-space response of the
-   same tiles (:mod:`fem.halfspace`, closed form, E and nu of the body); it is what a coarse
-   mesh cannot resolve and what the contact model adds analytically. The result is the far
-   field ``G[0] = G_FE[0] - G_hs`` (``G[k] = G_FE[k]`` for k != 0, other teeth have no
-   near field). It converges under mesh refinement (the half-space part is exact, and the
-   FE resolves the tile scale) and is smooth, so the ltca stage may interpolate it.
+1. The body is meshed as the full ring from its inner radius to the root circle carrying
+   teeth -m..m (:mod:`fem.sector`, :mod:`fem.mesh`) and clamped at the bore
+   (``support = "bore"``; ``"bore_shoulder"`` frees the axial motion of the bore except at
+   one face end). No cut faces: a sector with cuts made the paper's gear ten times too
+   compliant (free cuts) at 7 teeth.
+2. Load j is an inward pressure of total force 1 N on tooth 0's drive flank around grid
+   point j: uniform across its profile tile, a hat in z from the previous to the next grid
+   point (:class:`fem.sector.FlankGrid`). Mesh nodes lie on the tile edges and layer
+   boundaries at every grid z, so the loads integrate exactly. The displacement is measured
+   with the same weights (mean inward normal displacement under load shape i of tooth k),
+   hence ``G_FE[k] = W_k^T K^-1 W_0``, and ``G_FE[0]`` is symmetric (Maxwell-Betti) to
+   solver round-off.
+3. The near field of ``G_FE[0]`` is the Boussinesq half-space response of the same load
+   shapes (:mod:`fem.halfspace`, closed form on rectangles, E and nu of the body); it is the
+   part a mesh resolves worst and the part the contact model adds analytically. The result
+   is the far field ``G[0] = G_FE[0] - G_hs`` (``G[k] = G_FE[k]`` for k != 0: other teeth
+   have no near field). It converges under refinement (README table) and is smooth, so
+   ltca may interpolate it.
 
-The LTCA must therefore add, for points of one contact on tooth 0, the half-space (or
-Hertzian) approach of the local pressure, and nothing of it is in :class:`Compliance`.
+The LTCA therefore adds, for the points of one contact on tooth 0, the half-space approach
+of the actual contact pressure, none of which is in :class:`Compliance`.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+from skfem import Basis
 
 from fem.elasticity import stiffness, vector_basis
 from fem.halfspace import patch_compliance
@@ -63,8 +68,8 @@ class FemSettings:
     solver : "auto", "pardiso" or "superlu"
     profile_points, axial_points : grid size nr x nz on the drive flank
     max_offset : tooth offsets -max_offset..max_offset are measured
-    teeth_each_side : the sector holds teeth -m..m
-    support : "bore" or "bore_and_cuts"
+    teeth_each_side : the body carries teeth -m..m
+    support : "bore" or "bore_shoulder" (see :func:`support_dofs`)
     """
 
     refinement: float = 1.0
@@ -87,7 +92,7 @@ class FemSettings:
         if self.max_offset > self.teeth_each_side:
             raise InputError("fem.max_offset", f"{self.max_offset} exceeds fem.teeth_each_side = {self.teeth_each_side}")
         if 2 * self.teeth_each_side + 1 > teeth // 2:
-            raise InputError("fem.teeth_each_side", f"a sector of {2 * self.teeth_each_side + 1} teeth is more than half of {teeth}")
+            raise InputError("fem.teeth_each_side", f"{2 * self.teeth_each_side + 1} teeth are more than half of {teeth}")
 
 
 @dataclass(frozen=True)
@@ -167,7 +172,7 @@ class FemRun:
 
 
 def sector_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, FlankGrid]:
-    """The meshed sector of ``gear`` and its drive-flank grid."""
+    """The meshed body of ``gear`` (teeth -m..m on the full ring) and its drive-flank grid."""
     settings.check(gear.teeth)
     grid = flank_grid(gear, settings.profile_points, settings.axial_points)
     h = gear.normal_module / settings.refinement
@@ -189,25 +194,26 @@ def layer_levels(grid: FlankGrid, size: float) -> np.ndarray:
 
 
 def _tile_weights(quad: SurfaceQuadrature, grid: FlankGrid, turn: float) -> sp.csr_matrix:
-    """(Q, np) sparse load shapes: p_j(q) = box_r(ir) tent_z(iz) / (its integral), 1/m^2.
+    """(Q, np) sparse load shapes p_j(q), 1/m^2, of the tooth turned by ``turn``.
 
-    Point j = ir nz + iz of the tooth turned by ``turn``: uniform across its profile tile,
-    a hat function in z peaking at the grid point and vanishing at the next grid points
-    (cut by the face ends), normalized to a total of 1 over the flank.
+    Point j = ir nz + iz: hat in roll angle (row ir) times hat in z (column iz), normalized
+    to a total of 1 over the flank (:class:`fem.sector.FlankGrid`).
     """
     c, s = math.cos(-turn), math.sin(-turn)
     x, y, z = quad.points.T
     r = np.hypot(c * x - s * y, s * x + c * y)
+    roll = np.sqrt(np.clip(r**2 / grid.base_radius**2 - 1.0, 0.0, None))
     nr, nz = grid.shape
-    ir = np.searchsorted(grid.radius_edges, r) - 1
-    q = np.flatnonzero((ir >= 0) & (ir < nr))
+    prof = [grid.profile_shape(ir, roll) for ir in range(nr)]
+    axial = [grid.axial_shape(iz, z) for iz in range(nz)]
     rows, cols, vals = [], [], []
-    for iz in range(nz):
-        shape = grid.axial_shape(iz, z[q])
-        hit = shape > 0
-        rows.append(q[hit])
-        cols.append(ir[q[hit]] * nz + iz)
-        vals.append(shape[hit])
+    for ir in range(nr):
+        for iz in range(nz):
+            v = prof[ir] * axial[iz]
+            q = np.flatnonzero(v > 0)
+            rows.append(q)
+            cols.append(np.full(len(q), ir * nz + iz))
+            vals.append(v[q])
     rows_a, cols_a, vals_a = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
     force = np.bincount(cols_a, weights=vals_a * quad.weights[rows_a], minlength=nr * nz)
     if np.any(force <= 0.0):
@@ -215,64 +221,94 @@ def _tile_weights(quad: SurfaceQuadrature, grid: FlankGrid, turn: float) -> sp.c
     return sp.csr_matrix((vals_a / force[cols_a], (rows_a, cols_a)), shape=(len(quad.weights), nr * nz))
 
 
-#: Steps of the piecewise-constant stand-in for each axial hat in the half-space sums.
-HAT_STEPS = 16
+#: Steps per direction of the piecewise-constant stand-in of each load shape in the
+#: half-space sums, for shapes within NEAR grid steps of each other (else FAR_STEPS).
+NEAR_STEPS, FAR_STEPS, NEAR = 6, 2, 2
+
+
+def _steps(lo: float, hi: float, n: int, shape) -> tuple[np.ndarray, np.ndarray]:
+    """Centres and force fractions of ``n`` equal steps of ``shape`` on [lo, hi]."""
+    e = np.linspace(lo, hi, n + 1)
+    mid = 0.5 * (e[1:] + e[:-1])
+    f = shape(mid) * np.diff(e)
+    return mid, f / f.sum()
+
+
+def _stair(gear: GearGeometry, grid: FlankGrid, n: int) -> tuple[np.ndarray, ...]:
+    """Each load shape as n x n rectangles: centres (np, m, 3) m, force fractions (np, m),
+    sides along the profile and across it (np, m) m, and the shape's tangent frame (np, 3) x 2."""
+    nr, nz = grid.shape
+    rb = grid.base_radius
+    cen, frac, side_a, side_b, f1, f2 = [], [], [], [], [], []
+    for ir in range(nr):
+        lo, hi = grid.profile_support(ir)
+        roll, fr = _steps(lo, hi, n, lambda e: grid.profile_shape(ir, e))
+        step = (hi - lo) / n
+        arc = rb * roll * step  # transverse involute arc length of each roll step
+        radii = rb * np.sqrt(1.0 + roll**2)
+        for iz in range(nz):
+            zlo, zhi = grid.axial_support(iz)
+            zc, fz = _steps(zlo, zhi, n, lambda z: grid.axial_shape(iz, z))
+            pts, nrm = gear.surface("drive", radii, zc)  # (n, n, 3)
+            h = 1e-6 * gear.normal_module
+            e1 = gear.surface("drive", radii + h, zc)[0] - pts
+            e1 -= np.sum(e1 * nrm, axis=-1, keepdims=True) * nrm
+            e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
+            along = (gear.surface("drive", radii, zc + h)[0] - pts) / h
+            across = np.linalg.norm(along - np.sum(along * e1, axis=-1, keepdims=True) * e1, axis=-1)
+            cen.append(pts.reshape(-1, 3))
+            frac.append(np.outer(fr, fz).ravel())
+            side_a.append(np.repeat(arc, n))
+            side_b.append((across * (zhi - zlo) / n).ravel())
+            mid = (n // 2, n // 2)
+            f1.append(e1[mid])
+            f2.append(np.cross(nrm[mid], e1[mid]))
+    return tuple(np.array(v) for v in (cen, frac, side_a, side_b, f1, f2))
+
+
+def _pair_sum(stair: tuple[np.ndarray, ...], i: np.ndarray, j: np.ndarray, e: float, nu: float) -> np.ndarray:
+    """Half-space compliance of shape i under shape j for index arrays i, j (in j's frame)."""
+    cen, frac, a, b, e1, e2 = stair
+    d = cen[i][:, :, None, :] - cen[j][:, None, :, :]  # (p, k, l, 3)
+    d1 = np.einsum("pklc,pc->pkl", d, e1[j])
+    d2 = np.einsum("pklc,pc->pkl", d, e2[j])
+    chord = np.linalg.norm(d, axis=-1)
+    planar = np.hypot(d1, d2)
+    scale = np.where(planar > 0, chord / np.where(planar > 0, planar, 1.0), 1.0)
+    w = patch_compliance(d1 * scale, d2 * scale, a[i][:, :, None], b[i][:, :, None], a[j][:, None, :], b[j][:, None, :], e, nu)
+    return np.einsum("pk,pl,pkl->p", frac[i], frac[j], w)
 
 
 def _near_field(gear: GearGeometry, grid: FlankGrid, youngs_modulus: float, poisson_ratio: float) -> np.ndarray:
-    """(np, np) half-space compliance of tooth 0's load shapes, m/N (see the module docstring).
+    """(np, np) half-space compliance of tooth 0's load shapes, m/N (module docstring).
 
-    Each load shape is a row of :data:`HAT_STEPS` rectangles (its profile arc length by a
-    step of the axial hat, stretched by the helix) carrying the hat's force fractions; the
-    rectangles of a pair are compared in the tangent frame of the loaded one, their offsets
-    being the chords between their centres. Symmetrized.
+    Each shape is a grid of rectangles (steps of its two hats; the profile side is the
+    involute arc length of the step, the other its helix-stretched axial width) carrying the
+    hats' force fractions; a pair's rectangles are compared in the tangent frame of the
+    loaded shape, offsets being chords. Near pairs use NEAR_STEPS steps, far ones FAR_STEPS.
     """
     nr, nz = grid.shape
-    npts = nr * nz
-    # steps of each axial hat: centres (nz, K), force fractions (nz, K), widths (nz, K)
-    zc, frac, width = [], [], []
-    for iz in range(nz):
-        lo, hi = grid.axial_support(iz)
-        e = np.linspace(lo, hi, HAT_STEPS + 1)
-        mid = 0.5 * (e[1:] + e[:-1])
-        f = grid.axial_shape(iz, mid) * np.diff(e)
-        zc.append(mid)
-        frac.append(f / f.sum())
-        width.append(np.diff(e))
-    zc_a, frac_a, width_a = np.array(zc), np.array(frac), np.array(width)
-    radii = grid.radii
-    pts, nrm = gear.surface("drive", radii, zc_a.ravel())  # (nr, nz K, 3)
-    pts = pts.reshape(nr, nz, HAT_STEPS, 3)
-    nrm = nrm.reshape(nr, nz, HAT_STEPS, 3)
-    dr = 1e-6 * gear.normal_module
-    ahead = gear.surface("drive", radii + dr, zc_a.ravel())[0].reshape(pts.shape)
-    e1 = ahead - pts
-    e1 -= np.sum(e1 * nrm, axis=-1, keepdims=True) * nrm
-    e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
-    e2 = np.cross(nrm, e1)
-    dz = 1e-6 * gear.normal_module
-    along = (gear.surface("drive", radii, zc_a.ravel() + dz)[0].reshape(pts.shape) - pts) / dz
-    stretch = np.linalg.norm(along - np.sum(along * e1, axis=-1, keepdims=True) * e1, axis=-1)
-    a = np.broadcast_to(grid.profile_lengths[:, None, None], stretch.shape)
-    b = width_a[None, :, :] * stretch
-    x = pts.reshape(npts, HAT_STEPS, 3)
-    f = np.broadcast_to(frac_a[None], (nr, nz, HAT_STEPS)).reshape(npts, HAT_STEPS)
-    a, b = a.reshape(npts, HAT_STEPS), b.reshape(npts, HAT_STEPS)
-    # frame of each loaded shape: that of its centre step
-    e1j = e1.reshape(npts, HAT_STEPS, 3)[:, HAT_STEPS // 2]
-    e2j = e2.reshape(npts, HAT_STEPS, 3)[:, HAT_STEPS // 2]
-    out = np.empty((npts, npts))
-    for i in range(npts):
-        d = x[i][None, :, None, :] - x[:, None, :, :]  # (j, k, l, 3)
-        d1 = np.einsum("jklc,jc->jkl", d, e1j)
-        d2 = np.einsum("jklc,jc->jkl", d, e2j)
-        chord = np.linalg.norm(d, axis=-1)
-        planar = np.hypot(d1, d2)
-        scale = np.where(planar > 0, chord / np.where(planar > 0, planar, 1.0), 1.0)
-        w = patch_compliance(d1 * scale, d2 * scale, a[i][None, :, None], b[i][None, :, None],
-                             a[:, None, :], b[:, None, :], youngs_modulus, poisson_ratio)
-        out[i] = np.einsum("k,jl,jkl->j", f[i], f, w)
+    ir, iz = np.divmod(np.arange(nr * nz), nz)
+    near = (np.abs(ir[:, None] - ir[None, :]) <= NEAR) & (np.abs(iz[:, None] - iz[None, :]) <= NEAR)
+    out = np.empty((nr * nz, nr * nz))
+    for steps, mask in ((NEAR_STEPS, near), (FAR_STEPS, ~near)):
+        stair = _stair(gear, grid, steps)
+        pi, pj = np.nonzero(mask)
+        for start in range(0, len(pi), 512):
+            sl = slice(start, start + 512)
+            out[pi[sl], pj[sl]] = _pair_sum(stair, pi[sl], pj[sl], youngs_modulus, poisson_ratio)
     return 0.5 * (out + out.T)
+
+
+def support_dofs(basis: Basis, body: BodyMesh, support: str) -> np.ndarray:
+    """Fixed dofs: ``"bore"`` clamps the bore; ``"bore_shoulder"`` holds it radially and
+    tangentially (x, y) and axially only at its z = -b/2 edge (a shaft seat with a shoulder)."""
+    dofs = basis.get_dofs(body.facets("bore")).all()
+    if support == "bore":
+        return dofs
+    z = basis.doflocs[2, dofs]
+    keep = (dofs % 3 < 2) | np.isclose(z, body.mesh.p[2].min(), rtol=0.0, atol=1e-12)
+    return dofs[keep]
 
 
 def compliance(
@@ -288,8 +324,7 @@ def compliance(
     basis = vector_basis(body.mesh)
     k = stiffness(basis, youngs_modulus, poisson_ratio)
     t2 = time.perf_counter()
-    support = ["bore"] + (["cut_faces"] if settings.support == "bore_and_cuts" else [])
-    fixed = basis.get_dofs(np.concatenate([body.facets(g) for g in support])).all()
+    fixed = support_dofs(basis, body, settings.support)
     pitch = 2.0 * math.pi / gear.teeth
     offsets = np.arange(-settings.max_offset, settings.max_offset + 1)
     measures = []

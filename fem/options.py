@@ -5,4 +5,4 @@ MESH_KINDS: tuple[str, ...] = ("hex", "tet")
 #: Sparse direct solver backends (see fem.solvers).
 SOLVER_CHOICES: tuple[str, ...] = ("auto", "pardiso", "superlu")
 #: Supports of the FE body (see fem.compliance).
-SUPPORTS: tuple[str, ...] = ("bore", "bore_and_cuts")
+SUPPORTS: tuple[str, ...] = ("bore", "bore_shoulder")

@@ -8,8 +8,9 @@ lies in exactly one tile (exact patch integration).
 Grid: the drive flank from the form radius to the tip is cut into ``n_profile`` tiles of
 equal roll angle (equal steps along the line of action) and the face width into
 ``n_axial`` equal tiles; grid points are the tile centres (roll and axial midpoints).
-Load shape of a grid point: uniform across its profile tile, a hat in z from the previous
-to the next grid point (smooth enough for a few element layers per tile to resolve).
+Load shape of a grid point: the product of a hat in roll angle and a hat in z, each from
+the previous to the next grid point (cut at the flank ends): smooth enough for two
+elements per tile to resolve, and the shapes sum to one inside the grid.
 """
 
 from __future__ import annotations
@@ -63,6 +64,25 @@ class FlankGrid:
     def shape(self) -> tuple[int, int]:
         """(nr, nz)."""
         return len(self.roll_edges) - 1, len(self.axial_edges) - 1
+
+    @property
+    def radius_knots(self) -> np.ndarray:
+        """(nr + 2,) radii where the profile load shapes have kinks: form, grid radii, tip (m)."""
+        e = self.radius_edges
+        return np.concatenate([e[:1], self.radii, e[-1:]])
+
+    def profile_shape(self, ir: int, roll: np.ndarray) -> np.ndarray:
+        """Hat function of row ``ir`` at roll angles ``roll`` (rad): 1 at its grid point, 0 at
+        the next grid points (one tile away), cut at the form and tip radii."""
+        e, c = self.roll_edges, np.diff(self.roll_edges)[ir]
+        roll = np.asarray(roll, dtype=float)
+        inside = (roll >= e[0]) & (roll <= e[-1])
+        return np.where(inside, np.clip(1.0 - np.abs(roll - self.roll_angles[ir]) / c, 0.0, None), 0.0)
+
+    def profile_support(self, ir: int) -> tuple[float, float]:
+        """Roll-angle range (rad) where the profile shape of row ``ir`` is non-zero."""
+        e, c = self.roll_edges, np.diff(self.roll_edges)[ir]
+        return max(e[0], self.roll_angles[ir] - c), min(e[-1], self.roll_angles[ir] + c)
 
     def axial_support(self, iz: int) -> tuple[float, float]:
         """z range (m) where the axial load shape of column ``iz`` is non-zero."""
@@ -149,7 +169,7 @@ def sector_outline(
         raise ValueError(f"unexpected profile label order {names}")
     coast_root, coast_fillet, coast_inv, _, drive_inv, drive_fillet, drive_root = runs
     corner_d = gear.flank("drive", np.array([gear.tip_radius]))[0][0]
-    edges = grid.radius_edges
+    edges = grid.radius_knots
     curves: list[np.ndarray] = []
     kinds: list[str] = []
     groups: list[str] = []

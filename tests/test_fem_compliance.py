@@ -1,4 +1,4 @@
-"""Gear-body compliance on small meshes: groups, reciprocity, near-field split, sector size, CLI."""
+"""Gear-body compliance on small meshes: groups, reciprocity, near-field split, body size, CLI."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ import pytest
 
 import fem.compliance as fc
 from fem.compliance import Compliance, FemSettings, compliance, sector_mesh
+from fem.solvers import pardiso_available
 from geometry import build_pair
 from geometry.errors import InputError
 from pipelines.cli import main
@@ -20,7 +21,7 @@ from pipelines.specs import pair_spec
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml"
 E, NU = 206e9, 0.3
-#: A small model that still has the physics: coarse mesh, 4 x 4 grid, 5-tooth sector.
+#: A small model that still has the physics: coarse mesh, 4 x 4 grid, 5 teeth on the ring.
 SMALL = FemSettings(refinement=0.5, profile_points=4, axial_points=4, max_offset=1, teeth_each_side=2)
 SMALL_KEYS = [
     "fem.refinement=0.5", "fem.profile_points=4", "fem.axial_points=4", "fem.max_offset=1", "fem.teeth_each_side=2",
@@ -42,7 +43,7 @@ def test_sector_mesh_groups(pinion, tmp_path: Path) -> None:
     names = set(body.mesh.boundaries)
     for k in range(-2, 3):
         assert {f"drive_flank_{k}", f"coast_flank_{k}"} <= names
-    assert {"drive_fillet", "coast_fillet", "tip", "root", "bore", "cut_faces", "face_minus", "face_plus"} <= names
+    assert {"drive_fillet", "coast_fillet", "tip", "root", "rim", "bore", "face_minus", "face_plus"} <= names
     # bore facets lie on the inner radius, flank facets between the form and tip radii
     p = body.mesh.p
     bore = p[:, body.mesh.facets[:, body.facets("bore")]]
@@ -94,6 +95,19 @@ def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
     assert np.abs(a[inner] / b[inner] - 1).max() < 0.03
 
 
+def test_one_more_tooth_each_side_changes_little(pinion, small_run) -> None:
+    more = compliance(pinion, FemSettings(**{**SMALL.__dict__, "teeth_each_side": 3}), E, NU)
+    a, b = small_run.compliance.matrix, more.compliance.matrix
+    k0 = int(np.flatnonzero(small_run.compliance.offsets == 0)[0])
+    assert np.abs(a[k0] - b[k0]).max() < 0.01 * np.abs(b[k0]).max()
+
+
+def test_bore_shoulder_support_is_softer(pinion, small_run) -> None:
+    sliding = compliance(pinion, FemSettings(**{**SMALL.__dict__, "support": "bore_shoulder"}), E, NU)
+    d0, d1 = small_run.compliance.diagonal(), sliding.compliance.diagonal()
+    assert np.all(d1 >= d0 * (1 - 1e-9))
+
+
 def test_unsupported_settings_are_input_errors(pinion) -> None:
     with pytest.raises(InputError, match="fem.max_offset"):
         sector_mesh(pinion, FemSettings(max_offset=3, teeth_each_side=2))
@@ -105,18 +119,20 @@ def test_cli_fem_json_and_cache(tmp_path: Path, capsys: pytest.CaptureFixture[st
     args = ["fem", str(CASE), "--json", "--runs", str(tmp_path / "runs"), "--cache", str(tmp_path / "c.sqlite")]
     for key in SMALL_KEYS:
         args += ["--set", key]
-    assert main(args + ["--solver", "superlu"]) == 0
+    solver = "pardiso" if pardiso_available() else "superlu"
+    args += ["--set", "fem.teeth_each_side=1", "--set", "fem.refinement=0.4"]
+    assert main(args + ["--solver", solver]) == 0
     first = json.loads(capsys.readouterr().out)
     for name in ("pinion", "gear"):
         s = first[name]
         assert {"dofs", "elements", "solver", "assemble_s", "factor_s", "solve_s", "load_points",
                 "pitch_point_compliance_m_per_N"} <= set(s)
-        assert s["solver"] == "superlu" and s["load_points"] == 16
+        assert s["solver"] == solver and s["load_points"] == 16
         assert 1e-11 < s["pitch_point_compliance_m_per_N"] < 1e-8
     assert first["source"] == "computed"
     assert (tmp_path / "runs" / CASE.stem / "fem" / "compliance_gear.npz").is_file()
     # the solver does not change the result: a second run is served from the cache
-    assert main(args) == 0
+    assert main(args + ["--solver", "superlu"]) == 0
     second = json.loads(capsys.readouterr().out)
     assert second["source"] == "cache"
     assert second["pinion"]["pitch_point_compliance_m_per_N"] == first["pinion"]["pitch_point_compliance_m_per_N"]
@@ -127,3 +143,17 @@ def test_cli_bad_fem_setting_is_one_line(tmp_path: Path, capsys: pytest.CaptureF
                  "--set", "fem.teeth_each_side=7"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "fem.teeth_each_side" in err[0]
+
+
+def test_cli_mesh_writes_msh_and_vtu(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["mesh", str(CASE), "--json", "--runs", str(tmp_path)]
+    for key in SMALL_KEYS:
+        args += ["--set", key]
+    assert main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    folder = tmp_path / CASE.stem / "fem"
+    for name in ("pinion", "gear"):
+        assert out[name]["groups"]["drive_flank_0"] > 0 and out[name]["dofs"] > 0
+        for ext in ("msh", "vtu"):
+            back = meshio.read(folder / f"sector_{name}.{ext}")
+            assert "hexahedron" in back.cells_dict

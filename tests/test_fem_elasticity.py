@@ -27,7 +27,7 @@ def _box(size: float, layers: int, twist: float = 0.0, kind: str = "hex"):
     corners = np.array([[0, 0], [W, 0], [W, H], [0, H], [0, 0]], dtype=float)
     curves = tuple(corners[i : i + 2] for i in range(4))
     outline = Outline(curves, ("line",) * 4, ("bottom", "right", "top", "left"), (size,) * 4)
-    return mesh_solid(outline, L, twist, layers, kind)  # type: ignore[arg-type]
+    return mesh_solid(outline, L, twist, np.linspace(-L / 2, L / 2, layers + 1), kind)  # type: ignore[arg-type]
 
 
 def _tip_deflection(n: int, solver: str = "auto") -> float:

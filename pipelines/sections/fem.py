@@ -10,6 +10,6 @@ SECTION: dict[str, Field] = {
     "profile_points": Field(int, default=12, ge=2, le=40, doc="grid points along the drive flank, form radius .. tip (tile centres, equal roll steps)"),
     "axial_points": Field(int, default=12, ge=2, le=40, doc="grid points across the face width (tile centres)"),
     "max_offset": Field(int, default=2, ge=0, le=5, doc="tooth offsets -max_offset..max_offset are measured"),
-    "teeth_each_side": Field(int, default=3, ge=1, le=8, doc="the FE sector holds teeth -m..m of each body"),
-    "support": Field(str, default="bore", choices=SUPPORTS, doc="bore: clamp the inner radius; bore_and_cuts: also clamp the sector's cut faces"),
+    "teeth_each_side": Field(int, default=3, ge=1, le=8, doc="the FE body (full ring) carries teeth -m..m; the rim elsewhere is the root circle"),
+    "support": Field(str, default="bore", choices=SUPPORTS, doc="bore: clamp the bore; bore_shoulder: bore held in x, y, axially only at its z = -b/2 edge"),
 }
