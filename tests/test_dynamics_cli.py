@@ -66,6 +66,11 @@ def test_dynamics_json_and_files(synthetic: None, tmp_path: Path, capsys: pytest
         assert (folder / name).stat().st_size > 0
     assert {"response.png", "load.png", "spectrum.png", "modes.png"} <= set(out["files"])
     assert json.loads((folder / "summary.json").read_text()) == out
+    arrays = np.load(folder / "response.npz")
+    steps = out["model"]["steps_per_mesh_period"]
+    assert arrays["y_m"].shape == arrays["t_s"].shape == (60 * steps + 1,)
+    assert arrays["poincare"].shape == arrays["poincare_without_impact"].shape == (60, 2)
+    assert np.allclose(arrays["poincare"][:, 0], arrays["y_m"][:-1:steps])
 
 
 def test_no_impact_and_speed_flags(synthetic: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -192,7 +192,8 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     files = _figures(case, res, out, (f, amp, lines), freq, shapes)
     atomic_write_npz(out / "response.npz", {
         "t_s": r.t, "y_m": r.y, "dy_m_per_s": r.dy, "force_N": r.force, "poincare": r.poincare, "stats": r.stats,
-        "t_without_impact_s": bare.t, "y_without_impact_m": bare.y, "force_without_impact_N": bare.force,
+        "t_without_impact_s": bare.t, "y_without_impact_m": bare.y, "dy_without_impact_m_per_s": bare.dy,
+        "force_without_impact_N": bare.force, "poincare_without_impact": bare.poincare, "stats_without_impact": bare.stats,
     })
     atomic_write_npz(out / "modes.npz", {"natural_frequencies_hz": freq, "mode_shapes": shapes, "dof": np.array(DOF_NAMES)})
     files += ["response.npz", "modes.npz"]
