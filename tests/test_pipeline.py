@@ -113,3 +113,17 @@ def test_distributed_equals_serial_on_fake_stages(tmp_path: Path, rec: Recorder)
             dist = orchestrate.run_cases(specs, tmp_path / "dist", tmp_path / "c2", stages, client=client)
     assert [r.name for r in dist] == [r.name for r in serial]
     assert [[s.summary for s in r.stages] for r in dist] == [[s.summary for s in r.stages] for r in serial]
+
+
+def test_ctrl_c_stops_and_the_rerun_resumes_there(tmp_path: Path, rec: Recorder) -> None:
+    stages = rec.stages()
+    spec = orchestrate.CaseSpec(SYM)
+    rec.fail[("paper_symmetric_20", "three")] = KeyboardInterrupt()
+    with pytest.raises(KeyboardInterrupt):  # an interruption is not a stage failure: it stops the run
+        orchestrate.run_case(spec, tmp_path, tmp_path / "c", stages)
+    assert not (tmp_path / "paper_symmetric_20" / "three" / ".stage-three.json").exists()
+    rec.fail.clear()
+    rec.calls.clear()
+    again = orchestrate.run_case(spec, tmp_path, tmp_path / "c", stages)
+    assert [s.status for s in again.stages] == ["skipped", "skipped", "ran"]
+    assert rec.calls == [("paper_symmetric_20", "three")]
