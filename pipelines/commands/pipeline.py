@@ -35,14 +35,6 @@ def case_files(patterns: list[str]) -> list[str]:
     return found
 
 
-def add_cluster_argument(parser: argparse.ArgumentParser) -> None:
-    """``--dask ADDRESS|local:N``."""
-    parser.add_argument(
-        "--dask", metavar="ADDRESS", default=None,
-        help="run the cases on a Dask cluster: a scheduler address, or local:N for N local worker processes",
-    )
-
-
 def run_specs(specs: list[orchestrate.CaseSpec], args: argparse.Namespace, collect=None) -> list[orchestrate.CaseRun]:
     """Run the specs serially or on ``args.dask``, with a tqdm bar on stderr."""
     stages = stages_until(args.until)
@@ -89,19 +81,27 @@ def _run(args: argparse.Namespace) -> int:
     return max([0, *(report_failure(r) for r in runs if not r.ok)])
 
 
+def add_batch_arguments(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--cache``, ``--set`` (every ``what``), ``--json``, ``--dask``, ``--until``, ``--force``."""
+    parser.add_argument(
+        "--cache", default=os.environ.get("ASYMGEAR_CACHE", common.DEFAULT_CACHE), metavar="PATH",
+        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
+    )
+    parser.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
+        help=f"override a key in every {what} (validated like the file); repeatable",
+    )
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    parser.add_argument(
+        "--dask", metavar="ADDRESS", default=None,
+        help=f"run the {what}s on a Dask cluster: a scheduler address, or local:N for N local worker processes",
+    )
+    add_run_options(parser)
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("pipeline", help="the paper case study through every stage, and report.html")
     p.add_argument("--cases", nargs="+", default=[PAPER_CASES], metavar="GLOB", help=f"case files (default: {PAPER_CASES})")
     p.add_argument("--out", default=os.path.join(common.DEFAULT_RUNS, "paper"), metavar="DIR", help="run folder root and report (default: runs/paper)")
-    p.add_argument(
-        "--cache", default=os.environ.get("ASYMGEAR_CACHE", common.DEFAULT_CACHE), metavar="PATH",
-        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
-    )
-    p.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
-        help="override a key in every case (validated like the file); repeatable",
-    )
-    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
-    add_cluster_argument(p)
-    add_run_options(p)
+    add_batch_arguments(p, "case")
     p.set_defaults(func=_run)

@@ -17,8 +17,7 @@ from pathlib import Path
 
 from pipelines import report, study
 from pipelines.commands import common
-from pipelines.commands.pipeline import add_cluster_argument, run_specs
-from pipelines.commands.run import add_run_options
+from pipelines.commands.pipeline import add_batch_arguments, run_specs
 from pipelines.io import atomic_write_json, atomic_write_text
 
 
@@ -77,15 +76,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("study", help="a parameter study (case list or grid), comparison figures and the optimum")
     p.add_argument("study", metavar="STUDY", help="study file (TOML)")
     p.add_argument("--out", default=None, metavar="DIR", help="output folder (default: runs/studies/<name>)")
-    p.add_argument(
-        "--cache", default=os.environ.get("ASYMGEAR_CACHE", common.DEFAULT_CACHE), metavar="PATH",
-        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
-    )
-    p.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
-        help="override a key in every variant (after the study's own); repeatable",
-    )
-    p.add_argument("--json", action="store_true", help="print the study result as one JSON object")
-    add_cluster_argument(p)
-    add_run_options(p)
+    add_batch_arguments(p, "variant")
     p.set_defaults(func=_run)
