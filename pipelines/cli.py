@@ -6,16 +6,22 @@
 
 from __future__ import annotations
 
-import argparse
-import importlib
-import pkgutil
-import sys
-from typing import Sequence
+import os
 
-from geometry.errors import InputError
-from pipelines import commands
-from pipelines.cache import CacheError
-from pipelines.config import CaseError
+# Small dense solves (LTCA, dynamics) run many at a time: BLAS threads only contend.
+# Set before numpy loads; an explicit setting by the user wins. PARDISO uses MKL's own.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import importlib  # noqa: E402
+import pkgutil  # noqa: E402
+import sys  # noqa: E402
+from typing import Sequence  # noqa: E402
+
+from geometry.errors import InputError  # noqa: E402
+from pipelines import commands  # noqa: E402
+from pipelines.cache import CacheError  # noqa: E402
+from pipelines.config import CaseError  # noqa: E402
 
 
 def command_names() -> list[str]:
