@@ -11,7 +11,8 @@ with ``y = g . x + e0`` the displacement along the line of action (delta_12, sca
 ``F`` the scaled normal mesh force (impact included); extrema of ``y`` between nodes come
 from the cubic Hermite interpolant of (y, y') and its integrals from the end-corrected
 trapezoidal rule (both fourth order); the integral of ``F`` (no slope at hand) from the
-trapezoidal rule (second order). The Poincare section is the state at the start of every mesh period.
+trapezoidal rule (second order). The Poincare section is the state at the start of every
+mesh period.
 """
 
 from __future__ import annotations
