@@ -95,6 +95,10 @@ def _leaf(dotted: str) -> str:
     return dotted.split(".", 1)[1]
 
 
+def _shown(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, (int, float)) and not isinstance(value, bool) else str(value)
+
+
 def load_study(path: str | Path) -> Study:
     """Parse and check a study file; raises CaseError with the file and key."""
     file = str(path)
@@ -115,7 +119,12 @@ def load_study(path: str | Path) -> Study:
     cases = head.get("cases")
     if not isinstance(cases, list) or not cases or not all(isinstance(c, str) for c in cases):
         raise CaseError(file, "study.cases", "expected a non-empty list of case files")
+    title = head.get("name", p.stem)
+    if not isinstance(title, str) or not title or Path(title).name != title:
+        raise CaseError(file, "study.name", "expected a folder name (no path separators)")
     axis = head.get("axis", DEFAULT_AXIS)
+    if not isinstance(axis, str):
+        raise CaseError(file, "study.axis", "expected a dotted case key")
     _check_key(file, "study.axis", axis)
     fixed = data.get("set", {})
     for key in fixed:
@@ -135,14 +144,14 @@ def load_study(path: str | Path) -> Study:
         for point in itertools.product(*(values for _, values in axes)):
             chosen = dict(zip((k for k, _ in axes), point))
             overrides = tuple(f"{k}={_literal(v)}" for k, v in {**fixed, **chosen}.items())
-            name = stem + "".join(f"__{_leaf(k)}_{v:g}" if isinstance(v, (int, float)) else f"__{_leaf(k)}_{v}" for k, v in chosen.items())
+            name = stem + "".join(f"__{_leaf(k)}_{_shown(v)}" for k, v in chosen.items())
             while name in names:
                 name += "_"
             names.add(name)
             variants.append(CaseSpec(case_file, overrides, name))
-            label = ", ".join(f"{_leaf(k)}={chosen[k]:g}" if isinstance(chosen[k], (int, float)) else f"{_leaf(k)}={chosen[k]}" for k in others)
+            label = ", ".join(f"{_leaf(k)}={_shown(chosen[k])}" for k in others)
             series.append(" / ".join(s for s in ((stem if len(base) > 1 and axes else ""), label) if s) or "all")
-    return Study(str(head.get("name", p.stem)), file, axis, tuple(k for k, _ in axes), tuple(variants), tuple(series))
+    return Study(title, file, axis, tuple(k for k, _ in axes), tuple(variants), tuple(series))
 
 
 def axis_value(case: Case, axis: str) -> Any:
@@ -151,7 +160,7 @@ def axis_value(case: Case, axis: str) -> Any:
     return case.raw[section][key]
 
 
-# --- metrics: one function per stage, each (case, ctx) -> {name: SI float} ---------------
+# --- metrics: one function per stage, each (case, record) -> {name: SI float} ------------
 
 MetricFn = Callable[[Case, Any], dict[str, float]]
 
