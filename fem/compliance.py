@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -51,6 +51,8 @@ from geometry.errors import InputError
 
 #: Element sizes at refinement 1, in normal modules (see :class:`fem.sector.SectorSizes`).
 SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.4, "measured": 0.6, "other": 1.0, "body": 3.0}
+#: Body element size at refinement 1 is at least this fraction of the body depth r_f - r_i.
+BODY_SIZE_IN_DEPTH = 0.3
 #: Axial element length at refinement 1, in normal modules (layers are whole per tile).
 AXIAL_SIZE_IN_MODULE = 1.25
 #: Gauss order on the loaded flank's facets (tile-aligned: load and measurement exact).
@@ -177,6 +179,8 @@ def sector_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, Fl
     grid = flank_grid(gear, settings.profile_points, settings.axial_points)
     h = gear.normal_module / settings.refinement
     sizes = SectorSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
+    depth = gear.root_radius - gear.inner_radius
+    sizes = replace(sizes, body=max(sizes.body, BODY_SIZE_IN_DEPTH * depth / settings.refinement))
     outline = sector_outline(
         gear, gear.profile(*PROFILE_POINTS), grid, settings.teeth_each_side, settings.max_offset, sizes
     )
