@@ -318,9 +318,10 @@ def support_dofs(basis: Basis, body: BodyMesh, support: str) -> np.ndarray:
 def compliance(
     gear: GearGeometry, settings: FemSettings, youngs_modulus: float, poisson_ratio: float
 ) -> FemRun:
-    """Mesh, assemble, factorize once and solve every tile load of ``gear`` (see module doc).
+    """Mesh, assemble, factorize once and solve every load shape of ``gear`` (module doc).
 
     youngs_modulus : E, Pa; poisson_ratio : nu
+    Timing: ``assemble_s`` covers the stiffness, the load operators and the near field.
     """
     t0 = time.perf_counter()
     body, grid = sector_mesh(gear, settings)
@@ -345,12 +346,13 @@ def compliance(
     t3 = time.perf_counter()
     matrix = np.stack([np.asarray(m.T @ sol.displacement) for m in measures])
     matrix[offsets == 0] -= _near_field(gear, grid, youngs_modulus, poisson_ratio)
+    t4 = time.perf_counter()
     result = Compliance(
         gear=gear.name, radii=grid.radii, roll_angles=grid.roll_angles, axial=grid.axial,
         offsets=offsets, matrix=matrix,
     )
     return FemRun(
         compliance=result, body=body, grid=grid, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]),
-        solver=sol.solver, mesh_s=t1 - t0, assemble_s=t2 - t1 + (t3 - t2 - sol.factor_s - sol.solve_s),
+        solver=sol.solver, mesh_s=t1 - t0, assemble_s=t4 - t1 - sol.factor_s - sol.solve_s,
         factor_s=sol.factor_s, solve_s=sol.solve_s,
     )

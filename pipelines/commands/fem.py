@@ -24,7 +24,7 @@ from pipelines.specs import pair_spec
 GEARS = ("pinion", "gear")
 #: Cache entry kind; bump the version when the FE method changes what it computes.
 KIND = "fem.compliance"
-METHOD_VERSION = 1
+METHOD_VERSION = 2
 #: Run statistics stored beside each compliance in the cache entry.
 _STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s")
 
