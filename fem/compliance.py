@@ -50,7 +50,7 @@ from geometry.errors import InputError
 
 
 #: Element sizes at refinement 1, in normal modules (see :class:`fem.sector.SectorSizes`).
-SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.4, "measured": 0.6, "other": 1.0, "body": 3.0}
+SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "body": 3.0}
 #: Body element size at refinement 1 is at least this fraction of the body depth r_f - r_i.
 BODY_SIZE_IN_DEPTH = 0.3
 #: Axial element length at refinement 1, in normal modules (layers are whole per tile).
