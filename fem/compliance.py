@@ -6,8 +6,8 @@ Vijayakar's FE far field + analytic near field):
 1. The body is meshed as the full ring from its inner radius to the root circle carrying
    teeth -m..m (:mod:`fem.sector`, :mod:`fem.mesh`) and clamped at the bore
    (``support = "bore"``; ``"bore_shoulder"`` frees the axial motion of the bore except at
-   one face end). No cut faces: a sector with cuts made the paper's gear ten times too
-   compliant (free cuts) at 7 teeth.
+   one face end). No cut faces: a 5-tooth sector with free cuts made the paper's gear
+   16 times too compliant.
 2. Load j is an inward pressure of total force 1 N on tooth 0's drive flank around grid
    point j: uniform across its profile tile, a hat in z from the previous to the next grid
    point (:class:`fem.sector.FlankGrid`). Mesh nodes lie on the tile edges and layer

@@ -148,11 +148,11 @@ def sector_outline(
     """Outline of the whole body with teeth -m..m (m = ``teeth_each_side``) on its rim.
 
     The other teeth are left out: the rim between them is the root circle, and the body is
-    the full ring down to ``gear.inner_radius`` (a hole). A sector with cut faces would need
-    about 15 teeth each side on the paper's gear before its free (or clamped) cuts stop
-    mattering (the body deforms over a depth of r_f - r_h); the missing far teeth carry no
-    load and barely stiffen the rim (measured: one more tooth each side changes the centre
-    compliance by far less than 1 %, see the README).
+    the full ring down to ``gear.inner_radius`` (a hole). A sector with free cut faces made the
+    paper's gear 16 times too compliant at 5 teeth (the body deforms over its whole depth
+    r_f - r_h, so cuts matter until they are far more than that apart); the missing far
+    teeth carry no load and barely stiffen the rim (one more tooth each side changes the
+    centre compliance by < 0.1 %, see the README).
 
     measured : teeth -measured..measured (other than 0) get the ``measured`` size on their
         drive involute
