@@ -2,7 +2,7 @@
 
 A stage is a command module of ``pipelines.commands`` with ``run_stage(case, ctx) -> dict``.
 After a stage returns, a stamp ``.stage-<name>.json`` is written atomically into its folder:
-the fingerprint of its inputs (the case sections it reads and the source of the stage packages), its
+the fingerprint of its inputs (the case sections it reads and the source it runs), its
 summary, and the size of every file it wrote. A later run skips a stage whose stamp matches,
 whose files are all there and whose predecessors were all skipped, so an interrupted pipeline
 resumes at the stage it was in; the expensive results also come from the SQLite cache
@@ -82,23 +82,41 @@ STAGES: tuple[Stage, ...] = (
     *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics")),
 )
 
-#: Files of ``pipelines`` that cannot change what a stage writes or a study measures.
-_NOT_STAGE_SOURCE = frozenset({"orchestrate.py", "report.py", "paper.py", "cli.py", "run.py", "pipeline.py", "keys.py"})
 _ROOT = Path(__file__).resolve().parents[1]
-_STAGE_PACKAGES = ("geometry", "fem", "ltca", "dynamics", "pipelines")
+#: The stage packages in import order: each imports only from those before it.
+PACKAGES = ("geometry", "fem", "ltca", "dynamics")
+#: How many of :data:`PACKAGES` a stage's code draws on (a stage not listed: all).
+STAGE_PACKAGES: dict[str, int] = {"geometry": 1, "mesh": 2, "fem": 2, "ltca": 3, "stiffness": 3, "impact": 3}
+#: Modules of ``pipelines`` that no stage imports (orchestration, reports, other commands).
+_NOT_STAGE_SOURCE = frozenset({"orchestrate.py", "report.py", "study.py", "paper.py", "cli.py"})
 
 
-@lru_cache(maxsize=1)
-def source_fingerprint() -> str:
-    """SHA-256 of the source of the stage packages and the study metrics (orchestration and report excluded)."""
+@lru_cache(maxsize=None)
+def _digest(paths: tuple[str, ...]) -> str:
     digest = hashlib.sha256()
-    for package in _STAGE_PACKAGES:
-        for path in sorted((_ROOT / package).rglob("*.py")):
-            if package == "pipelines" and path.name in _NOT_STAGE_SOURCE:
-                continue
-            digest.update(str(path.relative_to(_ROOT)).encode())
-            digest.update(path.read_bytes())
+    for rel in paths:
+        digest.update(rel.encode())
+        digest.update((_ROOT / rel).read_bytes())
     return digest.hexdigest()
+
+
+def stage_sources(stage: Stage) -> tuple[str, ...]:
+    """Source files (relative to the repository) whose change can change what ``stage`` writes:
+    its packages and those to their left, the case loader and helpers of ``pipelines``, and
+    the command modules of the stages up to it."""
+    names = [s.name for s in STAGES]
+    upto = names[: names.index(stage.name) + 1] if stage.name in names else names
+    packages = PACKAGES[: STAGE_PACKAGES.get(stage.name, len(PACKAGES))]
+    files = [p for pkg in packages for p in sorted((_ROOT / pkg).rglob("*.py"))]
+    files += [p for p in sorted((_ROOT / "pipelines").glob("*.py")) if p.name not in _NOT_STAGE_SOURCE]
+    files += sorted((_ROOT / "pipelines" / "sections").glob("*.py"))
+    files += [_ROOT / "pipelines" / "commands" / f"{n}.py" for n in ("common", *upto)]
+    return tuple(str(p.relative_to(_ROOT)) for p in files if p.is_file())
+
+
+def source_fingerprint(stage: Stage) -> str:
+    """SHA-256 of :func:`stage_sources` (read once per process)."""
+    return _digest(stage_sources(stage))
 
 
 #: Sections that the FE compliance depends on; cases equal on these share its cache entry.
@@ -117,9 +135,9 @@ STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
 
 def stage_fingerprint(case: Case, stage: Stage) -> str:
     """SHA-256 of what a stage's output depends on: its name, the case sections it reads
-    (:data:`STAGE_SECTIONS`), the source of the stage packages."""
+    (:data:`STAGE_SECTIONS`), its source (:func:`stage_sources`)."""
     sections = STAGE_SECTIONS.get(stage.name, tuple(case.raw))
-    text = json.dumps({"stage": stage.name, "case": case.fingerprint(*sections), "source": source_fingerprint()}, sort_keys=True)
+    text = json.dumps({"stage": stage.name, "case": case.fingerprint(*sections), "source": source_fingerprint(stage)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -335,7 +353,7 @@ def measure_case(
     stages : those without a ``result`` (files only) are left out
     collect : (case, ctx, {stage name: record}) -> metrics dict (JSON-ready), run after the
         last stage. The metrics are stamped in ``<runs>/<case>/metrics.json``; a later call
-        with the same case values, source and stages returns them without computing.
+        with the same case values, stage source, study source and stages returns them without computing.
     """
     loaded = _load(spec)
     if isinstance(loaded, CaseRun):
@@ -344,7 +362,8 @@ def measure_case(
     stages = [s for s in stages if s.has_result]
     stamp = ctx.runs / case.name / METRICS_STAMP
     fingerprint = hashlib.sha256(
-        json.dumps({"stages": [s.name for s in stages], "case": case.raw, "source": source_fingerprint()}, sort_keys=True).encode()
+        json.dumps({"stages": [s.name for s in stages], "case": case.raw, "study": _digest(("pipelines/study.py",)),
+                    "source": [source_fingerprint(s) for s in stages]}, sort_keys=True).encode()
     ).hexdigest()
     if not force:
         try:
