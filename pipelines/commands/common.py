@@ -7,7 +7,7 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -81,3 +81,12 @@ class StageContext:
         path = self.runs / case.name / stage
         path.mkdir(parents=True, exist_ok=True)
         return path
+
+
+def report(args: argparse.Namespace, summary: dict[str, Any], text: Callable[[dict[str, Any]], str]) -> int:
+    """Print ``summary`` as JSON (``--json``) or as the lines ``text(summary)``; exit code 0."""
+    if args.json:
+        emit_json(summary)
+    else:
+        print(text(summary))
+    return 0

@@ -230,17 +230,12 @@ def _run(args: argparse.Namespace) -> int:
     if args.no_impact:
         args.overrides.append("dynamics.impact=false")
     case = common.load(args)
-    summary = run_stage(case, common.StageContext.from_args(args))
-    if args.json:
-        common.emit_json(summary)
-    else:
-        print(
-            f"{case.name}: pp {summary['displacement_pp_um']:.3f} um, rms {summary['displacement_rms_um']:.3f} um, "
-            f"Poincare spread {summary['poincare_spread_um']:.2e} um, F max {summary['dynamic_load_max_N']:.0f} N "
-            f"(factor {summary['dynamic_factor']:.3f}), {summary['periodicity']}; "
-            f"f_mesh {summary['mesh_frequency_hz']:.0f} Hz -> {Path(args.runs) / case.name / 'dynamics'}"
-        )
-    return 0
+    return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda summary: (
+        f"{case.name}: pp {summary['displacement_pp_um']:.3f} um, rms {summary['displacement_rms_um']:.3f} um, "
+        f"Poincare spread {summary['poincare_spread_um']:.2e} um, F max {summary['dynamic_load_max_N']:.0f} N "
+        f"(factor {summary['dynamic_factor']:.3f}), {summary['periodicity']}; "
+        f"f_mesh {summary['mesh_frequency_hz']:.0f} Hz -> {Path(args.runs) / case.name / 'dynamics'}"
+    ))
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -111,16 +111,11 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
 
 def _run(args: argparse.Namespace) -> int:
     case = common.load(args)
-    out = run_stage(case, common.StageContext.from_args(args))
-    if args.json:
-        common.emit_json(out)
-    else:
-        print(
-            f"{case.name}: F_s {out['impact_force_N']:.4g} N over {out['impact_duration_s'] * 1e6:.4g} us, "
-            f"v_s {out['impact_velocity_m_per_s']:.4g} m/s, E_k {out['kinetic_energy_J']:.4g} J, "
-            f"theta {out['theta_deg']:.3g} deg, approach {out['approach_um']:.3g} um ({out['source']})"
-        )
-    return 0
+    return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda out: (
+        f"{case.name}: F_s {out['impact_force_N']:.4g} N over {out['impact_duration_s'] * 1e6:.4g} us, "
+        f"v_s {out['impact_velocity_m_per_s']:.4g} m/s, E_k {out['kinetic_energy_J']:.4g} J, "
+        f"theta {out['theta_deg']:.3g} deg, approach {out['approach_um']:.3g} um ({out['source']})"
+    ))
 
 
 def register(sub: argparse._SubParsersAction) -> None:

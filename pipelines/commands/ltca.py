@@ -215,13 +215,10 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
 
 def _run(args: argparse.Namespace) -> int:
     case = common.load(args)
-    out = run_ltca(case, common.StageContext.from_args(args), args.positions)
-    if args.json:
-        common.emit_json(out)
-    else:
-        print(f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m "
-              f"over {out['positions']} positions ({out['source']}); TE loaded {np.mean(out['te_loaded_um']):.3f} um")
-    return 0
+    return common.report(args, run_ltca(case, common.StageContext.from_args(args), args.positions), lambda out: (
+        f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m "
+        f"over {out['positions']} positions ({out['source']}); TE loaded {np.mean(out['te_loaded_um']):.3f} um"
+    ))
 
 
 def _positive(text: str) -> int:

@@ -97,15 +97,11 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
 
 def _run(args: argparse.Namespace) -> int:
     case = common.load(args)
-    out = run_stage(case, common.StageContext.from_args(args))
-    if args.json:
-        common.emit_json(out)
-    else:
-        err, iso = out["fit_error"], out["iso6336"]
-        print(f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m; "
-              f"fit vs {err['dense_positions']}-position LTCA: max {err['max_rel']:.2%}, rms {err['rms_rel']:.2%}; "
-              f"LTCA/ISO c_gamma {iso['ratio_mean_K_m_to_c_gamma_alpha']:.3f}")
-    return 0
+    return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda out: (
+        f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m; "
+        f"fit vs {out['fit_error']['dense_positions']}-position LTCA: max {out['fit_error']['max_rel']:.2%}, "
+        f"rms {out['fit_error']['rms_rel']:.2%}; LTCA/ISO c_gamma {out['iso6336']['ratio_mean_K_m_to_c_gamma_alpha']:.3f}"
+    ))
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -96,15 +96,13 @@ def _run(args: argparse.Namespace) -> int:
     if args.no_impact:
         args.overrides.append("dynamics.impact=false")
     case = common.load(args)
-    summary = run_stage(case, common.StageContext.from_args(args))
-    if args.json:
-        common.emit_json(summary)
-    else:
+    def text(summary: dict) -> str:
         df = np.array(summary["dynamic_factor"])
         i = int(np.argmax(df))
-        print(f"{case.name}: {df.size} speeds, largest dynamic factor {df[i]:.3f} at {summary['speed_rpm'][i]:.0f} rpm; "
-              f"periodicity: {', '.join(sorted(set(summary['periodicity'])))}")
-    return 0
+        return (f"{case.name}: {df.size} speeds, largest dynamic factor {df[i]:.3f} at {summary['speed_rpm'][i]:.0f} rpm; "
+                f"periodicity: {', '.join(sorted(set(summary['periodicity'])))}")
+
+    return common.report(args, run_stage(case, common.StageContext.from_args(args)), text)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
