@@ -246,20 +246,26 @@ def validate(data: Mapping[str, Any], schema: Schema, file: str) -> Case:
     return Case(path=file, name=stem, raw=raw, sections=sections)
 
 
+def read_toml(path: str | Path, what: str = "case") -> dict[str, Any]:
+    """The parsed TOML file at ``path``; a missing, unreadable or malformed file is a CaseError."""
+    file = str(path)
+    p = Path(path)
+    if not p.is_file():
+        raise CaseError(file, "file", f"no such {what} file")
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(file, "toml", f"malformed TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise CaseError(file, "file", "not a UTF-8 text file") from None
+
+
 def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = (), schema: Schema | None = None) -> Case:
     """Read, override (``section.key=value`` strings) and validate a case file."""
     from pipelines.schema import SCHEMA, cross_check
 
     file = str(path)
-    p = Path(path)
-    if not p.is_file():
-        raise CaseError(file, "file", "no such case file")
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(file, "toml", f"malformed TOML: {exc}") from None
-    except UnicodeDecodeError:
-        raise CaseError(file, "file", "not a UTF-8 text file") from None
+    data = read_toml(path)
     active = schema if schema is not None else SCHEMA
     for text in overrides:
         section, key, value = parse_override(text)

@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from pipelines.commands.common import StageContext
-from pipelines.config import Case, CaseError
+from pipelines.config import Case, CaseError, read_toml
 from pipelines.orchestrate import CaseRun, CaseSpec
 from pipelines.schema import SCHEMA
 
@@ -103,12 +103,7 @@ def load_study(path: str | Path) -> Study:
     """Parse and check a study file; raises CaseError with the file and key."""
     file = str(path)
     p = Path(path)
-    if not p.is_file():
-        raise CaseError(file, "file", "no such study file")
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(file, "toml", f"malformed TOML: {exc}") from None
+    data = read_toml(p, "study")
     unknown = set(data) - {"study", "grid", "set"}
     if unknown:
         raise CaseError(file, sorted(unknown)[0], "unknown section (known: study, grid, set)")
