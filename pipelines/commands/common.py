@@ -90,3 +90,16 @@ def report(args: argparse.Namespace, summary: dict[str, Any], text: Callable[[di
     else:
         print(text(summary))
     return 0
+
+
+def unchanged(json_path: Path, summary: dict[str, Any], *files: Path, ignore: tuple[str, ...] = ("source",)) -> bool:
+    """True when ``json_path`` already holds ``summary`` (less the ``ignore`` keys) and every
+    file in ``files`` exists: figures drawn from that summary need no redrawing."""
+    if not json_path.is_file() or not all(f.is_file() for f in files):
+        return False
+    try:
+        old = json.loads(json_path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    new = to_jsonable(summary)
+    return {k: v for k, v in old.items() if k not in ignore} == {k: v for k, v in new.items() if k not in ignore}

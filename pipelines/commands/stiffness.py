@@ -89,9 +89,11 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     out["harmonics"] = fit.stiffness.harmonics
     out["transmission_error_fourier"] = {"mean": fit.transmission_error.mean, "cos": fit.transmission_error.cos, "sin": fit.transmission_error.sin}
     folder = ctx.stage_dir(case, "stiffness")
-    ltca_stage.stiffness_figure(folder / "mesh_stiffness.png", res, fit.stiffness, f"{case.name}: mesh stiffness", dense)
     out["figures"] = ["mesh_stiffness.png"]
-    atomic_write_json(folder / "stiffness.json", common.to_jsonable(out))
+    figure, summary_file = folder / "mesh_stiffness.png", folder / "stiffness.json"
+    if not common.unchanged(summary_file, out, figure):
+        ltca_stage.stiffness_figure(figure, res, fit.stiffness, f"{case.name}: mesh stiffness", dense)
+    atomic_write_json(summary_file, common.to_jsonable(out))
     return out
 
 
