@@ -19,6 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, FacetBasis
+from skfem.mapping import MappingIsoparametric
+from skfem.quadrature import get_quadrature
 
 
 @dataclass(frozen=True)
@@ -46,17 +48,14 @@ def surface_quadrature(
     intorder : Gauss order on each facet
     direction : (3,) float unit load direction; None for the inward normal (-n)
     """
-    fb = FacetBasis(basis.mesh, basis.elem, facets=np.asarray(facets), intorder=intorder)
-    x = fb.global_coordinates().value  # (3, nf, nq)
-    n = fb.normals  # (3, nf, nq), outward
-    dx = fb.dx  # (nf, nq)
+    x, n, dx, phis, element_dofs = _facet_fields(basis, np.asarray(facets), intorder)
     nf, nq = dx.shape
     d = -n if direction is None else np.broadcast_to(np.asarray(direction, float)[:, None, None], n.shape)
     cols = np.arange(nf * nq).reshape(nf, nq)
     rows, vals, cidx = [], [], []
-    for i, phi in enumerate(fb.basis):
-        v = np.einsum("cfq,cfq->fq", phi[0].value, d) * dx
-        rows.append(np.broadcast_to(fb.element_dofs[i][:, None], (nf, nq)).ravel())
+    for i, phi in enumerate(phis):
+        v = np.einsum("cfq,cfq->fq", phi, d) * dx
+        rows.append(np.broadcast_to(element_dofs[i][:, None], (nf, nq)).ravel())
         cidx.append(cols.ravel())
         vals.append(v.ravel())
     op = sp.csc_matrix(
@@ -65,3 +64,59 @@ def surface_quadrature(
     return SurfaceQuadrature(
         points=x.reshape(3, -1).T, normals=n.reshape(3, -1).T, weights=dx.ravel(), operator=op
     )
+
+
+def _facet_fields(
+    basis: Basis, facets: np.ndarray, intorder: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[np.ndarray], np.ndarray]:
+    """Gauss points x (3, nf, nq), outward normals (3, nf, nq), weights dx (nf, nq), shape
+    values [(3, nf, nq)] per local dof and element dofs (Nbfun, nf) of boundary ``facets``.
+
+    On a mesh with an isoparametric geometry of vertices only (``MeshHex1``) a facet is a
+    face of its element's reference cube, and its trilinear map restricted there is the
+    facet's own bilinear map: the element reference coordinates of the facet Gauss points
+    are the facet shape functions applied to the reference coordinates of the facet's
+    vertices in that element. That gives them exactly, where skfem's ``FacetBasis`` recovers
+    them by a Newton inverse of the element map, which can stall at round-off above its
+    fixed 1e-12 tolerance on thin elements. Other meshes (affine tetrahedra, whose inverse
+    is direct) keep ``FacetBasis``.
+    """
+    mesh = basis.mesh
+    mapping = mesh._mapping()
+    direct = (
+        isinstance(mapping, MappingIsoparametric)
+        and mapping.bndelem is not None
+        and mesh.dofs.element_dofs.shape[0] == mesh.t.shape[0]
+        and len(mesh.dofs.edge_dofs) == 0
+        and len(mesh.dofs.facet_dofs) == 0
+    )
+    if not direct:
+        fb = FacetBasis(mesh, basis.elem, facets=facets, intorder=intorder)
+        phis = [phi[0].value for phi in fb.basis]
+        return fb.global_coordinates().value, fb.normals.value, fb.dx, phis, fb.element_dofs
+    find = mesh.normalize_facets(facets)
+    tind = mesh.f2t[0, find]
+    if np.any(mesh.f2t[1, find] != -1):
+        raise ValueError("surface_quadrature needs boundary facets")
+    X, W = get_quadrature(mesh.brefdom, intorder)
+    # local vertex index, in element tind, of each facet vertex: (nv_facet, nf)
+    fverts = mesh.facets[:, find]
+    tverts = mesh.t[:, tind]
+    match = tverts[None, :, :] == fverts[:, None, :]  # (nvf, nvt, nf)
+    if not np.all(match.sum(axis=1) == 1):
+        raise RuntimeError("a facet vertex is not a vertex of its element")
+    local = np.argmax(match, axis=1)  # (nvf, nf)
+    ref = mesh.elem.doflocs.T  # (dim, nvt) reference vertex coordinates
+    Y = np.zeros((mesh.dim(), len(find), X.shape[1]))
+    for k in range(fverts.shape[0]):
+        phi, _ = mapping.bndelem.lbasis(X, k)  # (nq,)
+        Y += ref[:, local[k]][:, :, None] * phi[None, None, :]
+    x = mapping.G(X, find=find)
+    err = np.abs(mapping.F(Y, tind) - x).max()
+    scale = np.ptp(mesh.p, axis=1).max()
+    if not err <= 1e-10 * scale:
+        raise RuntimeError(f"facet Gauss points off their element faces by {err:.3g} m")
+    normals = mapping.normals(Y, tind, find, mesh.t2f)
+    phis = [basis.elem.gbasis(mapping, Y, j, tind=tind)[0].value for j in range(basis.Nbfun)]
+    dx = np.abs(mapping.detDG(X, find=find)) * np.broadcast_to(W, (len(find), W.shape[-1]))
+    return x, normals, dx, phis, basis.element_dofs[:, tind]

@@ -157,3 +157,38 @@ def test_cli_mesh_writes_msh_and_vtu(tmp_path: Path, capsys: pytest.CaptureFixtu
         for ext in ("msh", "vtu"):
             back = meshio.read(folder / f"sector_{name}.{ext}")
             assert "hexahedron" in back.cells_dict
+
+
+def test_flank_quadrature_on_thin_elements() -> None:
+    """The 20/20 pinion's drive flank 0 (default mesh) has thin elements where skfem's Newton
+    inverse of the element map stalls at round-off above its 1e-12 tolerance; the direct
+    facet-to-reference map gives the same quadrature as FacetBasis where that converges,
+    integrates the flank area and keeps the shape functions a partition of unity."""
+    from skfem import FacetBasis
+
+    from fem.elasticity import vector_basis
+    from fem.loads import surface_quadrature
+
+    gear = build_pair(pair_spec(load_case(CASE.parent / "paper_symmetric_20.toml"))).pinion
+    body, _ = sector_mesh(gear, FemSettings())
+    basis = vector_basis(body.mesh)
+    p = body.mesh.p
+    for group in ("drive_flank_0", "drive_flank_1"):
+        f = body.facets(group)
+        q = surface_quadrature(basis, f, fc.FLANK_INTORDER, direction=np.array([1.0, 0.0, 0.0]))
+        # area: exact (= a high-order quadrature of the same bilinear facets) and close to the
+        # diagonal formula (exact for plane quadrilaterals; the helical facets are slightly warped)
+        fine = surface_quadrature(basis, f, 30)
+        c = p[:, body.mesh.facets[:, f]]  # (3, 4, nf), facet vertices in cycle order
+        diag = 0.5 * np.linalg.norm(np.cross(c[:, 2] - c[:, 0], c[:, 3] - c[:, 1], axis=0), axis=0).sum()
+        assert q.weights.sum() == pytest.approx(fine.weights.sum(), rel=1e-12)
+        assert q.weights.sum() == pytest.approx(diag, rel=2e-4)
+        assert np.allclose(np.asarray(q.operator.sum(axis=0)).ravel(), q.weights, rtol=1e-10, atol=0.0)
+        assert np.allclose(np.linalg.norm(q.normals, axis=1), 1.0, atol=1e-12)
+        try:
+            fb = FacetBasis(basis.mesh, basis.elem, facets=f, intorder=fc.FLANK_INTORDER)
+        except Exception:
+            assert group == "drive_flank_0"  # the facet set the Newton inverse fails on
+            continue
+        assert np.allclose(q.points, fb.global_coordinates().value.reshape(3, -1).T, rtol=0.0, atol=1e-15)
+        assert np.allclose(q.normals, fb.normals.value.reshape(3, -1).T, rtol=0.0, atol=1e-10)
