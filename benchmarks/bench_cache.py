@@ -12,7 +12,6 @@ Run: .venv/bin/python benchmarks/bench_cache.py [--fe]
 
 from __future__ import annotations
 
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -25,6 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from pipelines import cache  # noqa: E402
+from timing import median_time  # noqa: E402
 from pipelines.io import npz_bytes, read_npz  # noqa: E402
 
 REPEAT = 7
@@ -32,12 +32,7 @@ CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
 
 
 def _median(f, repeat: int = REPEAT) -> float:
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+    return median_time(f, repeat)[0]
 
 
 def storage(folder: Path) -> None:

@@ -19,13 +19,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import time
 
 import numba
 import numpy as np
 
 from dynamics import analysis
+from timing import median_time
 from dynamics.discretize import Numerics, discretize
 from dynamics.model import reduce
 from dynamics.simulate import reference, simulate, sweep
@@ -43,15 +43,6 @@ def scaled(factor: float) -> Numerics:
     )
 
 
-def timed(fn, repeats: int) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), out
-
-
 def steady_pp(r) -> float:
     """Peak-to-peak displacement over the last half of the run, m."""
     st = r.stats[r.stats.shape[0] // 2 :]
@@ -62,14 +53,14 @@ def single(periods: int) -> None:
     system = reduce(pair())
     simulate(system, SPEED, 4)  # compile / load the cache
     truth = steady_pp(simulate(system, SPEED, periods, scaled(8.0)))
-    t_ivp, ivp = timed(lambda: reference(system, SPEED, periods, scaled(8.0), method="RK45", rtol=1e-8, atol=1e-8), 1)
+    t_ivp, ivp = median_time(lambda: reference(system, SPEED, periods, scaled(8.0), method="RK45", rtol=1e-8, atol=1e-8), 1)
     e_ivp = abs(steady_pp(ivp) - truth)
     print(f"1. one simulation, {periods} mesh periods, 10000 rpm, impact on; steady pp (truth) {truth * 1e6:.6f} um")
     print(f"   baseline solve_ivp RK45 rtol 1e-8: {t_ivp:8.3f} s   pp error {e_ivp:.2e} m")
     chosen = None
     for factor in (0.25, 0.5, 1.0, 2.0, 2.8, 4.0, 5.6):
         num = scaled(factor)
-        t, r = timed(lambda: simulate(system, SPEED, periods, num), 5)
+        t, r = median_time(lambda: simulate(system, SPEED, periods, num), 5)
         err = abs(steady_pp(r) - truth)
         mark = ""
         if chosen is None and err <= e_ivp:
@@ -87,14 +78,14 @@ def sweep_bench(n_speeds: int, periods: int) -> None:
     rpm = np.linspace(1000.0, 21000.0, n_speeds)
     speeds = rpm * np.pi / 30
     sweep(system, speeds[:4], 8)  # compile / load the cache
-    t_disc, _ = timed(lambda: [discretize(system, w, DEFAULT) for w in speeds], 1)
+    t_disc, _ = median_time(lambda: [discretize(system, w, DEFAULT) for w in speeds], 1)
     threads = numba.get_num_threads()
     cpu0 = time.process_time()
-    t_all, sw = timed(lambda: sweep(system, speeds, periods), 3)
+    t_all, sw = median_time(lambda: sweep(system, speeds, periods), 3)
     cpu = (time.process_time() - cpu0) / 3
-    t_an, _ = timed(lambda: [analysis.steady(sw.poincare[i], sw.stats[i], sw.periods_s[i], system.static_load, 1e-6, 1e-3) for i in range(n_speeds)], 1)
+    t_an, _ = median_time(lambda: [analysis.steady(sw.poincare[i], sw.stats[i], sw.periods_s[i], system.static_load, 1e-6, 1e-3) for i in range(n_speeds)], 1)
     numba.set_num_threads(1)
-    t_one, _ = timed(lambda: sweep(system, speeds, periods), 1)
+    t_one, _ = median_time(lambda: sweep(system, speeds, periods), 1)
     numba.set_num_threads(threads)
     steps = int(sw.steps.sum()) * periods
     print(f"2. sweep {n_speeds} speeds ({rpm[0]:.0f}-{rpm[-1]:.0f} rpm) x {periods} periods = {steps / 1e6:.1f} M RK4 steps")

@@ -8,12 +8,11 @@ Run: .venv/bin/python benchmarks/bench_geometry.py [CASE]
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 from pathlib import Path
 
 from geometry import build_pair
+from timing import median_time
 from geometry.cad import step_bytes
 from geometry.solid import solid_mesh, stl_bytes
 from pipelines.config import load_case
@@ -23,19 +22,10 @@ ROOT = Path(__file__).resolve().parents[1]
 REPEATS = 5
 
 
-def median_time(fn, repeats: int = REPEATS) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeats):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), out
-
-
 def main() -> None:
     case = load_case(sys.argv[1] if len(sys.argv) > 1 else ROOT / "cases" / "paper_asymmetric_25.toml")
     spec = pair_spec(case)
-    t_build, pair = median_time(lambda: build_pair(spec))
+    t_build, pair = median_time(lambda: build_pair(spec), REPEATS)
     print(f"case {case.name}: build_pair (all radii, checks, contact ratios) {t_build * 1e3:.2f} ms")
     default = {"profile": (120, 40), "solid": (16, 8, 11), "step": (16, 8)}
     dense = {"profile": (1200, 400), "solid": (64, 32, 41), "step": (64, 32)}

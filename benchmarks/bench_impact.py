@@ -12,10 +12,8 @@ the impact, so a trend to compare with, not the same quantity as F_s).
 from __future__ import annotations
 
 import math
-import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from geometry.errors import InputError  # noqa: E402
+from timing import median_time  # noqa: E402
 from ltca import impact  # noqa: E402
 from ltca.plane import plane_of_action  # noqa: E402
 from ltca.synthetic import exponential_compliance  # noqa: E402
@@ -90,16 +89,8 @@ def cost(ctx) -> None:
     res = ltca_stage.result(case, ctx)
     speed, inertia = case.operating.pinion_speed, (pair.pinion.polar_inertia, pair.gear.polar_inertia)
 
-    def median(f, repeat: int) -> float:
-        times = []
-        for _ in range(repeat):
-            t = time.perf_counter()
-            f()
-            times.append(time.perf_counter() - t)
-        return statistics.median(times)
-
-    chain = median(lambda: impact.impact_from_ltca(pair, model, res, speed, inertia), 21)
-    one_position = median(lambda: model.solve(0.0), 5)
+    chain, _ = median_time(lambda: impact.impact_from_ltca(pair, model, res, speed, inertia), 21)
+    one_position, _ = median_time(lambda: model.solve(0.0), 5)
     print(f"\ncost: impact chain from an LTCAResult {chain * 1e3:.2f} ms (median of 21; one LTCA position of the other pairs included) "
           f"vs one LTCA position {one_position * 1e3:.1f} ms (median of 5): x{chain / one_position:.3f}")
 

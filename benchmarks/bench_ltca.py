@@ -22,13 +22,13 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse
 import math
-import statistics
 import time
 
 import numpy as np
 from scipy.optimize import nnls
 
 from ltca import nearfield
+from timing import median_time
 from ltca.analysis import LTCAModel, analyse
 from ltca.fourier import fit_periodic
 from ltca.plane import contact_points, plane_of_action
@@ -38,15 +38,6 @@ from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
 from pipelines.config import load_case
-
-
-def timed(fn, repeats: int) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), out
 
 
 def nnls_contact(A: np.ndarray, gap: np.ndarray, total: float) -> np.ndarray:
@@ -85,22 +76,22 @@ def main() -> None:
     pts = contact_points(model.plane, tau, model.axial_points)
     print(f"points at tau = {tau}: {len(pts)} ({model.axial_points} across the face)")
 
-    t_pos, sol = timed(lambda: model.solve(tau), args.repeats)
+    t_pos, sol = median_time(lambda: model.solve(tau), args.repeats)
     print(f"one position, Newton on the near field ({sol.iterations} steps): {t_pos * 1e3:8.2f} ms   (target <= 500 ms)")
     # the linear problem with the converged near field, for the solver comparison
     strips = model.strips(sol.points)
     floor = nearfield.LINE_LOAD_FLOOR * model.normal_force / sol.points.length.sum()
     A = model.fe_matrix(sol.points) + strips.matrix(strips.widths(sol.solution.force, floor))
     g = sol.gap
-    t_as, lin = timed(lambda: solve_contact(A, g, model.normal_force), args.repeats)
-    t_nn, f_nn = timed(lambda: nnls_contact(A, g, model.normal_force), args.repeats)
+    t_as, lin = median_time(lambda: solve_contact(A, g, model.normal_force), args.repeats)
+    t_nn, f_nn = median_time(lambda: nnls_contact(A, g, model.normal_force), args.repeats)
     diff = np.abs(lin.force - f_nn).max() / model.normal_force
     print(f"linear contact solve, block pivoting (cold): {t_as * 1e3:8.2f} ms")
     print(f"linear contact solve, scipy NNLS      : {t_nn * 1e3:8.2f} ms   ratio NNLS / pivoting {t_nn / t_as:.1f}")
     print(f"  max force difference / F_n: {diff:.1e}; load sum error pivoting {abs(lin.force.sum() / model.normal_force - 1):.1e}, "
           f"NNLS {abs(f_nn.sum() / model.normal_force - 1):.1e}")
 
-    t_8, res8 = timed(lambda: analyse(model, 8), max(1, args.repeats // 2))
+    t_8, res8 = median_time(lambda: analyse(model, 8), max(1, args.repeats // 2))
     print(f"whole LTCA, 8 positions: {t_8:8.3f} s   (target <= 10 s)")
     start = time.perf_counter()
     dense = analyse(model, 64)

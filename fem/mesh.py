@@ -200,6 +200,22 @@ def _set_size_options() -> None:
     opt("Mesh.MeshSizeFromCurvature", 0)
 
 
+def _gmsh_nodes() -> tuple[np.ndarray, np.ndarray]:
+    """Coordinates (n, 3) m of the current gmsh model and the map node tag -> row."""
+    node_tags, coords, _ = gmsh.model.mesh.getNodes()
+    index = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
+    index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
+    return coords.reshape(-1, 3), index
+
+
+def _gmsh_elements(index: np.ndarray, dim: int, tag: int, etype: int, corners: int) -> np.ndarray:
+    """(m, corners) node rows of the ``etype`` elements on entity (dim, tag); other types are an error."""
+    types = set(gmsh.model.mesh.getElementTypes(dim, tag))
+    if types != {etype}:
+        raise RuntimeError(f"gmsh produced element types {sorted(types)} on entity ({dim}, {tag}), expected {etype}")
+    return index[gmsh.model.mesh.getElementsByType(etype, tag)[1].astype(np.int64)].reshape(-1, corners)
+
+
 def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     """All-quadrilateral mesh of the outline's section.
 
@@ -221,18 +237,12 @@ def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np
         opt("Mesh.RecombinationAlgorithm", 1)
         opt("Mesh.SubdivisionAlgorithm", 1)
         gmsh.model.mesh.generate(2)
-        node_tags, coords, _ = gmsh.model.mesh.getNodes()
-        index = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
-        index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
-        types = set(gmsh.model.mesh.getElementTypes(2, surface))
-        if types != {3}:
-            raise RuntimeError(f"gmsh left element types {sorted(types)} in the quadrilateral section")
-        quads = index[gmsh.model.mesh.getElementsByType(3, surface)[1].astype(np.int64)].reshape(-1, 4)
+        coords, index = _gmsh_nodes()
+        quads = _gmsh_elements(index, 2, surface, 3, 4)
         edges: dict[str, list[np.ndarray]] = {}
         for tag, name in zip(tags, groups):
-            conn = gmsh.model.mesh.getElementsByType(1, tag)[1]
-            edges.setdefault(name, []).append(index[conn.astype(np.int64)].reshape(-1, 2))
-        points = coords.reshape(-1, 3)[:, :2]
+            edges.setdefault(name, []).append(_gmsh_elements(index, 1, tag, 1, 2))
+        points = coords[:, :2]
     p = points[quads]
     area = 0.5 * np.sum(p[:, :, 0] * np.roll(p[:, :, 1], -1, axis=1) - np.roll(p[:, :, 0], -1, axis=1) * p[:, :, 1], axis=1)
     quads = np.where((area < 0)[:, None], quads[:, ::-1], quads)
@@ -319,20 +329,12 @@ def mesh_solid(
         gmsh.option.setNumber("Mesh.MeshSizeMax", float(np.diff(levels).max()))
         gmsh.option.setNumber("Mesh.Algorithm3D", 10)  # HXT
         gmsh.model.mesh.generate(3)
-        node_tags, coords, _ = gmsh.model.mesh.getNodes()
-        index = np.zeros(int(node_tags.max()) + 1, dtype=np.int64)
-        index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
-        types = set(gmsh.model.mesh.getElementTypes(3, volume))
-        if types != {4}:
-            raise RuntimeError(f"gmsh produced element types {sorted(types)} for a tet mesh")
-        tets = index[gmsh.model.mesh.getElementsByType(4, volume)[1].astype(np.int64)].reshape(-1, 4)
+        nodes, index = _gmsh_nodes()
+        tets = _gmsh_elements(index, 3, volume, 4, 4)
         blocks = {
-            name: np.concatenate([
-                index[gmsh.model.mesh.getElementsByType(2, t)[1].astype(np.int64)].reshape(-1, 3) for t in tag_list
-            ])
+            name: np.concatenate([_gmsh_elements(index, 2, t, 2, 3) for t in tag_list])
             for name, tag_list in surfaces.items()
         }
-        nodes = coords.reshape(-1, 3)
     return _to_skfem(nodes, "tet", tets, blocks)
 
 

@@ -117,18 +117,12 @@ def load_with_solver(args: argparse.Namespace) -> Case:
 
 def _run(args: argparse.Namespace) -> int:
     case = load_with_solver(args)
-    summary = run_stage(case, common.StageContext.from_args(args))
-    if args.json:
-        common.emit_json(summary)
-    else:
-        for name in GEARS:
-            s = summary[name]
-            print(
-                f"{name}: {s['dofs']} dofs, {s['elements']} elements, {s['solver']}: assemble {s['assemble_s']:.1f} s, "
-                f"factor {s['factor_s']:.1f} s, solve {s['solve_s']:.1f} s ({s['load_points']} loads); "
-                f"pitch-point compliance {s['pitch_point_compliance_m_per_N']:.4g} m/N"
-            )
-    return 0
+    return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda summary: "\n".join(
+        f"{name}: {s['dofs']} dofs, {s['elements']} elements, {s['solver']}: assemble {s['assemble_s']:.1f} s, "
+        f"factor {s['factor_s']:.1f} s, solve {s['solve_s']:.1f} s ({s['load_points']} loads); "
+        f"pitch-point compliance {s['pitch_point_compliance_m_per_N']:.4g} m/N"
+        for name, s in ((n, summary[n]) for n in GEARS)
+    ))
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -67,14 +67,10 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
 
 def _run(args: argparse.Namespace) -> int:
     case = load_with_solver(args)
-    summary = run_stage(case, common.StageContext.from_args(args))
-    if args.json:
-        common.emit_json(summary)
-    else:
-        for name in GEARS:
-            s = summary[name]
-            print(f"{name}: {s['elements']} {s['element']} elements, {s['nodes']} nodes, {s['dofs']} dofs -> {', '.join(s['files'])}")
-    return 0
+    return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda summary: "\n".join(
+        f"{name}: {s['elements']} {s['element']} elements, {s['nodes']} nodes, {s['dofs']} dofs -> {', '.join(s['files'])}"
+        for name, s in ((n, summary[n]) for n in GEARS)
+    ))
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
