@@ -38,13 +38,14 @@ def load(args: argparse.Namespace) -> Case:
     return load_case(args.case, args.overrides)
 
 
-def _jsonable(obj: Any) -> Any:
+def to_jsonable(obj: Any) -> Any:
+    """``obj`` with numpy arrays and scalars turned into lists and Python numbers."""
     if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
+        return [to_jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
+        return to_jsonable(obj.tolist())
     if isinstance(obj, (np.floating, np.integer, np.bool_)):
         return obj.item()
     return obj
@@ -52,13 +53,8 @@ def _jsonable(obj: Any) -> Any:
 
 def emit_json(obj: Any) -> None:
     """Print ``obj`` (numpy values allowed) as JSON on stdout."""
-    json.dump(_jsonable(obj), sys.stdout, indent=2, sort_keys=True)
+    json.dump(to_jsonable(obj), sys.stdout, indent=2, sort_keys=True)
     sys.stdout.write("\n")
-
-
-def to_jsonable(obj: Any) -> Any:
-    """``obj`` with numpy arrays and scalars turned into lists and Python numbers."""
-    return _jsonable(obj)
 
 
 class StageContext:
