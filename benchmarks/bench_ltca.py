@@ -79,9 +79,9 @@ def main() -> None:
     t_pos, sol = median_time(lambda: model.solve(tau), args.repeats)
     print(f"one position, Newton on the near field ({sol.iterations} steps): {t_pos * 1e3:8.2f} ms   (target <= 500 ms)")
     # the linear problem with the converged near field, for the solver comparison
-    strips = model.strips(sol.points)
+    strips = model.strips(sol.contacts)
     floor = nearfield.LINE_LOAD_FLOOR * model.normal_force / sol.points.length.sum()
-    A = model.fe_matrix(sol.points) + strips.matrix(strips.widths(sol.solution.force, floor))
+    A = model.fe_matrix(sol.contacts) + strips.matrix(strips.widths(sol.solution.force, floor))
     g = sol.gap
     t_as, lin = median_time(lambda: solve_contact(A, g, model.normal_force), args.repeats)
     t_nn, f_nn = median_time(lambda: nnls_contact(A, g, model.normal_force), args.repeats)

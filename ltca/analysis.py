@@ -4,6 +4,14 @@ At a phase tau: contact points on the lines (ltca.plane), initial gaps (ltca.mod
 compliance = pinion FE + gear FE far field (ltca.compliance) + the half-space near field of
 the Hertz bands along the lines (ltca.nearfield, nonlinear in the load), and the contact
 problem (ltca.solver, inside the Newton loop of ltca.nearfield.solve).
+
+Extended contact (``LTCAModel.extended_contact``): the tip-edge points outside the zone of
+action (ltca.edge) whose gap is below the approach of the zone-only solve join the
+problem, and it is solved again (again with more points if the approach grew past that
+bound). A point whose closure per unit approach is ``lever`` (a leaving edge, < 1) enters
+as the force ``lever F`` referred to the line of action, with gap / lever and compliance
+A_ij / (lever_i lever_j): then the load row still reads sum(lever F) = F_n (the pinion
+torque) and the problem keeps its form.
 """
 
 from __future__ import annotations
@@ -16,28 +24,44 @@ import numpy as np
 from geometry.errors import InputError
 from ltca import hertz, nearfield
 from ltca.compliance import TOOTH_DIRECTION, GridCompliance, body_matrix
+from ltca.edge import DEFAULT_EDGE_RADIUS, edge_set
 from ltca.modifications import Modifications, gaps
-from ltca.plane import ContactPoints, PlaneOfAction, contact_points
-from ltca.result import LTCAResult
+from ltca.plane import ENTERING_EDGE, LEAVING_EDGE, ZONE, ContactPoints, ContactSet, PlaneOfAction, contact_points, zone_set
+from ltca.result import PAD_PAIR, LTCAResult
 from ltca.solver import ContactSolution
+
+#: Edge points with a gap below this times the approach join the problem.
+EDGE_BOUND = 1.1
+#: Rounds of adding edge points when the approach grows past the bound.
+EDGE_ROUNDS = 5
 
 
 @dataclass(frozen=True)
 class PositionResult:
     """One position: the points, their gaps and the converged contact solution.
 
-    points : ContactPoints; gap : (n,) m; solution : ContactSolution (forces N, approach m)
-    line_load : (n,) N/m; pressure : (n,) Pa, Hertz peak pressure; residual : complementarity
-    violation relative to the elastic approach; iterations : Newton steps of the near field
+    contacts : ContactSet; solution : ContactSolution (forces lever F referred to the line of
+    action, N; approach m); force : (n,) N, normal force of each point; line_load : (n,) N/m;
+    pressure : (n,) Pa, Hertz peak pressure; residual : complementarity violation relative
+    to the elastic approach; iterations : Newton steps of the near field (last solve)
     """
 
-    points: ContactPoints
-    gap: np.ndarray
+    contacts: ContactSet
     solution: ContactSolution
+    force: np.ndarray
     line_load: np.ndarray
     pressure: np.ndarray
     residual: float
     iterations: int
+
+    @property
+    def points(self) -> ContactPoints:
+        return self.contacts.points
+
+    @property
+    def gap(self) -> np.ndarray:
+        """(n,) m, initial normal gaps."""
+        return self.contacts.gap
 
 
 @dataclass(frozen=True)
@@ -50,6 +74,8 @@ class LTCAModel:
     hertz : add the near field of the Hertz bands (ltca.nearfield). False (FE only) is for
         compliances that are well conditioned by themselves (analytic ones in tests): an
         interpolated FE far field is smooth and nearly singular without it
+    extended_contact : tip edges outside the zone of action join the contact (ltca.edge)
+    edge_radius : m, > 0, radius of both tip edges (gap, near field and Hertz pressure)
     """
 
     plane: PlaneOfAction
@@ -61,27 +87,34 @@ class LTCAModel:
     normal_force: float
     axial_points: int
     hertz: bool = True
+    extended_contact: bool = False
+    edge_radius: float = DEFAULT_EDGE_RADIUS
 
     def __post_init__(self) -> None:
+        if self.extended_contact and not self.edge_radius > 0.0:
+            raise InputError("ltca.tip_edge_radius_mm", "edge contact needs a tip edge radius > 0")
         if self.plane.transverse_contact_ratio + self.plane.overlap_ratio < 1.0:
             raise InputError("ltca.plane", "total contact ratio below 1: the pair cannot transmit motion continuously")
         if self.normal_force <= 0.0:
             raise InputError("operating.pinion_torque_Nm", "the normal force must be > 0")
 
-    def fe_matrix(self, points: ContactPoints) -> np.ndarray:
+    def fe_matrix(self, cs: ContactSet) -> np.ndarray:
         """(n, n) m/N: pinion plus gear FE compliance between the points."""
-        p = self.plane
-        pin = body_matrix(self.pinion, p.pinion_roll(points.s), points.z, TOOTH_DIRECTION["pinion"] * points.pair)
-        gear = body_matrix(self.gear, p.gear_roll(points.s), points.z, TOOTH_DIRECTION["gear"] * points.pair)
+        pair, z = cs.points.pair, cs.points.z
+        pin = body_matrix(self.pinion, cs.pinion_roll, z, TOOTH_DIRECTION["pinion"] * pair, cs.pinion_tip)
+        gear = body_matrix(self.gear, cs.gear_roll, z, TOOTH_DIRECTION["gear"] * pair, cs.gear_tip)
         return pin + gear
 
-    def strips(self, points: ContactPoints) -> nearfield.LineStrips | None:
+    def strips(self, cs: ContactSet) -> nearfield.LineStrips | None:
         """The near-field strips of the points (None when hertz is off)."""
         if not self.hertz:
             return None
-        along = points.z / math.cos(self.plane.base_helix_angle)
-        radius = self.plane.effective_radius(points.s)
-        return nearfield.LineStrips(along, points.length, radius, points.pair, self.youngs_modulus, self.poisson_ratio)
+        return nearfield.LineStrips(cs.along, cs.points.length, cs.radius, cs.line, self.youngs_modulus, self.poisson_ratio, cs.lever)
+
+    def _solve(self, cs: ContactSet) -> nearfield.NonlinearSolution:
+        """The contact problem of ``cs`` in forces referred to the line of action (module docstring)."""
+        c = cs.lever
+        return nearfield.solve(self.fe_matrix(cs) / np.outer(c, c), cs.gap / c, self.normal_force, self.strips(cs))
 
     def solve(self, tau: float, pairs: tuple[int, ...] | None = None) -> PositionResult:
         """Contact at phase ``tau``; ``pairs`` restricts it to those pair indices (None: all)."""
@@ -89,12 +122,30 @@ class LTCAModel:
         if pairs is not None:
             keep = np.isin(points.pair, pairs)
             points = ContactPoints(points.s[keep], points.z[keep], points.length[keep], points.pair[keep])
-        gap = gaps(self.plane, points, self.modifications)
-        out = nearfield.solve(self.fe_matrix(points), gap, self.normal_force, self.strips(points))
-        line_load = out.solution.force / points.length
-        radius = self.plane.effective_radius(points.s)
-        pressure = hertz.max_pressure(line_load, radius, self.youngs_modulus, self.poisson_ratio)
-        return PositionResult(points, gap, out.solution, line_load, pressure, out.residual, out.iterations)
+        zone = zone_set(self.plane, points, gaps(self.plane, points, self.modifications))
+        contacts, out = zone, self._solve(zone)
+        if self.extended_contact:
+            bound = EDGE_BOUND * out.solution.approach
+            for _ in range(EDGE_ROUNDS):
+                edges = edge_set(self.plane, tau, self.axial_points, self.modifications, self.edge_radius, bound, pairs)
+                if not len(edges):
+                    break
+                contacts, out = zone.join(edges), self._solve(zone.join(edges))
+                if EDGE_BOUND * out.solution.approach <= bound:
+                    break
+                bound = EDGE_BOUND * out.solution.approach
+            else:
+                raise InputError("ltca.extended_contact", f"edge contact set still growing after {EDGE_ROUNDS} rounds at tau = {tau:g}")
+        force = out.solution.force / contacts.lever
+        line_load = force / contacts.points.length
+        pressure = hertz.max_pressure(line_load, contacts.radius, self.youngs_modulus, self.poisson_ratio)
+        return PositionResult(contacts, out.solution, force, line_load, pressure, out.residual, out.iterations)
+
+
+def _advance(r: PositionResult, side: int, beyond: np.ndarray) -> float:
+    """Largest distance (m) past the zone's end of a loaded point on ``side`` (0 if none)."""
+    on = (r.contacts.side == side) & (r.force > 0.0)
+    return float(beyond[on].max(initial=0.0))
 
 
 def analyse(model: LTCAModel, positions: int) -> LTCAResult:
@@ -106,21 +157,31 @@ def analyse(model: LTCAModel, positions: int) -> LTCAResult:
     tau = np.arange(positions) / positions
     results = [model.solve(float(t)) for t in tau]
     width = max(len(r.points) for r in results)
-    pairs = plane.pairs
+    # columns: pairs 0 .. K-1; with edge contact also pair K (leaving late) and, last, pair -1
+    # (entering next, before its theoretical start), so that column k >= 0 is always pair k
+    index = np.arange(plane.pairs)
+    if model.extended_contact:
+        index = np.append(np.arange(plane.pairs + 1), -1)
+    column = {int(k): c for c, k in enumerate(index)}
 
     def padded(values: list[np.ndarray], fill: float) -> np.ndarray:
-        out = np.full((positions, width), fill)  # int for fill -1, float for NaN
+        out = np.full((positions, width), fill)  # int for an int fill, float for NaN
         for i, v in enumerate(values):
             out[i, : v.size] = v
         return out
+
+    def per_pair(r: PositionResult, values: np.ndarray) -> np.ndarray:
+        cols = np.array([column[int(k)] for k in r.points.pair], dtype=int)
+        return np.bincount(cols, values, minlength=index.size)
 
     te_g = np.array([r.gap.min() for r in results]) / cos_b
     te_l = np.array([r.solution.approach for r in results]) / cos_b
     deformation = np.abs(te_l - te_g)
     k_m = model.normal_force / (deformation * cos_b)
-    pair_force = np.array([np.bincount(r.points.pair, r.solution.force, minlength=pairs) for r in results])
-    engaged = np.array([np.bincount(r.points.pair, minlength=pairs) > 0 for r in results])
+    pair_force = np.array([per_pair(r, r.solution.force) for r in results])
+    engaged = np.array([per_pair(r, ((r.contacts.side == ZONE) | (r.force > 0.0)).astype(float)) > 0 for r in results])
     share = pair_force / model.normal_force
+    edge_force = np.array([r.solution.force[r.contacts.side != ZONE].sum() for r in results])
     return LTCAResult(
         tau=tau,
         positions_rad=tau * plane.mesh_angle,
@@ -139,12 +200,21 @@ def analyse(model: LTCAModel, positions: int) -> LTCAResult:
         pair_force=pair_force,
         pair_stiffness=k_m[:, None] * share,
         pair_engaged=engaged,
-        point_pair=padded([r.points.pair for r in results], -1),
+        pair_index=index,
+        point_pair=padded([r.points.pair for r in results], PAD_PAIR),
+        point_side=padded([r.contacts.side for r in results], ZONE),
         point_s=padded([r.points.s for r in results], np.nan),
         point_z=padded([r.points.z for r in results], np.nan),
         point_length=padded([r.points.length for r in results], np.nan),
         point_gap=padded([r.gap for r in results], np.nan),
-        point_force=padded([r.solution.force for r in results], np.nan),
+        point_force=padded([r.force for r in results], np.nan),
         point_pressure=padded([r.pressure for r in results], np.nan),
         complementarity=np.array([r.residual for r in results]),
+        extended_contact=model.extended_contact,
+        zone_start=plane.start,
+        zone_end=plane.end,
+        edge_radius=model.edge_radius,
+        entry_advance=np.array([_advance(r, ENTERING_EDGE, plane.start - r.points.s) for r in results]),
+        exit_extension=np.array([_advance(r, LEAVING_EDGE, r.points.s - plane.end) for r in results]),
+        edge_share=edge_force / model.normal_force,
     )

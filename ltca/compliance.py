@@ -38,12 +38,16 @@ class GridCompliance(Protocol):
     matrix: np.ndarray
 
 
-def linear_stencil(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Piecewise-linear interpolation on ``grid`` (x clamped to it).
+def linear_stencil(grid: np.ndarray, x: np.ndarray, extend: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Piecewise-linear interpolation on ``grid`` (x clamped to it, except where ``extend``).
 
+    extend : (n,) bool, points extrapolated linearly from the end interval instead (a tip
+        edge lies half a tile beyond the last grid point, which sits at a tile centre)
     returns : (index (n, 2) int, weight (n, 2) float) of the two grid nodes of each x
     """
-    x = np.clip(np.asarray(x, dtype=float), grid[0], grid[-1])
+    x = np.asarray(x, dtype=float)
+    clamped = np.clip(x, grid[0], grid[-1])
+    x = clamped if extend is None else np.where(extend, x, clamped)
     if grid.size == 1:
         return np.zeros((x.size, 2), int), np.column_stack([np.ones(x.size), np.zeros(x.size)])
     j = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, grid.size - 2)
@@ -51,23 +55,28 @@ def linear_stencil(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndar
     return np.column_stack([j, j + 1]), np.column_stack([1.0 - t, t])
 
 
-def grid_stencil(comp: GridCompliance, roll: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Bilinear stencil of points (roll rad, z m): (index (n, 4) into the nr*nz grid, weight (n, 4))."""
-    ir, wr = linear_stencil(comp.roll_angles, roll)
+def grid_stencil(comp: GridCompliance, roll: np.ndarray, z: np.ndarray, tip: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Bilinear stencil of points (roll rad, z m): (index (n, 4) into the nr*nz grid, weight (n, 4)).
+
+    tip : (n,) bool, points at the tip edge: extrapolated in roll beyond the grid
+    """
+    ir, wr = linear_stencil(comp.roll_angles, roll, tip)
     iz, wz = linear_stencil(comp.axial, z)
     nz = comp.axial.size
     index = (ir[:, :, None] * nz + iz[:, None, :]).reshape(-1, 4)
     return index, (wr[:, :, None] * wz[:, None, :]).reshape(-1, 4)
 
 
-def body_matrix(comp: GridCompliance, roll: np.ndarray, z: np.ndarray, tooth: np.ndarray) -> np.ndarray:
+def body_matrix(comp: GridCompliance, roll: np.ndarray, z: np.ndarray, tooth: np.ndarray, tip: np.ndarray | None = None) -> np.ndarray:
     """(n, n) m/N: compliance of one body between points on the given teeth, symmetrized.
 
     roll : (n,) rad; z : (n,) m; tooth : (n,) int tooth offset of each point
+    tip : (n,) bool, points on the tip edge (extrapolated to it, :func:`linear_stencil`); the
+        extrapolated matrix W M W' stays positive semi-definite
     The FE matrix is symmetric only to discretization error (reciprocity): the mean of it
     and its transpose is used, which keeps the contact problem convex.
     """
-    index, weight = grid_stencil(comp, roll, z)
+    index, weight = grid_stencil(comp, roll, z, tip)
     by_offset = {int(o): k for k, o in enumerate(np.asarray(comp.offsets))}
     offset = tooth[:, None] - tooth[None, :]
     out = np.zeros((roll.size, roll.size))

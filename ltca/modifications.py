@@ -14,6 +14,11 @@ is that times cos(beta_b). Perfect involutes give zero gaps.
 - Pitch deviation: extra gap of pair k (k = 0 the pair entering mesh at tau = 0, see
   ltca.plane); pairs beyond the list have none. It models a base-pitch deviation of a
   tooth relative to its neighbours within one mesh period.
+
+Edge contact (ltca.edge): a tip edge touches the mating flank off the line of action, so
+the two flanks are read at different profile positions: the tip body's at its tip (a tip
+relief counts in full there) and the mating flank's where it is touched, below its start
+of active profile (a root relief's shape continues there).
 """
 
 from __future__ import annotations
@@ -69,21 +74,30 @@ def _relief(into: np.ndarray, relief: Relief, shape: str) -> np.ndarray:
     return relief.amount * (x if shape == "linear" else x * x)
 
 
-def transverse_deviation(plane: PlaneOfAction, points: ContactPoints, mods: Modifications) -> np.ndarray:
-    """(n,) float, m: total flank deviation of the pair at each point, transverse."""
-    s, z, b = points.s, points.z, plane.face_width
+def profile_deviation(
+    plane: PlaneOfAction, pinion_s: np.ndarray, gear_s: np.ndarray, z: np.ndarray, pair: np.ndarray, mods: Modifications
+) -> np.ndarray:
+    """(n,) float, m: total transverse flank deviation where the pinion flank is touched at
+    roll distance ``pinion_s`` and the gear flank at ``gear_s`` (m, from T1; the same point on
+    the line of action, different ones for an edge contact), at ``z`` (m), for pair indices
+    ``pair`` (pitch deviation of pair k; the pair before the zone, -1, takes pair 0's)."""
     dev = (
-        _relief(s - (plane.end - mods.pinion_tip.length), mods.pinion_tip, mods.shape)
-        + _relief(s - (plane.end - mods.gear_root.length), mods.gear_root, mods.shape)
-        + _relief(plane.start + mods.gear_tip.length - s, mods.gear_tip, mods.shape)
-        + _relief(plane.start + mods.pinion_root.length - s, mods.pinion_root, mods.shape)
-        + mods.crowning * (2.0 * z / b) ** 2
-        + mods.helix_slope * z / b
+        _relief(pinion_s - (plane.end - mods.pinion_tip.length), mods.pinion_tip, mods.shape)
+        + _relief(gear_s - (plane.end - mods.gear_root.length), mods.gear_root, mods.shape)
+        + _relief(plane.start + mods.gear_tip.length - gear_s, mods.gear_tip, mods.shape)
+        + _relief(plane.start + mods.pinion_root.length - pinion_s, mods.pinion_root, mods.shape)
+        + mods.crowning * (2.0 * z / plane.face_width) ** 2
+        + mods.helix_slope * z / plane.face_width
     )
-    pitch = np.zeros(plane.pairs)
+    pitch = np.zeros(plane.pairs + 1)  # the last entry: pairs beyond the zone's pairs, none
     given = np.asarray(mods.pitch_deviation[: plane.pairs], dtype=float)
     pitch[: given.size] = given
-    return dev + pitch[points.pair]
+    return dev + pitch[np.clip(pair, 0, plane.pairs)]
+
+
+def transverse_deviation(plane: PlaneOfAction, points: ContactPoints, mods: Modifications) -> np.ndarray:
+    """(n,) float, m: total flank deviation of the pair at each point (on the line of action), transverse."""
+    return profile_deviation(plane, points.s, points.s, points.z, points.pair, mods)
 
 
 def gaps(plane: PlaneOfAction, points: ContactPoints, mods: Modifications) -> np.ndarray:

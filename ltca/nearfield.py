@@ -51,6 +51,8 @@ class LineStrips:
     radius : (n,) m, effective radius of curvature across the line (1/R = 1/R1 + 1/R2)
     line : (n,) int, which line (pair) the strip is on
     youngs_modulus : Pa; poisson_ratio
+    lever : (n,) closure per unit rigid approach (None: 1). The solve's unknowns are then
+        lever * force and its compliance is divided by lever_i lever_j (ltca.analysis)
     """
 
     along: np.ndarray
@@ -59,23 +61,28 @@ class LineStrips:
     line: np.ndarray
     youngs_modulus: float
     poisson_ratio: float
+    lever: np.ndarray | None = None
+
+    @property
+    def _lever(self) -> np.ndarray:
+        return np.ones(self.length.size) if self.lever is None else self.lever
 
     def widths(self, force: np.ndarray, floor: float) -> np.ndarray:
-        """(n,) m: uniform-strip widths (e/2) a(q), q = max(F / l, floor)."""
-        q = np.maximum(force / self.length, floor)
+        """(n,) m: uniform-strip widths (e/2) a(q), q = max(F / (lever l), floor)."""
+        q = np.maximum(force / (self._lever * self.length), floor)
         return STRIP_WIDTH * hertz.half_width(q, self.radius, self.youngs_modulus, self.poisson_ratio)
 
     def _self(self, width: np.ndarray) -> np.ndarray:
         """(n,) m/N: self compliance of each strip, both bodies."""
         l = self.length
-        return 2.0 * patch_compliance(0.0, 0.0, l, width, l, width, self.youngs_modulus, self.poisson_ratio)
+        return 2.0 * patch_compliance(0.0, 0.0, l, width, l, width, self.youngs_modulus, self.poisson_ratio) / self._lever**2
 
     def matrix(self, width: np.ndarray) -> np.ndarray:
         """(n, n) m/N: mean displacement of strip i per newton on strip j, both bodies."""
         dx = self.along[:, None] - self.along[None, :]
         l, w = self.length, width
         m = 2.0 * patch_compliance(dx, 0.0, l[:, None], w[:, None], l[None, :], w[None, :], self.youngs_modulus, self.poisson_ratio)
-        m = np.where(self.line[:, None] == self.line[None, :], m, 0.0)
+        m = np.where(self.line[:, None] == self.line[None, :], m, 0.0) / np.outer(self._lever, self._lever)
         return 0.5 * (m + m.T)
 
     def self_slope(self, force: np.ndarray, width: np.ndarray) -> np.ndarray:

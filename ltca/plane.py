@@ -141,18 +141,18 @@ class ContactPoints:
         return int(self.s.size)
 
 
-def _segment(plane: PlaneOfAction, c: float) -> tuple[float, float]:
-    """Axial interval (z_lo, z_hi) of the line s = c + sign z tan(beta_b) inside the zone."""
+def segment(plane: PlaneOfAction, c: float, s_lo: float, s_hi: float) -> tuple[float, float]:
+    """Axial interval (z_lo, z_hi) of the line s = c + sign z tan(beta_b) where s_lo <= s <= s_hi (m)."""
     half = 0.5 * plane.face_width
     slope = plane.helix_sign * math.tan(plane.base_helix_angle)
     if abs(slope) < 1e-15:
-        return (-half, half) if plane.start <= c <= plane.end else (0.0, 0.0)
-    a, b = (plane.start - c) / slope, (plane.end - c) / slope
+        return (-half, half) if s_lo <= c <= s_hi else (0.0, 0.0)
+    a, b = (s_lo - c) / slope, (s_hi - c) / slope
     lo, hi = max(min(a, b), -half), min(max(a, b), half)
     return (lo, hi) if hi > lo else (0.0, 0.0)  # empty: no cell piece survives
 
 
-def _pieces(edges: np.ndarray, lo: float, hi: float, shortest: float) -> tuple[np.ndarray, np.ndarray]:
+def pieces(edges: np.ndarray, lo: float, hi: float, shortest: float) -> tuple[np.ndarray, np.ndarray]:
     """(start, end) z of the line's pieces in the cells: clipped cells, a partial end cell
     shorter than half a cell merged into its neighbour, pieces below ``shortest`` dropped."""
     a, b = np.maximum(edges[:-1], lo), np.minimum(edges[1:], hi)
@@ -168,6 +168,11 @@ def _pieces(edges: np.ndarray, lo: float, hi: float, shortest: float) -> tuple[n
     return a, b
 
 
+def axial_edges(plane: PlaneOfAction, axial_points: int) -> np.ndarray:
+    """(axial_points + 1,) m: the fixed axial cells across the face width."""
+    return np.linspace(-0.5 * plane.face_width, 0.5 * plane.face_width, axial_points + 1)
+
+
 def contact_points(plane: PlaneOfAction, tau: float, axial_points: int) -> ContactPoints:
     """Points on every contact line at phase ``tau``.
 
@@ -180,12 +185,12 @@ def contact_points(plane: PlaneOfAction, tau: float, axial_points: int) -> Conta
     if axial_points < 1:
         raise InputError("ltca.axial_points", f"must be >= 1, got {axial_points}")
     slope = plane.helix_sign * math.tan(plane.base_helix_angle)
-    edges = np.linspace(-0.5 * plane.face_width, 0.5 * plane.face_width, axial_points + 1)
+    edges = axial_edges(plane, axial_points)
     shortest = MIN_PIECE * plane.face_width / axial_points
     s_all, z_all, l_all, p_all = [], [], [], []
     for k in range(plane.pairs):
         c = plane.line_offset(tau, k)
-        a, b = _pieces(edges, *_segment(plane, c), shortest)
+        a, b = pieces(edges, *segment(plane, c, plane.start, plane.end), shortest)
         z = 0.5 * (a + b)
         s_all.append(c + slope * z)
         z_all.append(z)
@@ -194,3 +199,73 @@ def contact_points(plane: PlaneOfAction, tau: float, axial_points: int) -> Conta
     if not any(z.size for z in z_all):  # pragma: no cover - impossible for eps_gamma >= 1 (checked by callers)
         raise InputError("ltca.plane", f"no contact line at tau = {tau:g}")
     return ContactPoints(np.concatenate(s_all), np.concatenate(z_all), np.concatenate(l_all), np.concatenate(p_all))
+
+
+#: Side of a contact point: on the line of action inside the zone, or a tip edge outside it.
+ZONE, ENTERING_EDGE, LEAVING_EDGE = 0, -1, 1
+
+
+@dataclass(frozen=True)
+class ContactSet:
+    """Points of one mesh position with everything the contact solve needs about them.
+
+    points : ContactPoints; for an edge point ``s`` is its section's position on the plane of
+        action (outside [start, end]) and ``length`` its length along the edge, m
+    side : (n,) int, ZONE, ENTERING_EDGE (gear tip edge on the pinion flank) or LEAVING_EDGE
+    gap : (n,) m, initial normal separation (deviations included)
+    pinion_roll, gear_roll : (n,) rad, roll angle where each body is touched (FE grid)
+    pinion_tip, gear_tip : (n,) bool, the body is touched at its tip edge (its compliance is
+        extrapolated from the grid to the tip)
+    radius : (n,) m, effective radius of curvature across the contact (Hertz)
+    along : (n,) m, position along the line or edge (near-field coupling)
+    line : (n,) int, which line or edge a point is on (near field couples one line only)
+    lever : (n,) closure of the point per unit rigid approach (1 on the line of action)
+    """
+
+    points: ContactPoints
+    side: np.ndarray
+    gap: np.ndarray
+    pinion_roll: np.ndarray
+    gear_roll: np.ndarray
+    pinion_tip: np.ndarray
+    gear_tip: np.ndarray
+    radius: np.ndarray
+    along: np.ndarray
+    line: np.ndarray
+    lever: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    @classmethod
+    def empty(cls) -> "ContactSet":
+        f, i, b = np.zeros(0), np.zeros(0, int), np.zeros(0, bool)
+        return cls(ContactPoints(f, f, f, i), i, f, f, f, b, b, f, f, i, f)
+
+    def _arrays(self) -> list[np.ndarray]:
+        p = self.points
+        return [p.s, p.z, p.length, p.pair] + [getattr(self, f) for f in self.__dataclass_fields__ if f != "points"]
+
+    @classmethod
+    def _from(cls, arrays: list[np.ndarray]) -> "ContactSet":
+        return cls(ContactPoints(*arrays[:4]), *arrays[4:])
+
+    def join(self, other: "ContactSet") -> "ContactSet":
+        """The points of both sets (self first)."""
+        return self._from([np.concatenate([a, b]) for a, b in zip(self._arrays(), other._arrays())])
+
+    def take(self, keep: np.ndarray) -> "ContactSet":
+        """The points where ``keep`` (bool mask or index array)."""
+        return self._from([a[keep] for a in self._arrays()])
+
+
+def zone_set(plane: PlaneOfAction, points: ContactPoints, gap: np.ndarray) -> ContactSet:
+    """The :class:`ContactSet` of points on the contact lines inside the zone (gap: (n,) m)."""
+    n = len(points)
+    return ContactSet(
+        points=points, side=np.full(n, ZONE), gap=gap,
+        pinion_roll=plane.pinion_roll(points.s), gear_roll=plane.gear_roll(points.s),
+        pinion_tip=np.zeros(n, bool), gear_tip=np.zeros(n, bool),
+        radius=plane.effective_radius(points.s), along=points.z / math.cos(plane.base_helix_angle),
+        line=3 * points.pair, lever=np.ones(n),
+    )

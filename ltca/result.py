@@ -17,6 +17,8 @@ import numpy as np
 from ltca.fourier import PeriodicFit
 
 ARCSEC = math.pi / (180.0 * 3600.0)
+#: point_pair of padding entries (pair -1 is a real pair: the one entering next).
+PAD_PAIR = np.iinfo(np.int64).min
 
 
 def _to_arrays(record: object) -> dict[str, np.ndarray]:
@@ -27,7 +29,7 @@ def _from_arrays(cls: type, d: dict[str, np.ndarray]) -> dict:
     out = {}
     for f in fields(cls):
         value = d[f.name]
-        out[f.name] = float(value) if f.type == "float" else np.asarray(value)
+        out[f.name] = float(value) if f.type == "float" else bool(value) if f.type == "bool" else np.asarray(value)
     return out
 
 
@@ -55,17 +57,29 @@ class LTCAResult:
     mesh_stiffness : (n,) N/m, K_m = F_n / (delta_T cos beta_b) (Eq. 3, normal force over
         normal deformation: the stiffness that multiplies the normal mesh deflection of Eq. 11)
     load_share : (n, K) L_k, pair force / F_n (0 for a pair not in contact)
-    pair_force : (n, K) N, normal force carried by each pair
+    pair_force : (n, K) N, normal force carried by each pair, referred to the line of action
+        (a leaving edge's force times its lever ratio, so that the pairs sum to F_n)
     pair_stiffness : (n, K) N/m, K_s = K_m L_k (Eq. 2), 0 for an unloaded pair; its
         single-pair compliance is 1 / K_s = elastic approach / pair force
-    pair_engaged : (n, K) bool, the pair's line lies (partly) in the zone of action
-    point_pair : (n, m) int, pair index of each contact point, -1 = padding
-    point_s, point_z : (n, m) m, roll distance from T1 and axial position (NaN padding)
-    point_length : (n, m) m, line length the point stands for
+    pair_engaged : (n, K) bool, the pair's line lies (partly) in the zone of action, or its
+        tip edge carries load
+    pair_index : (K,) int, the pair of each column: 0 .. K-1; with extended contact 0 .. K
+        and last -1 (the pair entering next, touching before its theoretical start)
+    point_pair : (n, m) int, pair index of each contact point, PAD_PAIR = padding
+    point_side : (n, m) int, ltca.plane ZONE (0), ENTERING_EDGE (-1) or LEAVING_EDGE (1)
+    point_s, point_z : (n, m) m, roll distance from T1 (an edge point: its section's position
+        outside the zone) and axial position (NaN padding)
+    point_length : (n, m) m, line (or edge) length the point stands for
     point_gap : (n, m) m, initial normal gap
     point_force : (n, m) N, normal force of the point
     point_pressure : (n, m) Pa, Hertz peak pressure from the point's line load
     complementarity : (n,) largest violation of w >= 0, F w = 0, relative to the elastic approach
+    extended_contact : tip edges outside the zone took part
+    zone_start, zone_end : m, roll distances of the theoretical start and end of contact
+    edge_radius : m, tip edge radius of the edge contact
+    entry_advance : (n,) m, largest distance before zone_start of a loaded entering edge point
+    exit_extension : (n,) m, largest distance after zone_end of a loaded leaving edge point
+    edge_share : (n,) fraction of F_n carried by tip edges
     """
 
     tau: np.ndarray
@@ -85,7 +99,9 @@ class LTCAResult:
     pair_force: np.ndarray
     pair_stiffness: np.ndarray
     pair_engaged: np.ndarray
+    pair_index: np.ndarray
     point_pair: np.ndarray
+    point_side: np.ndarray
     point_s: np.ndarray
     point_z: np.ndarray
     point_length: np.ndarray
@@ -93,6 +109,13 @@ class LTCAResult:
     point_force: np.ndarray
     point_pressure: np.ndarray
     complementarity: np.ndarray
+    extended_contact: bool
+    zone_start: float
+    zone_end: float
+    edge_radius: float
+    entry_advance: np.ndarray
+    exit_extension: np.ndarray
+    edge_share: np.ndarray
 
     @property
     def te_unloaded_arcsec(self) -> np.ndarray:
@@ -115,9 +138,13 @@ class LTCAResult:
         returns : (age (N,) mesh periods since engagement, K_s (N,) N/m), sorted by age
         """
         i, k = np.nonzero(self.pair_engaged)
-        age = self.tau[i] + k
+        age = self.tau[i] + self.pair_index[k]
         order = np.argsort(age)
         return age[order], self.pair_stiffness[i, k][order]
+
+    def column(self, pair: int) -> int:
+        """Column of pair index ``pair`` in the per-pair arrays."""
+        return int(np.flatnonzero(self.pair_index == pair)[0])
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         return _to_arrays(self)

@@ -185,7 +185,7 @@ def figures(folder: Path, res: LTCAResult, fit: PeriodicFit, title: str) -> list
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    on = res.point_pair >= 0
+    on = np.isfinite(res.point_s)
     sc = ax.scatter(res.point_s[on] * 1e3, res.point_z[on] * 1e3, c=res.point_pressure[on] / 1e6, s=6, cmap="viridis")
     fig.colorbar(sc, ax=ax, label="Hertz peak pressure (MPa)")
     ax.set(xlabel="roll distance from T1 along the line of action (mm)", ylabel="axial position z (mm)",
