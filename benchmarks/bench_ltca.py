@@ -81,7 +81,7 @@ def main() -> None:
     # the linear problem with the converged near field, for the solver comparison
     strips = model.strips(sol.contacts)
     floor = nearfield.LINE_LOAD_FLOOR * model.normal_force / sol.points.length.sum()
-    A = model.fe_matrix(sol.contacts) + strips.matrix(strips.widths(sol.solution.force, floor))
+    A = model.contact_matrix(sol.contacts) + strips.matrix(strips.widths(sol.solution.force, floor))
     g = sol.gap
     t_as, lin = median_time(lambda: solve_contact(A, g, model.normal_force), args.repeats)
     t_nn, f_nn = median_time(lambda: nnls_contact(A, g, model.normal_force), args.repeats)

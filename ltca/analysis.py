@@ -98,8 +98,12 @@ class LTCAModel:
         if self.normal_force <= 0.0:
             raise InputError("operating.pinion_torque_Nm", "the normal force must be > 0")
 
-    def fe_matrix(self, cs: ContactSet) -> np.ndarray:
-        """(n, n) m/N: pinion plus gear FE compliance between the points."""
+    def fe_matrix(self, points: ContactPoints) -> np.ndarray:
+        """(n, n) m/N: pinion plus gear FE compliance between points on the line of action."""
+        return self.contact_matrix(zone_set(self.plane, points, np.zeros(len(points))))
+
+    def contact_matrix(self, cs: ContactSet) -> np.ndarray:
+        """(n, n) m/N: pinion plus gear FE compliance between the points of ``cs``."""
         pair, z = cs.points.pair, cs.points.z
         pin = body_matrix(self.pinion, cs.pinion_roll, z, TOOTH_DIRECTION["pinion"] * pair, cs.pinion_tip)
         gear = body_matrix(self.gear, cs.gear_roll, z, TOOTH_DIRECTION["gear"] * pair, cs.gear_tip)
@@ -114,7 +118,7 @@ class LTCAModel:
     def _solve(self, cs: ContactSet) -> nearfield.NonlinearSolution:
         """The contact problem of ``cs`` in forces referred to the line of action (module docstring)."""
         c = cs.lever
-        return nearfield.solve(self.fe_matrix(cs) / np.outer(c, c), cs.gap / c, self.normal_force, self.strips(cs))
+        return nearfield.solve(self.contact_matrix(cs) / np.outer(c, c), cs.gap / c, self.normal_force, self.strips(cs))
 
     def solve(self, tau: float, pairs: tuple[int, ...] | None = None) -> PositionResult:
         """Contact at phase ``tau``; ``pairs`` restricts it to those pair indices (None: all)."""

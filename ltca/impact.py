@@ -38,18 +38,14 @@ import math
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy.optimize import brentq
 
 from geometry import PairGeometry
 from geometry.errors import InputError
 from ltca.analysis import LTCAModel
+from ltca.edge import TipEdge
 from ltca.modifications import Modifications, transverse_deviation
 from ltca.plane import ContactPoints, PlaneOfAction
 from ltca.result import LTCAResult
-
-#: Relative tolerance of the meshing-in root, on the roll distance.
-ROOT_RTOL = 1e-13
-
 
 @dataclass(frozen=True)
 class MeshInPoint:
@@ -74,57 +70,15 @@ class MeshInPoint:
     advance: float
 
 
-def _e(angle: float) -> np.ndarray:
-    return np.array([math.cos(angle), math.sin(angle)])
-
-
-def _e_t(angle: float) -> np.ndarray:
-    return np.array([-math.sin(angle), math.cos(angle)])
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
-class _Mesh:
-    """The rigid pair in the module's frame; positions indexed by the gear flank's roll distance."""
-
-    def __init__(self, r_b1: float, r_b2: float, r_a2: float, centre_distance: float) -> None:
-        if not (r_b1 > 0 and r_b2 > 0 and r_a2 > r_b2 and centre_distance > r_b1 + r_b2):
-            raise InputError("impact.geometry", "need r_b1, r_b2 > 0, r_a2 > r_b2 and a > r_b1 + r_b2")
-        self.r_b1, self.r_b2 = r_b1, r_b2
-        self.length = math.sqrt(centre_distance**2 - (r_b1 + r_b2) ** 2)
-        self.o2 = np.array([r_b1 + r_b2, -self.length])
-        self.tip_roll = math.sqrt((r_a2 / r_b2) ** 2 - 1.0)
-        self.start = self.length - r_b2 * self.tip_roll  # theoretical start B
-        if self.start <= 0.0:
-            raise InputError("impact.geometry", "the gear tip circle passes beyond T1 (interference)")
-
-    def tip_corner(self, s2: float) -> np.ndarray:
-        """Gear tip corner when the gear flank's involute crosses the line of action at ``s2``."""
-        chi = math.pi - (self.length - s2) / self.r_b2 + self.tip_roll
-        return self.o2 + self.r_b2 * (_e(chi) - self.tip_roll * _e_t(chi))
-
-    def pinion_base_angle(self, x: np.ndarray) -> tuple[float, float]:
-        """(base angle psi0, roll t) of the pinion involute through point ``x``."""
-        t = math.sqrt(max(float(x @ x) / self.r_b1**2 - 1.0, 0.0))
-        return math.atan2(x[1], x[0]) - t + math.atan(t), t
-
-    def overlap(self, s2: float, approach: float) -> float:
-        """Normal overlap (m, > 0 interferes) of the tip corner with the pinion flank ahead by ``approach``."""
-        psi0_flank = -(s2 + approach) / self.r_b1
-        psi0_corner, _ = self.pinion_base_angle(self.tip_corner(s2))
-        return self.r_b1 * _wrap(psi0_corner - psi0_flank)
-
-
-def _angle_at_o2(mesh: _Mesh, d: np.ndarray) -> float:
+def _angle_at_o2(mesh: TipEdge, d: np.ndarray) -> float:
     """Angle P O2 D (rad); the pitch point P divides O1 O2 as r_b1 : r_b2."""
-    to_p = mesh.o2 * mesh.r_b1 / (mesh.r_b1 + mesh.r_b2) - mesh.o2
-    to_d = d - mesh.o2
+    o2 = mesh.tip_centre
+    to_p = o2 * mesh.flank_base / (mesh.flank_base + mesh.tip_base) - o2
+    to_d = d - o2
     return abs(math.atan2(to_p[0] * to_d[1] - to_p[1] * to_d[0], float(to_p @ to_d)))
 
 
-def mesh_in_point(r_b1: float, r_b2: float, r_a2: float, centre_distance: float, approach: float) -> MeshInPoint:
+def mesh_in_point(r_b1: float, r_b2: float, r_a2: float, centre_distance: float, approach: float, edge_radius: float = 0.0) -> MeshInPoint:
     """The off-line meshing-in point D for a transverse ``approach`` (m).
 
     r_b1, r_b2 : m, drive base radii of pinion and gear
@@ -133,28 +87,22 @@ def mesh_in_point(r_b1: float, r_b2: float, r_a2: float, centre_distance: float,
     approach : m, overlap of the entering pair along the transverse line of action
         (rigid approach of the other pairs less the pair's own flank deviation); <= 0
         means the pair meets on the line of action at B (no impact)
+    edge_radius : m, radius of the gear tip edge (0: sharp corner); D is the root of the
+        edge's gap (ltca.edge.TipEdge, the LTCA's edge contact uses the same)
     """
-    mesh = _Mesh(r_b1, r_b2, r_a2, centre_distance)
+    mesh = TipEdge(r_b1, r_b2, r_a2, centre_distance, edge_radius)
     if approach <= 0.0:  # B itself, on the line of action
         b = np.array([r_b1, -mesh.start])
         return MeshInPoint(b, float(np.hypot(*b)), r_a2, 0.0, r_b2, _angle_at_o2(mesh, b), 0.0)
-    lo = mesh.start - approach
-    while mesh.overlap(lo, approach) > 0.0:
-        lo = mesh.start - 2.0 * (mesh.start - lo)
-        if lo < 0.0:  # the gear flank would cross the line of action before T1
-            raise InputError("impact.approach", f"{approach:g} m: no meshing-in point between T1 and the start of contact")
-    s2 = brentq(mesh.overlap, lo, mesh.start, args=(approach,), xtol=ROOT_RTOL * mesh.length, rtol=4 * np.finfo(float).eps)
-    d = mesh.tip_corner(s2)
-    psi0, t = mesh.pinion_base_angle(d)
-    psi_d = psi0 + t  # the normal at D touches the pinion base circle at this angle
-    normal = -_e_t(psi_d)  # push direction; -e_t(0) = (0, -1) is along the line of action
-    rel = d - mesh.o2
+    s2 = mesh.touch_position(approach)
+    c = mesh.contact(s2)
+    d = c.point
     return MeshInPoint(
         point=d,
         pinion_radius=float(np.hypot(*d)),
-        gear_radius=float(np.hypot(*rel)),
-        theta=abs(_wrap(psi_d)),
-        gear_lever=float(rel[0] * normal[1] - rel[1] * normal[0]),
+        gear_radius=float(np.hypot(*(d - mesh.tip_centre))),
+        theta=float(c.theta),
+        gear_lever=float(c.lever),
         angle_p_o2_d=_angle_at_o2(mesh, d),
         advance=mesh.start - s2,
     )

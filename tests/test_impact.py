@@ -10,6 +10,7 @@ from scipy.integrate import solve_ivp
 
 from geometry.errors import InputError
 from ltca import impact as im
+from ltca.edge import TipEdge
 
 # The paper's 25/20 pair, transverse drive-side data from the standard formulas.
 MN, BETA, ALPHA_N = 2e-3, math.radians(21.5), math.radians(25.0)
@@ -66,7 +67,7 @@ def test_theta_agrees_with_the_papers_eq7(approach: float) -> None:
 @pytest.mark.parametrize("approach", [1e-6, 1e-5])
 def test_impact_velocity_is_the_rate_of_interpenetration(approach: float) -> None:
     """v_s from the lever formula equals the time derivative of the flank overlap at D (finite difference)."""
-    mesh = im._Mesh(RB1, RB2, RA2, A)
+    mesh = TipEdge(RB1, RB2, RA2, A)
     s2 = mesh.start - _point(approach).advance
     h = 1e-8
     rate = (mesh.overlap(s2 + h, approach) - mesh.overlap(s2 - h, approach)) / (2 * h) * OMEGA * RB1

@@ -28,7 +28,7 @@ from pipelines.config import Case
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
 
 #: Bump when the LTCA computes something different for the same inputs.
-ALGORITHM_VERSION = 2
+ALGORITHM_VERSION = 3
 #: [ltca] keys that do not change an LTCA (only the fit or which LTCAs are run).
 _FIT_KEYS = ("positions", "dense_positions", "harmonics")
 UM = 1e6
@@ -66,6 +66,7 @@ def model(case: Case, ctx: common.StageContext) -> LTCAModel:
     return LTCAModel(
         plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
         normal_force, case.ltca.axial_points,
+        extended_contact=case.ltca.extended_contact, edge_radius=case.ltca.tip_edge_radius,
     )
 
 
@@ -122,6 +123,20 @@ def summary(res: LTCAResult, fit: PeriodicFit, source: str) -> dict[str, Any]:
         "overlap_ratio": res.overlap_ratio,
         "max_pressure_MPa": float(np.nanmax(res.point_pressure)) / 1e6,
         "complementarity_max": float(res.complementarity.max()),
+        "extended_contact": extended_summary(res),
+    }
+
+
+def extended_summary(res: LTCAResult) -> dict[str, Any]:
+    """Edge contact outside the zone of action: its largest extent and load over the positions."""
+    edge = res.point_side != 0
+    return {
+        "enabled": res.extended_contact,
+        "entry_advance_mm": float(res.entry_advance.max()) * 1e3,
+        "exit_extension_mm": float(res.exit_extension.max()) * 1e3,
+        "edge_force_share_max": float(res.edge_share.max()),
+        "edge_pressure_max_MPa": float(np.nanmax(np.where(edge & (res.point_force > 0.0), res.point_pressure, 0.0))) / 1e6,
+        "tip_edge_radius_mm": res.edge_radius * 1e3,
     }
 
 
@@ -161,8 +176,9 @@ def figures(folder: Path, res: LTCAResult, fit: PeriodicFit, title: str) -> list
     stiffness_figure(folder / "mesh_stiffness.png", res, fit, f"{title}: mesh stiffness")
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.6, 3.8))
-    for k in range(res.load_share.shape[1]):
-        a1.plot(res.tau, res.load_share[:, k], "o-", label=f"pair {k}")
+    for c, k in enumerate(res.pair_index):
+        if res.load_share[:, c].any():
+            a1.plot(res.tau, res.load_share[:, c], "o-", label=f"pair {k}" + (" (before its start)" if k < 0 else ""))
     a1.set(xlabel="mesh phase tau (periods)", ylabel="load share L_k", title="load sharing (pair 0 enters at tau = 0)")
     a1.legend(fontsize=8)
     age, k_s = res.single_pair()
@@ -186,9 +202,18 @@ def figures(folder: Path, res: LTCAResult, fit: PeriodicFit, title: str) -> list
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     on = np.isfinite(res.point_s)
-    sc = ax.scatter(res.point_s[on] * 1e3, res.point_z[on] * 1e3, c=res.point_pressure[on] / 1e6, s=6, cmap="viridis")
+    zone = on & (res.point_side == 0)
+    edge = on & (res.point_side != 0) & (res.point_force > 0.0)
+    scale = dict(cmap="viridis", vmin=0.0, vmax=float(np.nanmax(res.point_pressure[zone | edge])) / 1e6)
+    sc = ax.scatter(res.point_s[zone] * 1e3, res.point_z[zone] * 1e3, c=res.point_pressure[zone] / 1e6, s=6, **scale)
+    if edge.any():
+        ax.scatter(res.point_s[edge] * 1e3, res.point_z[edge] * 1e3, c=res.point_pressure[edge] / 1e6, s=14, marker="^",
+                   edgecolors="r", linewidths=0.4, label=f"tip edge (radius {res.edge_radius * 1e3:g} mm), loaded", **scale)
+        ax.legend(fontsize=8, loc="upper center")
+    for s in (res.zone_start, res.zone_end):
+        ax.axvline(s * 1e3, color="0.4", lw=0.8, ls="--")
     fig.colorbar(sc, ax=ax, label="Hertz peak pressure (MPa)")
-    ax.set(xlabel="roll distance from T1 along the line of action (mm)", ylabel="axial position z (mm)",
+    ax.set(xlabel="roll distance from T1 along the line of action (mm); dashed: theoretical zone", ylabel="axial position z (mm)",
            title=f"{title}: contact pressure, all positions")
     fig.tight_layout()
     _png(fig, folder / "contact_pressure.png")

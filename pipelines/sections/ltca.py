@@ -26,6 +26,14 @@ SECTION: dict[str, Field] = {
     **_RELIEFS,
     "crowning_um": Field(float, "um", default=0.0, ge=0.0, doc="lead crowning C_beta: (2 z / b)^2 C_beta"),
     "helix_slope_um": Field(float, "um", default=0.0, doc="helix slope deviation / misalignment f_Hbeta: f z / b"),
+    "extended_contact": Field(
+        bool, default=True,
+        doc="tip edges touch outside the zone of action under load (premature and prolonged contact); false clips to the zone",
+    ),
+    "tip_edge_radius_mm": Field(
+        float, "mm", default=0.1, gt=0.0, le=5.0,
+        doc="radius of the tip edge of both gears (round); sets the edge gap, its Hertz pressure and near field",
+    ),
     "pitch_deviation_um": Field(
         list, "um", default=[],
         doc="extra gap of engaged pair k (k = 0 the pair entering mesh, then older pairs); missing entries 0",

@@ -1,0 +1,244 @@
+"""Tip-edge contact outside the zone of action (ltca.edge and the extended LTCA).
+
+Geometry against independent constructions (sampled involutes, rotated bodies); the
+extended LTCA on the paper's 25/20 geometry with the synthetic tooth compliance: its limit
+at vanishing torque, its entry against the impact stage's point D, the sqrt(approach)
+law of a quadratic gap, a spur pair against the 2D first-touch and the closed form from
+the relative curvature, the load balance, and a tip relief that removes it all.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+import geometry
+from ltca import impact as im
+from ltca.analysis import LTCAModel, analyse
+from ltca.edge import TipEdge, quadratic_gap_coefficient, tip_edges
+from ltca.modifications import Modifications, Relief
+from ltca.plane import ENTERING_EDGE, LEAVING_EDGE, plane_of_action
+from ltca.synthetic import exponential_compliance
+from pipelines.config import load_case
+from pipelines.specs import pair_spec
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = load_case(ROOT / "cases" / "paper_asymmetric_25.toml")
+PLANE = plane_of_action(geometry.build_pair(pair_spec(CASE)))
+K_LINE = 2.8e10  # N/m per m of line, one body
+RHO = 1e-4  # m, tip edge radius
+AXIAL = 40
+
+
+def _involute(rb: float, psi0: float, t: np.ndarray) -> np.ndarray:
+    """Points (n, 2) of the involute r_b (e(psi) - t e_t(psi)), psi = psi0 + t (the module's unwinding sense)."""
+    psi = psi0 + t
+    return rb * np.column_stack([np.cos(psi) + t * np.sin(psi), np.sin(psi) - t * np.cos(psi)])
+
+
+def _edges(rho: float = RHO) -> tuple[TipEdge, TipEdge]:
+    return tip_edges(PLANE, rho)
+
+
+@pytest.mark.parametrize("rho", [0.0, RHO, 5e-4])
+@pytest.mark.parametrize("side", [0, 1])
+@pytest.mark.parametrize("advance", [2e-4, 1e-3])
+def test_gap_is_the_distance_to_a_sampled_mating_flank(rho: float, side: int, advance: float) -> None:
+    """Edge gap = distance from the round (centre less rho) to the conjugate flank, sampled
+    densely (1 nm); the round's centre sits rho inside the tip circle and the tip involute."""
+    edge = _edges(rho)[side]
+    s = edge.start - advance
+    t = np.linspace(0.0, edge.start / edge.flank_base + 0.2, 400001)
+    flank = _involute(edge.flank_base, -s / edge.flank_base, t)
+    c = edge.centre(s)
+    assert np.hypot(*(flank - c).T).min() - rho == pytest.approx(float(edge.gap(s)), abs=1e-9)
+    assert np.hypot(*(c - edge.tip_centre)) == pytest.approx(edge.tip_base * math.hypot(1.0, edge.tip_roll) - rho, abs=1e-12)
+    u = np.linspace(0.0, edge.tip_roll, 400001)  # the tip body's flank at the same position
+    chi = math.pi - (edge.length - s) / edge.tip_base + u
+    tip_flank = edge.tip_centre + edge.tip_base * np.column_stack(
+        [np.cos(chi) + u * np.sin(chi), np.sin(chi) - u * np.cos(chi)])
+    assert np.hypot(*(tip_flank - c).T).min() == pytest.approx(rho, abs=1e-9)
+
+
+def test_gap_is_quadratic_near_the_start_with_the_relative_curvature() -> None:
+    """gap / (start - s)^2 -> tan^2(alpha_a) (1/rho_1 + 1/rho_2) / 2 (first order in the advance)."""
+    for edge in _edges(0.0):
+        k = quadratic_gap_coefficient(edge)
+        d = np.array([4e-4, 2e-4, 1e-4, 5e-5])
+        err = np.abs(edge.gap(edge.start - d) / d**2 / k - 1.0)
+        assert err[-1] < 5e-3
+        assert np.polyfit(np.log(d), np.log(err), 1)[0] == pytest.approx(1.0, abs=0.05)
+
+
+@pytest.mark.parametrize("side", [0, 1])
+def test_lever_is_the_closure_per_tip_body_rotation(side: int) -> None:
+    """Turning the tip body alone by dphi about its centre closes the gap by lever dphi."""
+    edge = _edges()[side]
+    s = edge.start - 8e-4
+    c = edge.contact(s)
+    dphi = 1e-7
+    centre = edge.centre(s) - edge.tip_centre
+    rot = np.array([[math.cos(dphi), -math.sin(dphi)], [math.sin(dphi), math.cos(dphi)]])
+    moved = edge.tip_centre + rot @ centre
+    psi0, _ = edge.flank_angles(moved)
+    gap = edge.flank_base * (-s / edge.flank_base - psi0) - edge.edge_radius
+    assert abs(float(c.gap) - gap) / dphi == pytest.approx(float(c.lever), rel=1e-5)
+    assert 0.9 * edge.tip_base < float(c.lever) < edge.tip_base
+
+
+def _model(torque: float = 100.0, mods: Modifications = Modifications(), extended: bool = True, *, plane=PLANE,
+           axial: int = AXIAL, hertz: bool = True, rho: float = RHO, neighbour: float = 0.2) -> LTCAModel:
+    rolls = [(plane.start / plane.pinion_base_radius - 0.05, plane.end / plane.pinion_base_radius),
+             (float(plane.gear_roll(plane.end)) - 0.05, float(plane.gear_roll(plane.start)))]
+    pinion, gear = (exponential_compliance(np.linspace(lo, hi, 9), plane.face_width, 31, K_LINE, 2e-3, 2.0, neighbour)
+                    for lo, hi in rolls)
+    force = torque / (plane.pinion_base_radius * math.cos(plane.base_helix_angle))
+    return LTCAModel(plane, pinion, gear, mods, 206e9, 0.3, force, axial, hertz, extended, rho)
+
+
+@lru_cache(maxsize=None)
+def _ltca(torque: float = 100.0, extended: bool = True, mods: Modifications = Modifications()):
+    return analyse(_model(torque, mods, extended), 8)
+
+
+def test_vanishing_torque_gives_todays_ltca() -> None:
+    """At 1 % of the torque no edge closes: T_L, K_m and the shares equal the clipped LTCA
+    (1e-6); at the paper's torque the edges carry load and stiffen the mesh."""
+    small, clipped = _ltca(1.0), _ltca(1.0, False)
+    assert small.edge_share.max() == 0.0 and small.entry_advance.max() == 0.0
+    np.testing.assert_allclose(small.te_loaded, clipped.te_loaded, rtol=1e-6)
+    np.testing.assert_allclose(small.mesh_stiffness, clipped.mesh_stiffness, rtol=1e-6)
+    k = clipped.load_share.shape[1]
+    np.testing.assert_allclose(small.load_share[:, :k], clipped.load_share, atol=1e-6)
+    assert not small.load_share[:, k:].any()
+    full, clipped_full = _ltca(), _ltca(100.0, False)
+    assert full.edge_share.max() > 0.01 and full.entry_advance.max() > 0.0 and full.exit_extension.max() > 0.0
+    assert full.mesh_stiffness.mean() > clipped_full.mesh_stiffness.mean()
+    advance = [_ltca(t).entry_advance.max() for t in (100.0, 10.0, 1.0)]
+    assert advance[0] > advance[1] > advance[2] == 0.0
+
+
+def _touch(model: LTCAModel, side: int, pair: int, lo: float, hi: float) -> tuple[float, float]:
+    """(extension m, transverse approach m times the point's lever) where ``pair``'s tip edge on
+    ``side`` first (entering) or last (leaving) touches, by bisection on the phase in [lo, hi]:
+    the distance of the touching point from the zone and the approach closing it."""
+    plane = model.plane
+
+    def touching(tau: float):
+        r = model.solve(tau)
+        on = (r.contacts.side == side) & (r.points.pair == pair) & (r.force > 0.0)
+        return r, on
+
+    entering = side == ENTERING_EDGE
+    assert touching(lo)[1].any() != entering and touching(hi)[1].any() == entering
+    for _ in range(22):
+        mid = 0.5 * (lo + hi)
+        if touching(mid)[1].any() == entering:
+            hi = mid
+        else:
+            lo = mid
+    r, on = touching(hi if entering else lo)
+    s = r.points.s[on]
+    k = np.argmin(s) if entering else np.argmax(s)
+    distance = float(plane.start - s[k]) if entering else float(s[k] - plane.end)
+    closure = r.solution.approach * r.contacts.lever[on][k] / math.cos(plane.base_helix_angle)
+    return distance, closure
+
+
+def test_entry_advance_agrees_with_the_impact_point_d() -> None:
+    """Helical: the entering pair first touches at its entry corner as far before B as the
+    impact stage's point D for the approach of that instant (same edge radius), within one
+    axial cell; D from the impact stage's own approach (at tau_mesh_in) too."""
+    model = _model()
+    cell = PLANE.face_width / AXIAL * math.tan(PLANE.base_helix_angle)
+    advance, approach = _touch(model, ENTERING_EDGE, -1, 0.7, 0.9999)
+    d = im.mesh_in_point(PLANE.pinion_base_radius, PLANE.gear_base_radius, *_tip_and_centre(), approach, RHO)
+    assert d.advance > 2 * cell
+    assert advance == pytest.approx(d.advance, abs=cell)
+    stage = im.others_approach(model, 0.0) - im.entry_deviation(model.plane, model.modifications)
+    d_stage = im.mesh_in_point(PLANE.pinion_base_radius, PLANE.gear_base_radius, *_tip_and_centre(), stage, RHO)
+    assert advance == pytest.approx(d_stage.advance, abs=cell)
+
+
+def _tip_and_centre() -> tuple[float, float]:
+    entry, _ = _edges()
+    return entry.tip_base * math.hypot(1.0, entry.tip_roll), math.hypot(entry.length, entry.flank_base + entry.tip_base)
+
+
+def test_entry_advance_scales_like_the_square_root_of_the_approach() -> None:
+    """The first-touch advance over two decades of torque, near-sharp edge (a round shifts the
+    root): log-log slope 0.5 +- 0.05 against the approach."""
+    advance, approach = [], []
+    for torque in (10.0, 100.0, 1000.0):
+        a, delta = _touch(_model(torque, axial=20, rho=1e-5), ENTERING_EDGE, -1, 0.6, 0.9999)
+        advance.append(a)
+        approach.append(delta)
+    assert np.polyfit(np.log(approach), np.log(advance), 1)[0] == pytest.approx(0.5, abs=0.05)
+
+
+SPUR_CASE = load_case(ROOT / "cases" / "paper_symmetric_20.toml", ["pair.helix_angle_deg=0"])
+SPUR = plane_of_action(geometry.build_pair(pair_spec(SPUR_CASE)))
+
+
+@pytest.mark.parametrize("side", [ENTERING_EDGE, LEAVING_EDGE])
+def test_spur_extension_against_the_2d_touch_and_the_closed_form(side: int) -> None:
+    """Spur pair, plane strain (compliance uniform along the face, a line load q deflects a
+    tooth by q / k, teeth uncoupled), loaded: the phase where the entering (leaving) edge
+    first (last) touches gives an extension equal to the 2D root of gap = loaded approach
+    (0.5 %) and to the closed form sqrt(delta / k_gap) from the relative curvature (10 %)."""
+    model = _model(100.0, plane=SPUR, axial=4, hertz=False, rho=1e-7, neighbour=0.0)
+    last = int(np.ceil(SPUR.transverse_contact_ratio)) - 1
+    if side == ENTERING_EDGE:
+        ext, closure = _touch(model, side, -1, 0.6, 0.999999)
+    else:
+        ext, closure = _touch(model, side, last, SPUR.transverse_contact_ratio % 1.0 + 1e-6, 0.99)
+    edge = tip_edges(SPUR, 1e-7)[0 if side == ENTERING_EDGE else 1]
+    two_d = edge.start - brentq(lambda s: float(edge.gap(s)) - closure, edge.start - 5e-3, edge.start)
+    assert ext == pytest.approx(two_d, rel=5e-3)
+    closed = math.sqrt(closure / quadratic_gap_coefficient(edge))
+    assert ext == pytest.approx(closed, rel=0.10)
+    assert ext > 1e-4
+
+
+def test_mesh_cycle_balance() -> None:
+    """Shares sum to 1 with the edges; the mean K_m grows, by no more than the extended path
+    (entry advance + exit extension over the path of contact) predicts."""
+    full, clipped = _ltca(), _ltca(100.0, False)
+    np.testing.assert_allclose(full.load_share.sum(axis=1), 1.0, rtol=1e-9)
+    gain = full.mesh_stiffness.mean() / clipped.mesh_stiffness.mean() - 1.0
+    bound = (full.entry_advance.max() + full.exit_extension.max()) / (PLANE.end - PLANE.start)
+    assert 0.0 < gain <= bound
+    assert full.complementarity.max() < 1e-8
+
+
+def test_tip_relief_beyond_the_deflection_removes_edge_contact_and_impact() -> None:
+    """Tip relief of twice the deflection on both gears: no edge load, no advance, no impact;
+    half the deflection: less edge load than none."""
+    deflection = float(_ltca(100.0, False).deformation.max())
+
+    def relieved(amount: float) -> Modifications:
+        r = Relief(amount, 2e-3)
+        return Modifications(pinion_tip=r, gear_tip=r)
+
+    big = _ltca(100.0, True, relieved(2.0 * deflection))
+    assert big.edge_share.max() == 0.0 and big.entry_advance.max() == 0.0 and big.exit_extension.max() == 0.0
+    model = _model(mods=relieved(2.0 * deflection))
+    approach = im.others_approach(model, 0.0) - im.entry_deviation(model.plane, model.modifications)
+    assert approach < 0.0
+    point = im.mesh_in_point(PLANE.pinion_base_radius, PLANE.gear_base_radius, *_tip_and_centre(), approach, RHO)
+    assert im.impact_velocity(point, 1000.0, PLANE.pinion_base_radius, PLANE.gear_base_radius, PLANE.base_helix_angle) == 0.0
+    half = _ltca(100.0, True, relieved(0.5 * deflection))
+    assert 0.0 < half.edge_share.max() < _ltca().edge_share.max()
+
+
+def test_zero_edge_radius_is_refused_with_edge_contact() -> None:
+    from geometry.errors import InputError
+
+    with pytest.raises(InputError, match="ltca.tip_edge_radius_mm"):
+        replace(_model(), edge_radius=0.0)
