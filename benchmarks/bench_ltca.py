@@ -9,7 +9,9 @@ Figures (medians of N repeats, same run, same machine):
 - contact solve of one position (block pivoting inside Newton on the near field);
 - one linear contact solve (block pivoting, cold start) against the baseline scipy NNLS on
   the same problem (load constraint as a weighted row), and their force difference;
-- whole LTCA of 8 positions; the error of the 8-position fit against a 64-position LTCA.
+- whole LTCA of 8 positions clipped to the zone of action and with the extended (tip-edge)
+  contact, side by side, with their K_m, T_L and edge figures;
+- the error of the 8-position fit (extended contact) against a 64-position LTCA; peak memory.
 """
 
 from __future__ import annotations
@@ -22,7 +24,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse
 import math
+import resource
 import time
+from dataclasses import replace
 
 import numpy as np
 from scipy.optimize import nnls
@@ -91,8 +95,17 @@ def main() -> None:
     print(f"  max force difference / F_n: {diff:.1e}; load sum error pivoting {abs(lin.force.sum() / model.normal_force - 1):.1e}, "
           f"NNLS {abs(f_nn.sum() / model.normal_force - 1):.1e}")
 
-    t_8, res8 = median_time(lambda: analyse(model, 8), max(1, args.repeats // 2))
-    print(f"whole LTCA, 8 positions: {t_8:8.3f} s   (target <= 10 s)")
+    clipped, extended = replace(model, extended_contact=False), replace(model, extended_contact=True)
+    t_off, off8 = median_time(lambda: analyse(clipped, 8), args.repeats)
+    t_8, res8 = median_time(lambda: analyse(extended, 8), args.repeats)
+    print(f"whole LTCA, 8 positions: clipped to the zone {t_off:8.3f} s, extended contact {t_8:8.3f} s "
+          f"(ratio {t_8 / t_off:.2f}; target <= 1.5 s with warm FE)")
+    for name, r in (("clipped ", off8), ("extended", res8)):
+        print(f"  {name}: K_m mean {r.mesh_stiffness.mean():.5g} N/m, T_L mean {r.te_loaded.mean() * 1e6:.3f} um, "
+              f"entry advance {r.entry_advance.max() * 1e3:.3f} mm, exit extension {r.exit_extension.max() * 1e3:.3f} mm, "
+              f"edge share max {r.edge_share.max():.3f}, points/position {np.isfinite(r.point_s).sum(axis=1).mean():.0f}")
+    print(f"  mean K_m extended / clipped - 1: {res8.mesh_stiffness.mean() / off8.mesh_stiffness.mean() - 1:+.2%}")
+    model = extended
     start = time.perf_counter()
     dense = analyse(model, 64)
     print(f"dense LTCA, 64 positions: {time.perf_counter() - start:8.3f} s")
@@ -101,6 +114,7 @@ def main() -> None:
     mean = dense.mesh_stiffness.mean()
     print(f"K_m mean (8) {res8.mesh_stiffness.mean():.4g} N/m, (64) {mean:.4g} N/m; peak-to-peak (8) {np.ptp(res8.mesh_stiffness):.3g}, (64) {np.ptp(dense.mesh_stiffness):.3g}")
     print(f"8-position fit ({fit.harmonics} harmonics) vs 64-position LTCA: max {np.abs(err).max() / mean:.2%}, rms {np.sqrt(np.mean(err**2)) / mean:.2%} of the mean")
+    print(f"peak memory (RSS): {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
 
 
 if __name__ == "__main__":

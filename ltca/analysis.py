@@ -32,6 +32,8 @@ from ltca.solver import ContactSolution
 
 #: Edge points with a gap below this times the approach join the problem.
 EDGE_BOUND = 1.1
+#: Margin on the previous position's approach for the edge bound of the next one.
+EDGE_GUESS = 1.2
 #: Rounds of adding edge points when the approach grows past the bound.
 EDGE_ROUNDS = 5
 
@@ -120,26 +122,36 @@ class LTCAModel:
         c = cs.lever
         return nearfield.solve(self.contact_matrix(cs) / np.outer(c, c), cs.gap / c, self.normal_force, self.strips(cs))
 
-    def solve(self, tau: float, pairs: tuple[int, ...] | None = None) -> PositionResult:
-        """Contact at phase ``tau``; ``pairs`` restricts it to those pair indices (None: all)."""
+    def solve(self, tau: float, pairs: tuple[int, ...] | None = None, bound: float | None = None) -> PositionResult:
+        """Contact at phase ``tau``; ``pairs`` restricts it to those pair indices (None: all).
+
+        bound : m, with extended contact: edge points with a normal gap below it join at
+            once (a guess of EDGE_BOUND times the approach, e.g. from the previous position);
+            None: from a solve of the zone alone. Either way it grows until it holds.
+        """
         points = contact_points(self.plane, tau, self.axial_points)
         if pairs is not None:
             keep = np.isin(points.pair, pairs)
             points = ContactPoints(points.s[keep], points.z[keep], points.length[keep], points.pair[keep])
         zone = zone_set(self.plane, points, gaps(self.plane, points, self.modifications))
-        contacts, out = zone, self._solve(zone)
-        if self.extended_contact:
-            bound = EDGE_BOUND * out.solution.approach
-            for _ in range(EDGE_ROUNDS):
-                edges = edge_set(self.plane, tau, self.axial_points, self.modifications, self.edge_radius, bound, pairs)
-                if not len(edges):
-                    break
-                contacts, out = zone.join(edges), self._solve(zone.join(edges))
-                if EDGE_BOUND * out.solution.approach <= bound:
-                    break
-                bound = EDGE_BOUND * out.solution.approach
-            else:
-                raise InputError("ltca.extended_contact", f"edge contact set still growing after {EDGE_ROUNDS} rounds at tau = {tau:g}")
+        if not self.extended_contact:
+            return self._result(zone, self._solve(zone))
+        first = None
+        if bound is None:
+            first = self._solve(zone)
+            bound = EDGE_BOUND * first.solution.approach
+        for _ in range(EDGE_ROUNDS):
+            edges = edge_set(self.plane, tau, self.axial_points, self.modifications, self.edge_radius, bound, pairs)
+            if first is not None and not len(edges):
+                return self._result(zone, first)
+            contacts = zone.join(edges)
+            out = self._solve(contacts)
+            if EDGE_BOUND * out.solution.approach <= bound:
+                return self._result(contacts, out)
+            bound, first = EDGE_BOUND * out.solution.approach, None
+        raise InputError("ltca.extended_contact", f"edge contact set still growing after {EDGE_ROUNDS} rounds at tau = {tau:g}")
+
+    def _result(self, contacts: ContactSet, out: nearfield.NonlinearSolution) -> PositionResult:
         force = out.solution.force / contacts.lever
         line_load = force / contacts.points.length
         pressure = hertz.max_pressure(line_load, contacts.radius, self.youngs_modulus, self.poisson_ratio)
@@ -159,7 +171,10 @@ def analyse(model: LTCAModel, positions: int) -> LTCAResult:
     plane = model.plane
     cos_b = math.cos(plane.base_helix_angle)
     tau = np.arange(positions) / positions
-    results = [model.solve(float(t)) for t in tau]
+    results: list[PositionResult] = []
+    for t in tau:  # with extended contact the previous approach bounds the edge gaps that can close
+        bound = None if not results else EDGE_GUESS * EDGE_BOUND * results[-1].solution.approach
+        results.append(model.solve(float(t), bound=bound))
     width = max(len(r.points) for r in results)
     # columns: pairs 0 .. K-1; with edge contact also pair K (leaving late) and, last, pair -1
     # (entering next, before its theoretical start), so that column k >= 0 is always pair k
