@@ -20,7 +20,8 @@ from pipelines.config import load_case
 
 CASE = "cases/paper_symmetric_20.toml"
 KEYS = {"mean_N_per_m", "peak_to_peak_N_per_m", "positions_rad", "K_m_N_per_m", "load_share", "fourier",
-        "te_loaded_um", "te_unloaded_um", "source"}
+        "te_loaded_um", "te_unloaded_um", "source", "extended_contact"}
+EXTENDED = {"enabled", "entry_advance_mm", "exit_extension_mm", "edge_force_share_max", "edge_pressure_max_MPa", "tip_edge_radius_mm"}
 
 
 @pytest.fixture()
@@ -54,6 +55,14 @@ def test_ltca_and_stiffness_commands(tmp_path: Path, capsys: pytest.CaptureFixtu
         assert (folder / name).stat().st_size > 0
     again = _json(capsys, ["ltca", *common_args, "--positions", "6", "--set", "ltca.axial_points=12"])
     assert again["source"] == "cache" and again["K_m_N_per_m"] == out["K_m_N_per_m"]
+    edge = out["extended_contact"]
+    assert set(edge) == EXTENDED and edge["enabled"] is True
+    assert edge["entry_advance_mm"] > 0.0 and edge["exit_extension_mm"] > 0.0 and 0.0 < edge["edge_force_share_max"] < 0.5
+    assert edge["edge_pressure_max_MPa"] > out["max_pressure_MPa"]  # a 0.1 mm edge round against a flank
+    off = _json(capsys, ["ltca", *common_args, "--positions", "6", "--set", "ltca.axial_points=12", "--set", "ltca.extended_contact=false"])
+    assert off["source"] == "computed" and off["extended_contact"]["enabled"] is False
+    assert off["extended_contact"]["edge_force_share_max"] == 0.0 == off["extended_contact"]["entry_advance_mm"]
+    assert np.shape(off["load_share"])[1] == np.shape(out["load_share"])[1] - 2  # no pair K, no pair -1
 
     fast = ["--set", "ltca.axial_points=12", "--set", "ltca.dense_positions=64"]
     st = _json(capsys, ["stiffness", *common_args, *fast])
@@ -76,3 +85,7 @@ def test_bad_key_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture) -> N
     code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--set", "ltca.pinion_tip_relief_um=5"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "pinion_tip_relief_length_mm" in err[0]
+    for bad in ("ltca.tip_edge_radius_mm=0", "ltca.extended_contact=1"):
+        code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--set", bad])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert code == 2 and len(err) == 1 and bad.split("=")[0] in err[0]

@@ -121,7 +121,7 @@ def summary(res: LTCAResult, fit: PeriodicFit, source: str) -> dict[str, Any]:
         "tau_mesh_in": res.tau_mesh_in,
         "transverse_contact_ratio": res.transverse_contact_ratio,
         "overlap_ratio": res.overlap_ratio,
-        "max_pressure_MPa": float(np.nanmax(res.point_pressure)) / 1e6,
+        "max_pressure_MPa": float(np.nanmax(np.where(res.point_side == 0, res.point_pressure, np.nan))) / 1e6,
         "complementarity_max": float(res.complementarity.max()),
         "extended_contact": extended_summary(res),
     }
