@@ -31,9 +31,11 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import nnls
 
-from ltca import nearfield
+from ltca import impact, nearfield
+from ltca.edge import tip_edges
+from ltca.plane import ENTERING_EDGE
 from timing import median_time
-from ltca.analysis import LTCAModel, analyse
+from ltca.analysis import LTCAModel, analyse, edge_touch
 from ltca.fourier import fit_periodic
 from ltca.plane import contact_points, plane_of_action
 from ltca.solver import solve_contact
@@ -104,7 +106,20 @@ def main() -> None:
         print(f"  {name}: K_m mean {r.mesh_stiffness.mean():.5g} N/m, T_L mean {r.te_loaded.mean() * 1e6:.3f} um, "
               f"entry advance {r.entry_advance.max() * 1e3:.3f} mm, exit extension {r.exit_extension.max() * 1e3:.3f} mm, "
               f"edge share max {r.edge_share.max():.3f}, points/position {np.isfinite(r.point_s).sum(axis=1).mean():.0f}")
-    print(f"  mean K_m extended / clipped - 1: {res8.mesh_stiffness.mean() / off8.mesh_stiffness.mean() - 1:+.2%}")
+    path = extended.plane.end - extended.plane.start
+    bound = (res8.entry_advance.max() + res8.exit_extension.max()) / path
+    print(f"  mean K_m extended / clipped - 1: {res8.mesh_stiffness.mean() / off8.mesh_stiffness.mean() - 1:+.2%} "
+          f"(bound (advance + extension) / path of contact {bound:.2%}); shares sum to 1 within "
+          f"{np.abs(res8.load_share.sum(axis=1) - 1).max():.1e}")
+    t_touch, touch = median_time(lambda: edge_touch(extended, ENTERING_EDGE, -1, 0.5, 0.9999), 1)
+    approach = impact.others_approach(extended, 0.0) - impact.entry_deviation(extended.plane, extended.modifications)
+    entry, _ = tip_edges(extended.plane, extended.edge_radius)
+    d = impact.mesh_in_point(entry.flank_base, entry.tip_base, entry.tip_base * math.hypot(1.0, entry.tip_roll),
+                             math.hypot(entry.length, entry.flank_base + entry.tip_base), approach, extended.edge_radius)
+    cell = extended.plane.face_width / extended.axial_points * math.tan(extended.plane.base_helix_angle)
+    print(f"  first touch of the entering pair (bisection, {t_touch:.1f} s): {touch.distance * 1e3:.3f} mm before B at tau = "
+          f"{touch.tau - 1:+.4f}; impact stage's D: {d.advance * 1e3:.3f} mm (approach {approach * 1e6:.2f} um); "
+          f"one axial cell {cell * 1e3:.3f} mm")
     model = extended
     start = time.perf_counter()
     dense = analyse(model, 64)

@@ -158,6 +158,48 @@ class LTCAModel:
         return PositionResult(contacts, out.solution, force, line_load, pressure, out.residual, out.iterations)
 
 
+@dataclass(frozen=True)
+class EdgeTouch:
+    """Where a pair's tip edge first (entering) or last (leaving) touches under load.
+
+    tau : mesh phase (periods) of the touch; distance : m, roll distance of the touching
+    point from the zone (before the start or after the end); closure : m, transverse rigid
+    approach times the point's lever at that instant (the overlap that closes its gap)
+    """
+
+    tau: float
+    distance: float
+    closure: float
+
+
+def edge_touch(model: LTCAModel, side: int, pair: int, lo: float, hi: float, steps: int = 22) -> EdgeTouch:
+    """The :class:`EdgeTouch` of ``pair``'s edge on ``side`` (ltca.plane ENTERING_EDGE or
+    LEAVING_EDGE), by bisection on the phase in [lo, hi] (untouched / touched at the ends for
+    an entering edge, the reverse for a leaving one), ``steps`` halvings."""
+    plane = model.plane
+    entering = side == ENTERING_EDGE
+
+    def touching(tau: float) -> tuple[PositionResult, np.ndarray]:
+        r = model.solve(tau)
+        return r, (r.contacts.side == side) & (r.points.pair == pair) & (r.force > 0.0)
+
+    if touching(lo)[1].any() == entering or touching(hi)[1].any() != entering:
+        raise InputError("ltca.extended_contact", f"pair {pair} does not start or stop touching between tau = {lo:g} and {hi:g}")
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        if touching(mid)[1].any() == entering:
+            hi = mid
+        else:
+            lo = mid
+    tau = hi if entering else lo
+    r, on = touching(tau)
+    s = r.points.s[on]
+    k = int(np.argmin(s) if entering else np.argmax(s))
+    distance = float(plane.start - s[k]) if entering else float(s[k] - plane.end)
+    closure = r.solution.approach * float(r.contacts.lever[on][k]) / math.cos(plane.base_helix_angle)
+    return EdgeTouch(tau, distance, closure)
+
+
 def _advance(r: PositionResult, side: int, beyond: np.ndarray) -> float:
     """Largest distance (m) past the zone's end of a loaded point on ``side`` (0 if none)."""
     on = (r.contacts.side == side) & (r.force > 0.0)

@@ -20,7 +20,7 @@ from scipy.optimize import brentq
 
 import geometry
 from ltca import impact as im
-from ltca.analysis import LTCAModel, analyse
+from ltca.analysis import LTCAModel, analyse, edge_touch
 from ltca.edge import TipEdge, quadratic_gap_coefficient, tip_edges
 from ltca.modifications import Modifications, Relief
 from ltca.plane import ENTERING_EDGE, LEAVING_EDGE, plane_of_action
@@ -124,40 +124,14 @@ def test_vanishing_torque_gives_todays_ltca() -> None:
     assert advance[0] > advance[1] > advance[2] == 0.0
 
 
-def _touch(model: LTCAModel, side: int, pair: int, lo: float, hi: float) -> tuple[float, float]:
-    """(extension m, transverse approach m times the point's lever) where ``pair``'s tip edge on
-    ``side`` first (entering) or last (leaving) touches, by bisection on the phase in [lo, hi]:
-    the distance of the touching point from the zone and the approach closing it."""
-    plane = model.plane
-
-    def touching(tau: float):
-        r = model.solve(tau)
-        on = (r.contacts.side == side) & (r.points.pair == pair) & (r.force > 0.0)
-        return r, on
-
-    entering = side == ENTERING_EDGE
-    assert touching(lo)[1].any() != entering and touching(hi)[1].any() == entering
-    for _ in range(22):
-        mid = 0.5 * (lo + hi)
-        if touching(mid)[1].any() == entering:
-            hi = mid
-        else:
-            lo = mid
-    r, on = touching(hi if entering else lo)
-    s = r.points.s[on]
-    k = np.argmin(s) if entering else np.argmax(s)
-    distance = float(plane.start - s[k]) if entering else float(s[k] - plane.end)
-    closure = r.solution.approach * r.contacts.lever[on][k] / math.cos(plane.base_helix_angle)
-    return distance, closure
-
-
 def test_entry_advance_agrees_with_the_impact_point_d() -> None:
     """Helical: the entering pair first touches at its entry corner as far before B as the
     impact stage's point D for the approach of that instant (same edge radius), within one
     axial cell; D from the impact stage's own approach (at tau_mesh_in) too."""
     model = _model()
     cell = PLANE.face_width / AXIAL * math.tan(PLANE.base_helix_angle)
-    advance, approach = _touch(model, ENTERING_EDGE, -1, 0.7, 0.9999)
+    touch = edge_touch(model, ENTERING_EDGE, -1, 0.7, 0.9999)
+    advance, approach = touch.distance, touch.closure
     d = im.mesh_in_point(PLANE.pinion_base_radius, PLANE.gear_base_radius, *_tip_and_centre(), approach, RHO)
     assert d.advance > 2 * cell
     assert advance == pytest.approx(d.advance, abs=cell)
@@ -176,7 +150,8 @@ def test_entry_advance_scales_like_the_square_root_of_the_approach() -> None:
     root): log-log slope 0.5 +- 0.05 against the approach."""
     advance, approach = [], []
     for torque in (10.0, 100.0, 1000.0):
-        a, delta = _touch(_model(torque, axial=20, rho=1e-5), ENTERING_EDGE, -1, 0.6, 0.9999)
+        touch = edge_touch(_model(torque, axial=20, rho=1e-5), ENTERING_EDGE, -1, 0.6, 0.9999)
+        a, delta = touch.distance, touch.closure
         advance.append(a)
         approach.append(delta)
     assert np.polyfit(np.log(approach), np.log(advance), 1)[0] == pytest.approx(0.5, abs=0.05)
@@ -195,9 +170,10 @@ def test_spur_extension_against_the_2d_touch_and_the_closed_form(side: int) -> N
     model = _model(100.0, plane=SPUR, axial=4, hertz=False, rho=1e-7, neighbour=0.0)
     last = int(np.ceil(SPUR.transverse_contact_ratio)) - 1
     if side == ENTERING_EDGE:
-        ext, closure = _touch(model, side, -1, 0.6, 0.999999)
+        touch = edge_touch(model, side, -1, 0.6, 0.999999)
     else:
-        ext, closure = _touch(model, side, last, SPUR.transverse_contact_ratio % 1.0 + 1e-6, 0.99)
+        touch = edge_touch(model, side, last, SPUR.transverse_contact_ratio % 1.0 + 1e-6, 0.99)
+    ext, closure = touch.distance, touch.closure
     edge = tip_edges(SPUR, 1e-7)[0 if side == ENTERING_EDGE else 1]
     two_d = edge.start - brentq(lambda s: float(edge.gap(s)) - closure, edge.start - 5e-3, edge.start)
     assert ext == pytest.approx(two_d, rel=5e-3)
