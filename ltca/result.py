@@ -142,10 +142,6 @@ class LTCAResult:
         order = np.argsort(age)
         return age[order], self.pair_stiffness[i, k][order]
 
-    def column(self, pair: int) -> int:
-        """Column of pair index ``pair`` in the per-pair arrays."""
-        return int(np.flatnonzero(self.pair_index == pair)[0])
-
     def to_arrays(self) -> dict[str, np.ndarray]:
         return _to_arrays(self)
 
