@@ -94,7 +94,7 @@ def figure_uri(fig: Figure) -> str:
 def section(title: str, fig: Figure | None, tables: str, notes: Sequence[str] = ()) -> str:
     """One report section: the figure on the left, its table(s) and notes on the right."""
     img = "" if fig is None else f"<img alt='{html.escape(title)}' src='{figure_uri(fig)}'>"
-    items = "".join(f"<li>{html.escape(n)}</li>" for n in notes)
+    items = "".join(f"<li>{html.escape(n)}</li>" for n in notes if n)
     return (
         f"<section><h2>{html.escape(title)}</h2><div class='pair'><div class='fig'>{img}</div>"
         f"<div class='tab'>{tables}{f'<ul>{items}</ul>' if items else ''}</div></div></section>"
@@ -375,6 +375,23 @@ def iso_note(cases: dict[float, Any], ctx: Any) -> str:
     return "ISO 6336-1 method B mesh stiffness c_gamma_alpha b (independent of the FE): " + "; ".join(parts) + "."
 
 
+def extended_note(cases: dict[float, Any], ctx: Any) -> str:
+    """The LTCA's tip-edge contact outside the zone of action (in K_m above), per case; '' when switched off."""
+    from pipelines.commands import ltca as ltca_stage
+
+    parts = []
+    for a, case in sorted(cases.items()):
+        e = ltca_stage.extended_summary(ltca_stage.result(case, ctx))
+        if e["enabled"]:
+            parts.append(f"{_label(case)}: {e['entry_advance_mm']:.2f} mm before the start, {e['exit_extension_mm']:.2f} mm "
+                         f"after the end, edges carry up to {e['edge_force_share_max']:.1%} of the load at "
+                         f"{e['edge_pressure_max_MPa']:.0f} MPa")
+    if not parts:
+        return ""
+    return ("K_m includes the tip-edge contact outside the zone of action (premature and prolonged contact, "
+            "the paper's LTCA clips it): " + "; ".join(parts) + ".")
+
+
 def fig_3(cases: dict[float, Any], ctx: Any) -> str:
     """Fig. 3: K_m of the symmetric 20/20 and the asymmetric 25/20 pair."""
     chosen = {a: c for a, c in cases.items() if a in (20.0, 25.0)}
@@ -382,7 +399,7 @@ def fig_3(cases: dict[float, Any], ctx: Any) -> str:
         return ""
     title = "Fig. 3: mesh stiffness, symmetric and asymmetric pair"
     fig, rows, m = _stiffness_figure(title, chosen, ctx)
-    notes = [f"Paper: {paper.CLAIMS['Fig. 3']}.", _FIT_NOTE, iso_note(chosen, ctx)]
+    notes = [f"Paper: {paper.CLAIMS['Fig. 3']}.", _FIT_NOTE, iso_note(chosen, ctx), extended_note(chosen, ctx)]
     if len(m) == 2:
         notes.append(f"Ours: mean 25/20 over 20/20 = {m[25.0]['mean_stiffness'] / m[20.0]['mean_stiffness']:.3f}, "
                      f"peak-to-peak 25/20 over 20/20 = {m[25.0]['stiffness_fluctuation'] / m[20.0]['stiffness_fluctuation']:.3f} "
@@ -398,7 +415,8 @@ def fig_6(cases: dict[float, Any], ctx: Any) -> str:
     title = "Fig. 6: mesh stiffness against the drive-side pressure angle"
     fig, rows, m = _stiffness_figure(title, chosen, ctx)
     trend = ", ".join(f"{a:g} deg: {v['mean_stiffness']:.3g} / {v['stiffness_fluctuation']:.3g}" for a, v in sorted(m.items()))
-    notes = [f"Paper: {paper.CLAIMS['Fig. 6']}.", f"Ours, mean / peak-to-peak (N/m): {trend}.", _FIT_NOTE, iso_note(chosen, ctx)]
+    notes = [f"Paper: {paper.CLAIMS['Fig. 6']}.", f"Ours, mean / peak-to-peak (N/m): {trend}.", _FIT_NOTE, iso_note(chosen, ctx),
+             extended_note(chosen, ctx)]
     return section(title, fig, table(rows), notes)
 
 
