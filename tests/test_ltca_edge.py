@@ -218,3 +218,34 @@ def test_zero_edge_radius_is_refused_with_edge_contact() -> None:
 
     with pytest.raises(InputError, match="ltca.tip_edge_radius_mm"):
         replace(_model(), edge_radius=0.0)
+
+
+def test_tip_stencil_extrapolates_linearly_beyond_the_grid() -> None:
+    """A tip edge half a tile beyond the last grid point: the stencil reproduces any linear
+    function of the roll there (clamped points do not)."""
+    from ltca.compliance import linear_stencil
+
+    grid = np.array([0.1, 0.3, 0.5, 0.7])
+    x = np.array([0.8, 0.05, 0.6])
+    index, weight = linear_stencil(grid, x, np.array([True, True, False]))
+    np.testing.assert_allclose((weight * grid[index]).sum(axis=1), x, rtol=1e-14)
+    index, weight = linear_stencil(grid, x)
+    assert (weight * grid[index]).sum(axis=1)[0] == pytest.approx(0.7)
+
+
+def test_edge_pressure_is_hertz_cylinder_on_plane_with_the_edge_radius() -> None:
+    """Edge points: p0 = sqrt(q E* / (pi R)), 1/E* = 2 (1 - nu^2) / E, 1/R = 1/rho + 1/rho_n, rho_n
+    the mating flank's normal curvature radius (transverse radius / cos beta_b) at the
+    touching point, q the normal force per length of edge (Johnson, Contact Mechanics, 4.45)."""
+    model = _model()
+    r = model.solve(0.3)
+    on = (r.contacts.side != 0) & (r.force > 0.0)
+    assert on.sum() >= 3
+    cs = r.contacts
+    e_star = 206e9 / (2.0 * (1.0 - 0.3**2))
+    entering = cs.side[on] == ENTERING_EDGE
+    flank = np.where(entering, cs.pinion_roll[on] * PLANE.pinion_base_radius, cs.gear_roll[on] * PLANE.gear_base_radius)
+    radius = 1.0 / (1.0 / RHO + math.cos(PLANE.base_helix_angle) / flank)
+    q = r.force[on] / cs.points.length[on]
+    np.testing.assert_allclose(r.pressure[on], np.sqrt(q * e_star / (math.pi * radius)), rtol=1e-12)
+    assert r.pressure[on].max() > 3.0 * r.pressure[cs.side == 0].max()
