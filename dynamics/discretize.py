@@ -29,6 +29,9 @@ import numpy as np
 from dynamics.model import System, fourier, harmonics, modes, state_matrix
 from geometry.errors import InputError
 
+#: Most RK4 steps in one mesh period (about 660 000 for the paper's pair at 1 rpm).
+MAX_STEPS_PER_PERIOD = 1_000_000
+
 
 @dataclass(frozen=True)
 class Numerics:
@@ -226,6 +229,9 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
         raise InputError("stiffness", f"mesh stiffness must stay positive over the period (min {k_probe.min():.3e} N/m)")
     f_top = float(modes(system, float(k_probe.max()))[0][-1])
     h_max = min(h_max, system.w_n / (f_top * numerics.steps_per_natural_period))
+    if not period / h_max < MAX_STEPS_PER_PERIOD:
+        raise InputError("operating.pinion_speed_rpm", f"{speed * 30 / math.pi:.3g} rpm needs {period / h_max:.3g} RK4 steps per mesh period, "
+                         f"more than {MAX_STEPS_PER_PERIOD}: raise the speed or lower dynamics.steps_per_*")
     grid = period_grid(period, h_max, breaks)
     b = numerics.displacement_scale
     node = _excitation(system, grid.tau, f_mesh, b, imp)

@@ -17,6 +17,11 @@ from dynamics.discretize import Discrete, Numerics, discretize, excitation_at
 from dynamics.model import System, static_state
 from geometry.errors import InputError
 
+#: Most stored time nodes of one run (periods x steps per period): about 1 GiB of history.
+MAX_NODES = 20_000_000
+#: Most RK4 steps of one sweep (speeds x periods x steps per period): minutes on two cores.
+MAX_SWEEP_STEPS = 2_000_000_000
+
 
 @dataclass(frozen=True)
 class Response:
@@ -80,6 +85,14 @@ def _check_periods(periods: int) -> None:
         raise InputError("dynamics.periods", f"must be >= 1, got {periods}")
 
 
+def _check_size(d: Discrete, periods: int) -> None:
+    """InputError before allocating a history beyond :data:`MAX_NODES`."""
+    nodes = periods * d.grid.steps + 1
+    if nodes > MAX_NODES:
+        raise InputError("dynamics.periods", f"{periods} periods x {d.grid.steps} steps = {nodes} time nodes, more than {MAX_NODES}: "
+                         "lower dynamics.periods (or the steps_per_* keys), or raise operating.pinion_speed_rpm")
+
+
 def _response(system: System, numerics: Numerics, d: Discrete, periods: int, hist: np.ndarray, poincare: np.ndarray, stats: np.ndarray) -> Response:
     b, w = numerics.displacement_scale, system.w_n
     steps = d.grid.steps
@@ -102,6 +115,7 @@ def simulate(system: System, speed: float, periods: int, numerics: Numerics = Nu
     from rest at ``initial`` (7,) m (default: the static state of the mean system)."""
     _check_periods(periods)
     d = discretize(system, speed, numerics, impact)
+    _check_size(d, periods)
     x, v = _initial(system, numerics, initial)
     s = d.scaled
     poincare = np.empty((periods, 2))
@@ -129,6 +143,7 @@ def reference(
     """
     _check_periods(periods)
     d = discretize(system, speed, numerics, impact)
+    _check_size(d, periods)
     s = d.scaled
     scal = s.scalars()
     n = system.mass.size
@@ -175,9 +190,15 @@ def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics =
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or speeds.size == 0:
         raise InputError("--speed-rpm", "expected at least one speed")
-    ds = [discretize(system, float(w), numerics, impact) for w in speeds]
+    ds: list[Discrete] = []
+    smax = total = 0
+    for w in speeds:  # bounded as it goes: the tables of every speed are held at once
+        ds.append(discretize(system, float(w), numerics, impact))
+        smax, total = max(smax, ds[-1].grid.steps), total + ds[-1].grid.steps
+        if speeds.size * (smax + 1) > MAX_NODES or periods * total > MAX_SWEEP_STEPS:
+            raise InputError("dynamics.sweep_speeds_rpm", f"{speeds.size} speeds x {periods} periods x up to {smax} steps per period is too much "
+                             f"work (at most {MAX_NODES} table nodes, {MAX_SWEEP_STEPS:.0e} steps): fewer or higher speeds, or lower dynamics.sweep_periods")
     steps = np.array([d.grid.steps for d in ds], dtype=np.int64)
-    smax = int(steps.max())
     m = speeds.size
     h = np.zeros((m, smax))
     node = np.zeros((m, 4, smax + 1))

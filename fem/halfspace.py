@@ -8,7 +8,9 @@ For a uniform normal pressure of total force 1 N on rectangle j of an elastic ha
 The four-fold integral is exact in closed form: with the primitive
 ``F(x, y) = x^2 y / 2 asinh(y / x) + x y^2 / 2 asinh(x / y) - r^3 / 6`` (``F_xxyy = 1 / r``),
 it is the sum of F over the 16 corner differences with alternating signs (rectangles with
-parallel sides in one plane).
+parallel sides in one plane). The signs over the four y differences sum to zero, so
+``F(x, y) - F(x, 0)`` serves as well; written without the difference ``|x|^3 - r^3`` it
+keeps full precision for slender strips (y << x), where F itself loses (x / y)^2 of it.
 """
 
 from __future__ import annotations
@@ -17,13 +19,15 @@ import numpy as np
 
 
 def _primitive(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """F(|x|, |y|) with F_xxyy = 1/r, even in x and y, C1 across the axes."""
+    """F(|x|, |y|) - F(|x|, 0) with F_xxyy = 1/r, even in x and y, C1 across the axes."""
     x, y = np.abs(x), np.abs(y)
     r = np.sqrt(x * x + y * y)
     with np.errstate(divide="ignore", invalid="ignore"):
         t1 = np.where(x > 0, 0.5 * x * x * y * np.arcsinh(y / np.where(x > 0, x, 1.0)), 0.0)
         t2 = np.where(y > 0, 0.5 * x * y * y * np.arcsinh(x / np.where(y > 0, y, 1.0)), 0.0)
-    return t1 + t2 - r**3 / 6.0
+        # (|x|^3 - r^3) / 6 = -y^2 (r^2 + r x + x^2) / (6 (r + x)), no cancellation
+        t3 = np.where(r > 0, -y * y * (r * r + r * x + x * x) / (6.0 * np.where(r > 0, r + x, 1.0)), 0.0)
+    return t1 + t2 + t3
 
 
 def _interval_pairs(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray) -> list[tuple[np.ndarray, float]]:

@@ -15,8 +15,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import argparse  # noqa: E402
 import importlib  # noqa: E402
 import pkgutil  # noqa: E402
+import re  # noqa: E402
 import sys  # noqa: E402
-from typing import Sequence  # noqa: E402
+from typing import NoReturn, Sequence  # noqa: E402
 
 from geometry.errors import InputError  # noqa: E402
 from pipelines import commands  # noqa: E402
@@ -31,9 +32,43 @@ def command_names() -> list[str]:
     )
 
 
+#: Longest error line printed; longer reasons (a pasted value, say) are cut.
+MAX_ERROR = 400
+#: A value that starts like a negative number (``-100:100:10``, ``-1e3``, ``-inf``).
+_NEGATIVE = re.compile(r"-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with its usage errors on one line: ``asymgear: error: ...``, exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        fail(f"{message} (see `{self.prog} --help`)")
+        sys.exit(2)
+
+
+def fail(message: str) -> None:
+    """Print ``asymgear: error: <message>`` as one line on stderr."""
+    text = " ".join(str(message).split())
+    if len(text) > MAX_ERROR:
+        text = text[: MAX_ERROR - 3] + "..."
+    print(f"asymgear: error: {text}", file=sys.stderr)
+
+
+def join_negative_values(argv: list[str]) -> list[str]:
+    """``--opt -100:100:10`` -> ``--opt=-100:100:10``: argparse takes a value that starts with
+    ``-`` but is not a plain number for an option."""
+    out: list[str] = []
+    for token in argv:
+        if out and out[-1].startswith("--") and "=" not in out[-1] and _NEGATIVE.match(token):
+            out[-1] = f"{out[-1]}={token}"
+        else:
+            out.append(token)
+    return out
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The parser with the subcommands registered: all, or just ``only`` (fast start-up)."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="asymgear",
         description="Asymmetric helical gear pairs: geometry, FE compliance, LTCA, mesh stiffness, "
         "meshing-in impact and nonlinear dynamics.",
@@ -46,19 +81,26 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code."""
-    argv = list(sys.argv[1:] if argv is None else argv)
+    argv = join_negative_values(list(sys.argv[1:] if argv is None else argv))
     first = argv[0] if argv else None
     parser = build_parser(first if first in command_names() else None)
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a usage error (2, already printed)
+        return int(exc.code or 0)
     try:
         return int(args.func(args) or 0)
     except CaseError as exc:
-        print(f"asymgear: error: {exc}", file=sys.stderr)
+        fail(exc)
     except CacheError as exc:
-        print(f"asymgear: error: {getattr(args, 'cache', 'cache')}: {exc}", file=sys.stderr)
+        fail(f"{getattr(args, 'cache', 'cache')}: {exc}")
     except InputError as exc:
-        where = getattr(args, "case", None) or args.command
-        print(f"asymgear: error: {where}: {exc}", file=sys.stderr)
+        fail(f"{getattr(args, 'case', None) or args.command}: {exc}")
+    except BrokenPipeError:  # the reader went away (``asymgear db list | head``): stop quietly
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - Python flushes stdout at exit
+        return 0
+    except OSError as exc:
+        fail(f"{exc.filename or args.command}: {exc.strerror or exc}")
     return 2
 
 

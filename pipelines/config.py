@@ -64,6 +64,7 @@ class Field:
     gt, ge, lt, le : bounds in the file's units (exclusive / inclusive)
     choices : allowed values for str keys
     doc : one line for README and ``asymgear keys``
+    length, max_length : exact / largest number of entries of a list (bounds apply to each)
     """
 
     kind: type
@@ -76,10 +77,24 @@ class Field:
     choices: tuple[str, ...] | None = None
     doc: str = ""
     length: int | None = None
+    max_length: int | None = None
 
     @property
     def required(self) -> bool:
         return self.default is _REQUIRED
+
+    def range_text(self) -> str:
+        """The allowed values in the file's units, e.g. ``0.1 <= x <= 100`` or ``right|left``."""
+        if self.choices is not None:
+            return "|".join(self.choices)
+        if self.kind is bool:
+            return "true|false"
+        lo = f"{self.gt:g} < " if self.gt is not None else f"{self.ge:g} <= " if self.ge is not None else ""
+        hi = f" < {self.lt:g}" if self.lt is not None else f" <= {self.le:g}" if self.le is not None else ""
+        if not lo and not hi:
+            return "any"
+        x = "each" if self.kind is list else "x"
+        return f"{lo}{x}{hi}"
 
 
 Schema = Mapping[str, Mapping[str, Field]]
@@ -142,48 +157,78 @@ class Case:
         return hashlib.sha256(text.encode()).hexdigest()
 
 
+#: Largest magnitude a number in a case file may have before any bound is checked.
+_HUGE = 1e300
+
+
+def show(value: Any) -> str:
+    """A short one-line rendering of any input value for error messages (never raises)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int) and abs(value) >= 10**16:
+        return f"an integer of about {int(abs(value).bit_length() * 0.30103) + 1} digits"
+    if isinstance(value, (int, float)):
+        return f"{value:g}"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _number(file: str, dotted: str, value: Any, what: str) -> float:
+    """``value`` as a finite float of modest magnitude, or a CaseError."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise CaseError(file, dotted, f"expected {what}, got {type(value).__name__} {show(value)}")
+    if isinstance(value, int) and abs(value) > _HUGE:
+        raise CaseError(file, dotted, f"out of range: {show(value)}")
+    number = float(value)
+    if not math.isfinite(number):
+        raise CaseError(file, dotted, f"must be finite, got {show(value)}")
+    return number
+
+
+def _check_bounds(file: str, dotted: str, spec: Field, value: float) -> None:
+    if spec.gt is not None and not value > spec.gt:
+        raise CaseError(file, dotted, f"must be > {spec.gt:g}, got {show(value)}")
+    if spec.ge is not None and not value >= spec.ge:
+        raise CaseError(file, dotted, f"must be >= {spec.ge:g}, got {show(value)}")
+    if spec.lt is not None and not value < spec.lt:
+        raise CaseError(file, dotted, f"must be < {spec.lt:g}, got {show(value)}")
+    if spec.le is not None and not value <= spec.le:
+        raise CaseError(file, dotted, f"must be <= {spec.le:g}, got {show(value)}")
+
+
 def _check_value(file: str, dotted: str, spec: Field, value: Any) -> Any:
     kind = spec.kind
     if kind is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise CaseError(file, dotted, f"expected a number, got {type(value).__name__} {value!r}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise CaseError(file, dotted, f"must be finite, got {value!r}")
+        value = _number(file, dotted, value, "a number")
     elif kind is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise CaseError(file, dotted, f"expected an integer, got {type(value).__name__} {value!r}")
+            raise CaseError(file, dotted, f"expected an integer, got {type(value).__name__} {show(value)}")
+        if abs(value) > _HUGE:
+            raise CaseError(file, dotted, f"out of range: {show(value)}")
     elif kind is bool:
         if not isinstance(value, bool):
-            raise CaseError(file, dotted, f"expected true or false, got {value!r}")
+            raise CaseError(file, dotted, f"expected true or false, got {show(value)}")
         return value
     elif kind is str:
         if not isinstance(value, str):
-            raise CaseError(file, dotted, f"expected a string, got {type(value).__name__} {value!r}")
+            raise CaseError(file, dotted, f"expected a string, got {type(value).__name__} {show(value)}")
         if spec.choices is not None and value not in spec.choices:
-            raise CaseError(file, dotted, f"must be one of {', '.join(spec.choices)}, got {value!r}")
+            raise CaseError(file, dotted, f"must be one of {', '.join(spec.choices)}, got {show(value)}")
         return value
     elif kind is list:
         if not isinstance(value, list):
             raise CaseError(file, dotted, f"expected a list of numbers, got {type(value).__name__}")
-        out = []
-        for v in value:
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise CaseError(file, dotted, f"expected a list of finite numbers, got {v!r} inside")
-            out.append(float(v))
-        if spec.length is not None and len(out) != spec.length:
-            raise CaseError(file, dotted, f"expected {spec.length} numbers, got {len(out)}")
+        if spec.length is not None and len(value) != spec.length:
+            raise CaseError(file, dotted, f"expected {spec.length} numbers, got {len(value)}")
+        if spec.max_length is not None and len(value) > spec.max_length:
+            raise CaseError(file, dotted, f"expected at most {spec.max_length} numbers, got {len(value)}")
+        out = [_number(file, dotted, v, "a list of finite numbers") for v in value]
+        for v in out:
+            _check_bounds(file, dotted, spec, v)
         return out
     else:  # pragma: no cover - schema bug
         raise TypeError(f"unsupported kind {kind}")
-    if spec.gt is not None and not value > spec.gt:
-        raise CaseError(file, dotted, f"must be > {spec.gt:g}, got {value:g}")
-    if spec.ge is not None and not value >= spec.ge:
-        raise CaseError(file, dotted, f"must be >= {spec.ge:g}, got {value:g}")
-    if spec.lt is not None and not value < spec.lt:
-        raise CaseError(file, dotted, f"must be < {spec.lt:g}, got {value:g}")
-    if spec.le is not None and not value <= spec.le:
-        raise CaseError(file, dotted, f"must be <= {spec.le:g}, got {value:g}")
+    _check_bounds(file, dotted, spec, value)
     return value
 
 
@@ -211,6 +256,8 @@ def parse_override(text: str) -> tuple[str, str, Any]:
         value = tomllib.loads(f"v = {literal.strip()}")["v"]
     except tomllib.TOMLDecodeError:
         value = literal.strip()
+    except ValueError:  # an integer literal beyond Python's digit limit
+        raise CaseError("--set", dotted, "number out of range") from None
     return section, key, value
 
 
@@ -258,6 +305,10 @@ def read_toml(path: str | Path, what: str = "case") -> dict[str, Any]:
         raise CaseError(file, "toml", f"malformed TOML: {exc}") from None
     except UnicodeDecodeError:
         raise CaseError(file, "file", "not a UTF-8 text file") from None
+    except ValueError:  # tomllib: an integer beyond Python's digit limit
+        raise CaseError(file, "toml", "a number out of range") from None
+    except OSError as exc:
+        raise CaseError(file, "file", f"cannot read: {exc.strerror or exc}") from None
 
 
 def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = (), schema: Schema | None = None) -> Case:
@@ -273,7 +324,10 @@ def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = (), sch
             raise CaseError("--set", section, f"unknown section (known: {', '.join(active)})")
         if key not in active[section]:
             raise CaseError("--set", f"{section}.{key}", "unknown key")
-        data.setdefault(section, {})[key] = value
+        table = data.setdefault(section, {})
+        if not isinstance(table, dict):
+            raise CaseError(file, section, "expected a [section] table")
+        table[key] = value
     case = validate(data, active, file)
     if schema is None:
         cross_check(case)

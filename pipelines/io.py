@@ -9,7 +9,11 @@ import tempfile
 from pathlib import Path
 from typing import Any, Mapping
 
+import math
+
 import numpy as np
+
+from geometry.errors import InputError
 
 
 def _umask_mode() -> int:
@@ -44,9 +48,31 @@ def atomic_write_text(path: str | Path, text: str) -> Path:
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
+def _non_finite(obj: Any, where: str = "") -> tuple[str, float] | None:
+    """(dotted place, value) of the first NaN or infinity in ``obj``, or None."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return where or "value", obj
+    items = obj.items() if isinstance(obj, dict) else enumerate(obj) if isinstance(obj, (list, tuple)) else ()
+    for key, value in items:
+        found = _non_finite(value, f"{where}.{key}" if where else str(key))
+        if found:
+            return found
+    return None
+
+
+def json_text(obj: Any, name: str = "result") -> str:
+    """Pretty JSON of ``obj``; an InputError rather than a NaN or Infinity in the text (a
+    non-finite number is a computation pushed outside its range, never a result)."""
+    found = _non_finite(obj)
+    if found:
+        raise InputError(name, f"{found[0]} is {found[1]}: the computation left its finite range; nothing written "
+                         "(check the scale of the inputs, e.g. dynamics.displacement_scale_um)")
+    return json.dumps(obj, indent=2, sort_keys=True)
+
+
 def atomic_write_json(path: str | Path, obj: Any) -> Path:
-    """Pretty JSON, atomically."""
-    return atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True) + "\n")
+    """Pretty JSON, atomically; never with NaN or Infinity (see :func:`json_text`)."""
+    return atomic_write_text(path, json_text(obj, Path(path).name) + "\n")
 
 
 def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:

@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-from pipelines.config import Case, CaseError, Field
+from pipelines.config import UNITS, Case, CaseError, Field, show, si_name
 from pipelines.sections import dynamics, fem, impact, ltca
 
 PAIR = {
-    "pinion_teeth": Field(int, ge=5, doc="number of pinion teeth z1"),
-    "gear_teeth": Field(int, ge=5, doc="number of gear teeth z2"),
-    "normal_module_mm": Field(float, "mm", gt=0.0, doc="normal module m_n"),
+    "pinion_teeth": Field(int, ge=5, le=1000, doc="number of pinion teeth z1"),
+    "gear_teeth": Field(int, ge=5, le=1000, doc="number of gear teeth z2"),
+    "normal_module_mm": Field(float, "mm", ge=0.1, le=100.0, doc="normal module m_n"),
     "helix_angle_deg": Field(float, "deg", ge=0.0, lt=45.0, doc="reference helix angle beta"),
-    "face_width_mm": Field(float, "mm", gt=0.0, doc="face width b"),
+    "face_width_mm": Field(float, "mm", ge=0.1, le=2000.0, doc="face width b"),
     "pinion_hand": Field(str, default="right", choices=("right", "left"), doc="pinion helix hand; the gear has the other"),
 }
 
@@ -26,33 +26,33 @@ RACK = {
 }
 
 MATERIAL = {
-    "youngs_modulus_GPa": Field(float, "GPa", default=206.0, gt=0.0, doc="Young's modulus E (both gears)"),
+    "youngs_modulus_GPa": Field(float, "GPa", default=206.0, ge=1.0, le=1000.0, doc="Young's modulus E (both gears)"),
     "poisson_ratio": Field(float, default=0.3, gt=-1.0, lt=0.5, doc="Poisson's ratio nu"),
-    "density_kg_per_m3": Field(float, "kg_per_m3", default=7850.0, gt=0.0, doc="density rho"),
+    "density_kg_per_m3": Field(float, "kg_per_m3", default=7850.0, ge=100.0, le=25000.0, doc="density rho"),
 }
 
 OPERATING = {
-    "pinion_torque_Nm": Field(float, "Nm", default=100.0, gt=0.0, doc="pinion (input) torque T_M"),
-    "pinion_speed_rpm": Field(float, "rpm", default=10000.0, gt=0.0, doc="pinion speed n"),
+    "pinion_torque_Nm": Field(float, "Nm", default=100.0, ge=1e-6, le=1e7, doc="pinion (input) torque T_M"),
+    "pinion_speed_rpm": Field(float, "rpm", default=10000.0, ge=1.0, le=200000.0, doc="pinion speed n"),
 }
 
 BODIES = {
-    "pinion_hub_radius_mm": Field(float, "mm", gt=0.0, doc="pinion bore/hub radius r_h1: FE support and Eq. 4"),
-    "gear_hub_radius_mm": Field(float, "mm", gt=0.0, doc="gear bore/hub radius r_h2: FE support and Eq. 4"),
-    "pinion_rim_thickness_mm": Field(float, "mm", default=0.0, ge=0.0, doc="rim below the root circle; 0 = solid body down to the hub"),
-    "gear_rim_thickness_mm": Field(float, "mm", default=0.0, ge=0.0, doc="rim below the root circle; 0 = solid body down to the hub"),
+    "pinion_hub_radius_mm": Field(float, "mm", gt=0.0, le=5000.0, doc="pinion bore/hub radius r_h1: FE support and Eq. 4"),
+    "gear_hub_radius_mm": Field(float, "mm", gt=0.0, le=5000.0, doc="gear bore/hub radius r_h2: FE support and Eq. 4"),
+    "pinion_rim_thickness_mm": Field(float, "mm", default=0.0, ge=0.0, le=5000.0, doc="rim below the root circle; 0 = solid body down to the hub"),
+    "gear_rim_thickness_mm": Field(float, "mm", default=0.0, ge=0.0, le=5000.0, doc="rim below the root circle; 0 = solid body down to the hub"),
 }
 
 SUPPORTS = {
-    "pinion_radial_stiffness_N_per_m": Field(float, "N_per_m", default=1.831e9, gt=0.0, doc="K_x1 = K_y1 (Table 1)"),
-    "pinion_axial_stiffness_N_per_m": Field(float, "N_per_m", default=3.662e8, gt=0.0, doc="K_z1 (Table 1)"),
-    "gear_radial_stiffness_N_per_m": Field(float, "N_per_m", default=2.458e9, gt=0.0, doc="K_x2 = K_y2 (Table 1)"),
-    "gear_axial_stiffness_N_per_m": Field(float, "N_per_m", default=4.085e8, gt=0.0, doc="K_z2 (Table 1)"),
+    "pinion_radial_stiffness_N_per_m": Field(float, "N_per_m", default=1.831e9, ge=1e4, le=1e13, doc="K_x1 = K_y1 (Table 1)"),
+    "pinion_axial_stiffness_N_per_m": Field(float, "N_per_m", default=3.662e8, ge=1e4, le=1e13, doc="K_z1 (Table 1)"),
+    "gear_radial_stiffness_N_per_m": Field(float, "N_per_m", default=2.458e9, ge=1e4, le=1e13, doc="K_x2 = K_y2 (Table 1)"),
+    "gear_axial_stiffness_N_per_m": Field(float, "N_per_m", default=4.085e8, ge=1e4, le=1e13, doc="K_z2 (Table 1)"),
     "damping_ratio": Field(float, default=0.1, ge=0.0, lt=1.0, doc="support damping ratio, c = 2 xi sqrt(k m)"),
 }
 
 GEOMETRY = {
-    "min_tip_thickness_coefficient": Field(float, default=0.2, ge=0.0, doc="smallest allowed transverse tip land (x m_n)"),
+    "min_tip_thickness_coefficient": Field(float, default=0.2, ge=0.0, le=1.0, doc="smallest allowed transverse tip land (x m_n)"),
     "profile_points": Field(int, default=120, ge=10, le=5000, doc="points per involute flank in generated profiles"),
     "fillet_points": Field(int, default=40, ge=5, le=2000, doc="points per trochoid fillet in generated profiles"),
     "solid_involute_points": Field(int, default=16, ge=4, le=1000, doc="points per involute flank in the STL/STEP solids"),
@@ -75,8 +75,41 @@ SCHEMA = {
 }
 
 
+#: Keys bounded by the normal module as well: dotted key -> largest |value| / m_n (and the
+#: smallest, for the face width). Beyond these a value is a unit typed wrong (metres as mm,
+#: mm as um) or a design no gear is made to: 1 m of relief on a 2 mm module, say.
+MODULE_LIMITS: dict[str, tuple[float, float]] = {
+    "pair.face_width_mm": (1.0, 200.0),
+    **{f"ltca.{k}": (0.0, 0.05) for k in ltca.SECTION if k.endswith("_relief_um")},
+    **{f"ltca.{k}": (0.0, 5.0) for k in ltca.SECTION if k.endswith("_relief_length_mm")},
+    "ltca.crowning_um": (0.0, 0.05),
+    "ltca.helix_slope_um": (0.0, 0.05),
+    "ltca.pitch_deviation_um": (0.0, 0.05),
+    "dynamics.backlash_um": (0.0, 0.5),
+    "dynamics.pinion_installation_error_um": (0.0, 0.5),
+    "dynamics.gear_installation_error_um": (0.0, 0.5),
+}
+
+
+def module_limit_text(dotted: str) -> str:
+    """``MODULE_LIMITS`` of ``dotted`` as text ('' when it has none)."""
+    if dotted not in MODULE_LIMITS:
+        return ""
+    lo, hi = MODULE_LIMITS[dotted]
+    return f"{lo:g} m_n <= |x| <= {hi:g} m_n" if lo else f"|x| <= {hi:g} m_n"
+
+
 def cross_check(case: Case) -> None:
     """Checks that involve several keys (the geometry stage checks the rest)."""
     r = case.raw["rack"]
     if r["dedendum_coefficient"] <= r["addendum_coefficient"]:
         raise CaseError(case.path, "rack.dedendum_coefficient", "must exceed rack.addendum_coefficient (no root clearance)")
+    m_n = case.pair.normal_module
+    for dotted, (lo, hi) in MODULE_LIMITS.items():
+        section, key = dotted.split(".")
+        spec = SCHEMA[section][key]
+        values = getattr(case, section).as_dict()[si_name(key, spec.unit)]
+        for v in values if isinstance(values, list) else [values]:
+            if not lo * m_n <= abs(v) <= hi * m_n * (1 + 1e-12):
+                raise CaseError(case.path, dotted, f"must be {module_limit_text(dotted)} (m_n = {m_n * 1e3:g} mm), "
+                                f"got {show(v / UNITS[spec.unit])}")

@@ -12,6 +12,7 @@ from typing import Any, Callable
 import numpy as np
 
 from pipelines.config import Case, load_case
+from pipelines.io import json_text
 
 DEFAULT_RUNS = "runs"
 DEFAULT_CACHE = os.path.join(".asymgear", "cache.sqlite")
@@ -53,8 +54,7 @@ def to_jsonable(obj: Any) -> Any:
 
 def emit_json(obj: Any) -> None:
     """Print ``obj`` (numpy values allowed) as JSON on stdout."""
-    json.dump(to_jsonable(obj), sys.stdout, indent=2, sort_keys=True)
-    sys.stdout.write("\n")
+    sys.stdout.write(json_text(to_jsonable(obj)) + "\n")
 
 
 class StageContext:

@@ -1,23 +1,30 @@
-"""``asymgear keys``: every case-file key with its unit, default and meaning."""
+"""``asymgear keys``: every case-file key with its unit, default, allowed range and meaning."""
 
 from __future__ import annotations
 
 import argparse
 
 from pipelines.config import Field
-from pipelines.schema import SCHEMA
+from pipelines.schema import SCHEMA, module_limit_text
 
 
 def _default(spec: Field) -> str:
     return "required" if spec.required else repr(spec.default).replace("'", '"')
 
 
+def allowed(section: str, key: str) -> str:
+    """The range a key allows, in its own unit (and relative to the module where bounded so)."""
+    spec = SCHEMA[section][key]
+    relative = module_limit_text(f"{section}.{key}")
+    return spec.range_text() + (f"; {relative}" if relative else "")
+
+
 def markdown_table() -> str:
     """The schema as a Markdown table (README's case-file reference is this text)."""
-    lines = ["| key | default | meaning |", "| --- | --- | --- |"]
+    lines = ["| key | default | allowed | meaning |", "| --- | --- | --- | --- |"]
     for section, fields in SCHEMA.items():
         for key, spec in fields.items():
-            lines.append(f"| `{section}.{key}` | {_default(spec)} | {spec.doc} |")
+            lines.append(f"| `{section}.{key}` | {_default(spec)} | {allowed(section, key).replace('|', chr(92) + '|')} | {spec.doc} |")
     return "\n".join(lines)
 
 
@@ -28,11 +35,11 @@ def _run(args: argparse.Namespace) -> int:
     for section, fields in SCHEMA.items():
         print(f"[{section}]")
         for key, spec in fields.items():
-            print(f"  {key:<40} {_default(spec):<14} {spec.doc}")
+            print(f"  {key:<38} {_default(spec):<16} {allowed(section, key):<40} {spec.doc}")
     return 0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("keys", help="list every case-file key, its default and meaning")
+    p = sub.add_parser("keys", help="list every case-file key, its default, allowed range and meaning")
     p.add_argument("--markdown", action="store_true", help="print a Markdown table")
     p.set_defaults(func=_run)

@@ -214,22 +214,17 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
+    if args.positions is not None:  # validated like the key
+        args.overrides.append(f"ltca.positions={args.positions}")
     case = common.load(args)
-    return common.report(args, run_ltca(case, common.StageContext.from_args(args), args.positions), lambda out: (
+    return common.report(args, run_ltca(case, common.StageContext.from_args(args)), lambda out: (
         f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m "
         f"over {out['positions']} positions ({out['source']}); TE loaded {np.mean(out['te_loaded_um']):.3f} um"
     ))
 
 
-def _positive(text: str) -> int:
-    value = int(text)
-    if value < 2:
-        raise argparse.ArgumentTypeError("must be >= 2")
-    return value
-
-
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("ltca", help="loaded tooth contact analysis: K_m, load sharing, TE over one mesh period")
     common.add_case_arguments(p)
-    p.add_argument("--positions", type=_positive, default=None, metavar="N", help="mesh positions (default: [ltca] positions)")
+    p.add_argument("--positions", type=int, default=None, metavar="N", help="mesh positions (overrides ltca.positions)")
     p.set_defaults(func=_run)

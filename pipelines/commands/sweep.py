@@ -1,4 +1,5 @@
-"""``asymgear sweep CASE --speed-rpm START:STOP:STEP``: the response over a speed range.
+"""``asymgear sweep CASE [--speed-rpm START:STOP:STEP]``: the response over a speed range
+(default: ``[dynamics] sweep_speeds_rpm``).
 
 All speeds run as one batch in parallel (numba prange). The impact force scales with the
 speed (Eq. 9: F_s is proportional to the impact velocity); its duration does not.
@@ -22,6 +23,8 @@ from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
 
 RPM = math.pi / 30.0
+#: Most speeds one sweep runs (all are held in memory at once).
+MAX_SPEEDS = 2000
 
 
 def parse_speeds(text: str) -> list[float]:
@@ -36,10 +39,15 @@ def parse_speeds(text: str) -> list[float]:
 
 
 def speed_grid(start: float, stop: float, step: float) -> np.ndarray:
-    """Speeds start, start + step, ... <= stop (stop included when on the grid), any unit."""
+    """Speeds start, start + step, ... <= stop (stop included when on the grid), any unit;
+    at most :data:`MAX_SPEEDS` of them."""
     if not (math.isfinite(start + stop + step) and 0.0 < start <= stop and step > 0.0):
         raise InputError("dynamics.sweep_speeds_rpm", f"need 0 < START <= STOP and STEP > 0, got {start:g}:{stop:g}:{step:g}")
-    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    count = (stop - start) / step
+    if not count < MAX_SPEEDS:
+        raise InputError("dynamics.sweep_speeds_rpm", f"{start:g}:{stop:g}:{step:g} gives {count + 1:.3g} speeds, more than {MAX_SPEEDS}: "
+                         "raise STEP or narrow START:STOP")
+    n = int(math.floor(count + 1e-9)) + 1
     return start + step * np.arange(n)
 
 
@@ -89,8 +97,9 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    start, stop, step = parse_speeds(args.speed_rpm)
-    args.overrides.append(f"dynamics.sweep_speeds_rpm=[{start!r}, {stop!r}, {step!r}]")
+    if args.speed_rpm is not None:
+        start, stop, step = parse_speeds(args.speed_rpm)
+        args.overrides.append(f"dynamics.sweep_speeds_rpm=[{start!r}, {stop!r}, {step!r}]")
     if args.periods is not None:
         args.overrides.append(f"dynamics.sweep_periods={args.periods}")
     if args.no_impact:
@@ -108,7 +117,7 @@ def _run(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("sweep", help="dynamic response over a speed range: bifurcation diagram, dynamic factor")
     common.add_case_arguments(p)
-    p.add_argument("--speed-rpm", required=True, metavar="START:STOP:STEP", help="pinion speeds, rpm")
+    p.add_argument("--speed-rpm", metavar="START:STOP:STEP", help="pinion speeds, rpm (default: dynamics.sweep_speeds_rpm)")
     p.add_argument("--periods", type=int, metavar="N", help="mesh periods per speed (overrides dynamics.sweep_periods)")
     p.add_argument("--no-impact", action="store_true", help="leave out the meshing-in impact pulse")
     p.set_defaults(func=_run)

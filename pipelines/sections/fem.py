@@ -4,7 +4,7 @@ from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
 from pipelines.config import Field
 
 SECTION: dict[str, Field] = {
-    "refinement": Field(float, default=1.0, gt=0.0, le=4.0, doc="mesh density: every element size is divided by it (1 = default, converged mesh)"),
+    "refinement": Field(float, default=1.0, ge=0.25, le=4.0, doc="mesh density: every element size is divided by it (1 = default, converged mesh)"),
     "element": Field(str, default="hex", choices=MESH_KINDS, doc="hex: 20-node hexahedra in twisted layers; tet: 10-node tetrahedra"),
     "solver": Field(str, default="auto", choices=SOLVER_CHOICES, doc="sparse direct solver; auto = PARDISO where pypardiso imports, else SuperLU"),
     "profile_points": Field(int, default=12, ge=2, le=40, doc="grid points along the drive flank, form radius .. tip (tile centres, equal roll steps)"),

@@ -9,7 +9,7 @@ from pipelines.config import Field
 
 _RELIEFS = {
     f"{gear}_{where}_relief{suffix}": Field(
-        float, unit, default=0.0, ge=0.0,
+        float, unit, default=0.0, ge=0.0, le=10000.0 if unit == "um" else 500.0,
         doc=f"{gear} {where} relief {what}" + (" along the line of action" if unit == "mm" else ""),
     )
     for gear in ("pinion", "gear")
@@ -24,10 +24,10 @@ SECTION: dict[str, Field] = {
     "harmonics": Field(int, default=3, ge=0, le=64, doc="Fourier harmonics of the stiffness fit (capped at (positions - 1) // 2)"),
     "relief_shape": Field(str, default="linear", choices=("linear", "parabolic"), doc="shape of tip and root reliefs"),
     **_RELIEFS,
-    "crowning_um": Field(float, "um", default=0.0, ge=0.0, doc="lead crowning C_beta: (2 z / b)^2 C_beta"),
-    "helix_slope_um": Field(float, "um", default=0.0, doc="helix slope deviation / misalignment f_Hbeta: f z / b"),
+    "crowning_um": Field(float, "um", default=0.0, ge=0.0, le=10000.0, doc="lead crowning C_beta: (2 z / b)^2 C_beta"),
+    "helix_slope_um": Field(float, "um", default=0.0, ge=-10000.0, le=10000.0, doc="helix slope deviation / misalignment f_Hbeta: f z / b"),
     "pitch_deviation_um": Field(
-        list, "um", default=[],
+        list, "um", default=[], ge=-10000.0, le=10000.0, max_length=16,
         doc="extra gap of engaged pair k (k = 0 the pair entering mesh, then older pairs); missing entries 0",
     ),
 }
