@@ -92,8 +92,8 @@ def _facet_fields(
     )
     if not direct:
         fb = FacetBasis(mesh, basis.elem, facets=facets, intorder=intorder)
-        phis = [phi[0].value for phi in fb.basis]
-        return fb.global_coordinates().value, fb.normals.value, fb.dx, phis, fb.element_dofs
+        phis = [np.array(phi[0]) for phi in fb.basis]
+        return np.array(fb.global_coordinates()), np.array(fb.normals), fb.dx, phis, fb.element_dofs
     find = mesh.normalize_facets(facets)
     tind = mesh.f2t[0, find]
     if np.any(mesh.f2t[1, find] != -1):
@@ -117,6 +117,6 @@ def _facet_fields(
     if not err <= 1e-10 * scale:
         raise RuntimeError(f"facet Gauss points off their element faces by {err:.3g} m")
     normals = mapping.normals(Y, tind, find, mesh.t2f)
-    phis = [basis.elem.gbasis(mapping, Y, j, tind=tind)[0].value for j in range(basis.Nbfun)]
+    phis = [np.array(basis.elem.gbasis(mapping, Y, j, tind=tind)[0]) for j in range(basis.Nbfun)]
     dx = np.abs(mapping.detDG(X, find=find)) * np.broadcast_to(W, (len(find), W.shape[-1]))
     return x, normals, dx, phis, basis.element_dofs[:, tind]

@@ -41,5 +41,5 @@ def tip_round(centre: np.ndarray, radius: float, helix_angle: float, theta: np.n
     a, b = radius / np.cos(helix_angle), radius
     c, s = np.cos(theta), np.sin(theta)
     pts = centre + np.stack([a * c, b * s], axis=-1)
-    nrm = np.stack([c / a, s / b], axis=-1)
+    nrm = np.stack([c * np.cos(helix_angle), s], axis=-1)  # (c / a, s / b) times b: defined for radius 0 too
     return pts, nrm / np.linalg.norm(nrm, axis=-1, keepdims=True)

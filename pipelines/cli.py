@@ -97,7 +97,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as exc:
         fail(f"{getattr(args, 'case', None) or args.command}: {exc}")
     except BrokenPipeError:  # the reader went away (``asymgear db list | head``): stop quietly
-        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - Python flushes stdout at exit
+        try:  # and keep the flush at exit from failing again
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):  # no file descriptor (in-process use)
+            pass
         return 0
     except OSError as exc:
         fail(f"{exc.filename or args.command}: {exc.strerror or exc}")

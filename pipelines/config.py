@@ -167,7 +167,9 @@ def show(value: Any) -> str:
         return "true" if value else "false"
     if isinstance(value, int) and abs(value) >= 10**16:
         return f"an integer of about {int(abs(value).bit_length() * 0.30103) + 1} digits"
-    if isinstance(value, (int, float)):
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
         return f"{value:g}"
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."

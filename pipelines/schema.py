@@ -55,9 +55,9 @@ GEOMETRY = {
     "min_tip_thickness_coefficient": Field(float, default=0.2, ge=0.0, le=1.0, doc="smallest allowed transverse tip land (x m_n)"),
     "profile_points": Field(int, default=120, ge=10, le=5000, doc="points per involute flank in generated profiles"),
     "fillet_points": Field(int, default=40, ge=5, le=2000, doc="points per trochoid fillet in generated profiles"),
-    "solid_involute_points": Field(int, default=16, ge=4, le=1000, doc="points per involute flank in the STL/STEP solids"),
-    "solid_fillet_points": Field(int, default=8, ge=3, le=500, doc="points per fillet in the STL/STEP solids"),
-    "solid_axial_layers": Field(int, default=11, ge=2, le=500, doc="sections along the face width in the STL solid"),
+    "solid_involute_points": Field(int, default=16, ge=4, le=200, doc="points per involute flank in the STL/STEP solids"),
+    "solid_fillet_points": Field(int, default=8, ge=3, le=100, doc="points per fillet in the STL/STEP solids"),
+    "solid_axial_layers": Field(int, default=11, ge=2, le=200, doc="sections along the face width in the STL solid"),
 }
 
 SCHEMA = {

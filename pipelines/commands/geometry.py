@@ -16,6 +16,7 @@ import numpy as np
 
 from geometry import LABELS, PairGeometry, build_pair
 from geometry.cad import step_bytes
+from geometry.errors import InputError
 from geometry.gear import SIDES, GearGeometry
 from geometry.pair import mesh_rotations, place
 from geometry.solid import solid_mesh, stl_bytes
@@ -131,9 +132,30 @@ def mesh_png(pair: PairGeometry, n_involute: int, n_fillet: int, teeth_each_side
     return buf.getvalue()
 
 
+#: Most outline points of one STEP solid (teeth x points per tooth): the OCC export grows
+#: faster than linearly (about 4 min at 150 000 points).
+MAX_STEP_POINTS = 25_000
+#: Most vertices of one STL solid (outline points x axial layers): about 1 GB at 2e6.
+MAX_STL_VERTICES = 500_000
+
+
+def check_solid_size(case: Case) -> None:
+    """InputError before building solids beyond :data:`MAX_STEP_POINTS` / :data:`MAX_STL_VERTICES`."""
+    cfg = case.geometry
+    per_tooth = 2 * (cfg.solid_involute_points + cfg.solid_fillet_points)
+    points = max(case.pair.pinion_teeth, case.pair.gear_teeth) * per_tooth
+    if points > MAX_STEP_POINTS:
+        raise InputError("geometry.solid_involute_points", f"{points} outline points per solid, more than {MAX_STEP_POINTS}: "
+                         "lower geometry.solid_involute_points and geometry.solid_fillet_points")
+    if points * cfg.solid_axial_layers > MAX_STL_VERTICES:
+        raise InputError("geometry.solid_axial_layers", f"{points * cfg.solid_axial_layers} STL vertices per solid, more than "
+                         f"{MAX_STL_VERTICES}: lower geometry.solid_axial_layers")
+
+
 def write_outputs(case: Case, pair: PairGeometry, out: Path) -> dict[str, Any]:
     """Write profiles, solids, PNG and summary.json into ``out``; return the summary with file names."""
     cfg = case.geometry
+    check_solid_size(case)
     files = []
     for g in (pair.pinion, pair.gear):
         files.append(atomic_write_text(out / f"{g.name}_profile.csv", profile_csv(g, cfg.profile_points, cfg.fillet_points)))
