@@ -11,7 +11,8 @@ The normal of the contact (the direction of the force of the pinion on the gear)
 
 with the *base* helix angle ``beta_b`` (DESIGN.md, not the reference helix angle of
 Eqs. 11-13), ``zeta`` the angle of the transverse line of action from +x and ``s`` = +1 for a
-right-hand pinion, -1 for a left-hand one. Eq. (11) in this frame:
+right-hand pinion, -1 for a left-hand one (ISO 1122 hands: n is then the outward normal of
+the pinion's drive flank helicoid, tests/test_mesh_geometry.py). Eq. (11) in this frame:
 
     delta_12 = cos(beta_b) (r_b1 phi_1 - r_b2 phi_2) + n . (u_1 - u_2 + Delta_1 - Delta_2),
 

@@ -132,8 +132,13 @@ class GearGeometry:
 
     @property
     def twist_rate(self) -> float:
-        """Rotation about +z per axial metre of the helix, rad/m (-tan(beta)/r for a right hand)."""
-        sign = -1.0 if self.hand == "right" else 1.0
+        """Rotation about +z per axial metre of the helix, rad/m: +tan(beta)/r for a right hand.
+
+        ISO 1122-1 / AGMA 1012: a right-hand helix winds clockwise as it moves away from an
+        observer looking along the axis, i.e. counter-clockwise about +z as z grows (a
+        right-handed screw); a left hand winds the other way.
+        """
+        sign = 1.0 if self.hand == "right" else -1.0
         return sign * math.tan(self.helix_angle) / self.pitch_radius
 
     def sweep(self, points: np.ndarray, axial: np.ndarray) -> np.ndarray:

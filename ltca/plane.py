@@ -39,8 +39,8 @@ class PlaneOfAction:
     base_helix_angle : rad, beta_b (0 for spur)
     face_width : m
     pinion_teeth : z1
-    helix_sign : +1 (right-hand pinion) or -1: a line's z = +b/2 end is its most advanced
-        point for +1, its least advanced for -1
+    helix_sign : +1 (left-hand pinion) or -1 (right-hand, ISO 1122): a line's z = +b/2 end
+        is its most advanced point for +1, its least advanced for -1
     """
 
     pinion_base_radius: float
@@ -118,7 +118,7 @@ def plane_of_action(pair: PairGeometry) -> PlaneOfAction:
         base_helix_angle=p.base_helix_angle_drive,
         face_width=p.face_width,
         pinion_teeth=p.teeth,
-        helix_sign=1 if p.hand == "right" else -1,
+        helix_sign=1 if p.hand == "left" else -1,
     )
 
 

@@ -267,10 +267,15 @@ def test_surface_normals_and_base_helix(asym) -> None:
             # involute helicoid: the normal is inclined to the transverse plane by the base helix angle
             beta_b = getattr(g, f"base_helix_angle_{side}")
             assert np.allclose(np.abs(nrm[..., 2]), math.sin(beta_b), rtol=1e-12)
-            # the helix turns the section by -z tan(beta)/r for a right hand
+            # the helix turns the section by b tan(beta) / r over the face width
             turn = np.arctan2(pts[0, -1, 1], pts[0, -1, 0]) - np.arctan2(pts[0, 0, 1], pts[0, 0, 0])
-            sign = -1 if g.hand == "right" else 1
-            assert turn == pytest.approx(sign * g.face_width * math.tan(g.helix_angle) / g.pitch_radius, rel=1e-12)
+            assert abs(turn) == pytest.approx(g.face_width * math.tan(g.helix_angle) / g.pitch_radius, rel=1e-12)
+            # ISO 1122-1 / AGMA 1012: a right-hand helix winds clockwise as it moves away from an
+            # observer looking along the axis. Seen from z = -inf towards +z the plane is mirrored
+            # (x -> -x), so the angle that observer sees is atan2(y, -x); clockwise = decreasing.
+            seen = np.unwrap(np.arctan2(pts[0, :, 1], -pts[0, :, 0]))
+            assert np.all(np.diff(seen) < 0) == (g.hand == "right")
+            assert np.all(np.diff(seen) > 0) == (g.hand == "left")
 
 
 def _polar_integrals(chain: np.ndarray, inner: float) -> tuple[float, float]:

@@ -26,6 +26,7 @@ def report_lines(info: dict[str, Any]) -> list[str]:
         f"total contact ratio        {_flank_text(info['total_contact_ratio'], '.4f')}",
         f"path of contact            {_flank_text(info['path_of_contact_mm'], '.4f')} mm",
         f"tip clearance              {info['tip_clearance_mm']:.4f} mm",
+        "helix hand                 as ISO 1122-1 / AGMA 1012: a right hand winds clockwise moving away from the observer",
     ]
     for name in ("pinion", "gear"):
         g = info[name]
