@@ -9,7 +9,7 @@ The normal of the contact (the direction of the force of the pinion on the gear)
 
     n = (cos(beta_b) cos(zeta), cos(beta_b) sin(zeta), s sin(beta_b)),
 
-with the *base* helix angle ``beta_b`` (DESIGN.md, not the reference helix angle of
+with the *base* helix angle ``beta_b`` (docs/decisions.md, not the reference helix angle of
 Eqs. 11-13), ``zeta`` the angle of the transverse line of action from +x and ``s`` = +1 for a
 right-hand pinion, -1 for a left-hand one (ISO 1122 hands: n is then the outward normal of
 the pinion's drive flank helicoid, tests/test_mesh_geometry.py). Eq. (11) in this frame:

@@ -87,10 +87,24 @@ def test_compliance_record_round_trip(small_run) -> None:
 
 
 def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
-    """The far field converges where the raw FE tile compliance does not (much) less."""
-    fine = compliance(pinion, FemSettings(**{**SMALL.__dict__, "refinement": 0.8}), E, NU)
-    a, b = small_run.compliance.diagonal(), fine.compliance.diagonal()
+    """The near field taken out of the FE tile compliance is the analytic half-space of the
+    tiles: identical on a finer FE mesh, so the split adds no mesh dependence, and the far
+    field left (FE minus near field) changes little under refinement.
+
+    Measured (refinement 0.5 -> 0.8, 32514 -> 86910 dofs, inner grid points): far field
+    1.6 %, raw FE tile compliance 0.5 %; both change by the same m/N, the half-space part
+    being exact. (With 9x smaller tiles, 12 x 12 instead of 4 x 4 on the 0.5 mesh, the far
+    field changes by 30-40 %: this coarse mesh does not resolve such tiles.)
+    """
+    settings = FemSettings(**{**SMALL.__dict__, "refinement": 0.8})
+    fine = compliance(pinion, settings, E, NU)
     assert fine.dofs > 1.3 * small_run.dofs
+    near = [fc._near_field(pinion, sector_mesh(pinion, s)[1], E, NU) for s in (SMALL, settings)]
+    np.testing.assert_array_equal(near[0], near[1])
+    k0 = list(fine.compliance.offsets).index(0)
+    raw = [r.compliance.matrix[k0] + n for r, n in zip((small_run, fine), near)]
+    assert np.median(np.diag(near[0]) / np.diag(raw[0])) > 0.5  # the near field is most of a tile's compliance
+    a, b = small_run.compliance.diagonal(), fine.compliance.diagonal()
     inner = (slice(None, -1), slice(1, -1))  # away from the tip and the face ends
     assert np.abs(a[inner] / b[inner] - 1).max() < 0.03
 

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from ltca.iso6336 import method_b
 from ltca.plane import plane_of_action
 from ltca.result import StiffnessFit
 from ltca.synthetic import exponential_compliance
@@ -59,7 +61,15 @@ def test_ltca_and_stiffness_commands(tmp_path: Path, capsys: pytest.CaptureFixtu
     st = _json(capsys, ["stiffness", *common_args, *fast])
     assert KEYS <= set(st) and st["positions"] == 8
     assert st["fit_error"]["dense_positions"] == 64 and st["fit_error"]["max_rel"] < 0.2
-    assert 0.3 < st["iso6336"]["ratio_mean_K_m_to_c_gamma_alpha"] < 3.0
+    # the ISO 6336-1 method B figures are those of this pair (inputs wired from the case, not
+    # other defaults), and the ratio is the LTCA mean over them (the synthetic FE gives the
+    # ratio itself no meaning: only its construction is tested here)
+    geo = geometry_stage.result(load_case(CASE))
+    p = geo.pinion
+    ref = method_b(p.teeth, geo.gear.teeth, 0.0, 0.0, p.helix_angle, p.base_helix_angle_drive, math.radians(20.0), 1.25,
+                   geo.transverse_contact_ratio["drive"], p.face_width, 100.0 / p.pitch_radius / p.face_width)
+    assert st["iso6336"]["mesh_N_per_m"] == pytest.approx(ref.mesh_total, rel=1e-12)
+    assert st["iso6336"]["ratio_mean_K_m_to_c_gamma_alpha"] == pytest.approx(st["mean_N_per_m"] / ref.mesh_total, rel=1e-12)
     assert (tmp_path / "runs" / "paper_symmetric_20" / "stiffness" / "mesh_stiffness.png").stat().st_size > 0
 
     case = load_case(CASE, ["ltca.axial_points=12", "ltca.dense_positions=64"])
