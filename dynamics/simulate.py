@@ -85,6 +85,13 @@ def _check_periods(periods: int) -> None:
         raise InputError("dynamics.periods", f"must be >= 1, got {periods}")
 
 
+def _check_finite(poincare: np.ndarray, stats: np.ndarray) -> None:
+    """InputError when the integration left the finite numbers (a diverging response)."""
+    if not (np.all(np.isfinite(poincare)) and np.all(np.isfinite(stats))):
+        raise InputError("dynamics", "the response diverged to infinity or NaN: check the supports, damping, backlash and "
+                         "the impact force, or raise dynamics.steps_per_natural_period")
+
+
 def _check_size(d: Discrete, periods: int) -> None:
     """InputError before allocating a history beyond :data:`MAX_NODES`."""
     nodes = periods * d.grid.steps + 1
@@ -122,6 +129,7 @@ def simulate(system: System, speed: float, periods: int, numerics: Numerics = Nu
     stats = np.empty((periods, len(integrate.STATS)))
     hist = np.empty((periods * d.grid.steps + 1, 3))
     integrate.run(x, v, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), d.grid.h, d.node, d.mid, periods, 0, poincare, stats, hist)
+    _check_finite(poincare, stats)
     return _response(system, numerics, d, periods, hist, poincare, stats)
 
 
@@ -212,6 +220,7 @@ def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics =
     poincare = np.empty((m, periods, 2))
     stats = np.empty((m, periods, len(integrate.STATS)))
     integrate.run_batch(x0, v0, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), steps, h, node, mid, periods, poincare, stats, numba.get_num_threads())
+    _check_finite(poincare, stats)
     return Sweep(
         speeds=speeds,
         poincare=_poincare_si(poincare, system, numerics),

@@ -26,7 +26,7 @@ def test_paper_cases_load_in_si() -> None:
 def test_override_is_validated() -> None:
     case = load_case(CASES / "paper_symmetric_20.toml", ["operating.pinion_torque_Nm=250"])
     assert case.operating.pinion_torque == 250.0
-    with pytest.raises(CaseError, match="operating.pinion_torque_Nm: must be > 0"):
+    with pytest.raises(CaseError, match="operating.pinion_torque_Nm: must be >= 1e-06"):
         load_case(CASES / "paper_symmetric_20.toml", ["operating.pinion_torque_Nm=-1"])
 
 
@@ -43,7 +43,7 @@ def _write(tmp_path: Path, text: str) -> Path:
         (lambda s: s.replace("[pair]", "[pair]\nbogus_mm = 1.0"), "pair.bogus_mm: unknown key"),
         (lambda s: s.replace("pinion_teeth = 26\n", ""), "pair.pinion_teeth: missing required key"),
         (lambda s: s.replace("pinion_teeth = 26", 'pinion_teeth = "x"'), "pair.pinion_teeth: expected an integer"),
-        (lambda s: s.replace("face_width_mm = 30.0", "face_width_mm = -3.0"), "pair.face_width_mm: must be > 0"),
+        (lambda s: s.replace("face_width_mm = 30.0", "face_width_mm = -3.0"), "pair.face_width_mm: must be >= 0.1"),
         (lambda s: s + "\n[nonsense]\n", "nonsense: unknown section"),
         (lambda s: s.replace("[pair]", "[pair"), "toml: malformed TOML"),
         (lambda s: s.replace("dedendum_coefficient = 1.25", "dedendum_coefficient = 0.9"), "rack.dedendum_coefficient: must exceed"),

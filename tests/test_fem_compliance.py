@@ -204,5 +204,5 @@ def test_flank_quadrature_on_thin_elements() -> None:
         except Exception:
             assert group == "drive_flank_0"  # the facet set the Newton inverse fails on
             continue
-        assert np.allclose(q.points, fb.global_coordinates().value.reshape(3, -1).T, rtol=0.0, atol=1e-15)
-        assert np.allclose(q.normals, fb.normals.value.reshape(3, -1).T, rtol=0.0, atol=1e-10)
+        assert np.allclose(q.points, np.array(fb.global_coordinates()).reshape(3, -1).T, rtol=0.0, atol=1e-15)
+        assert np.allclose(q.normals, np.array(fb.normals).reshape(3, -1).T, rtol=0.0, atol=1e-10)
