@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dynamics.impact import Pulse
 from dynamics.model import System, fourier, harmonics, modes, state_matrix
 from geometry.errors import InputError
 
@@ -89,8 +90,7 @@ class Discrete:
     scaled : Eq. (15) coefficients; grid : one period's steps
     node : (4, S + 1) excitation at the nodes, rows (kappa, e, de/dt_bar, fx)
     mid : (4, S) the same at the step midpoints
-    mesh_frequency : Hz; impact_force : peak F_s used at this speed, N (0 without impact)
-    pulse : (start, width) of the impact pulse in mesh periods, or None
+    mesh_frequency : Hz; impact : the impact pulse at this speed (dynamics.impact.Pulse) or None
     """
 
     scaled: Scaled
@@ -98,8 +98,17 @@ class Discrete:
     node: np.ndarray
     mid: np.ndarray
     mesh_frequency: float
-    impact_force: float
-    pulse: tuple[float, float] | None
+    impact: Pulse | None
+
+    @property
+    def impact_force(self) -> float:
+        """Peak of the impact pulse at this speed, N (0 without impact)."""
+        return 0.0 if self.impact is None else self.impact.peak
+
+    @property
+    def pulse(self) -> tuple[float, float] | None:
+        """(start, width) of the impact pulse in mesh periods, or None."""
+        return None if self.impact is None else (self.impact.start, self.impact.width)
 
 
 def scale(system: System, numerics: Numerics) -> Scaled:
@@ -124,14 +133,12 @@ def mesh_frequency(system: System, speed: float) -> float:
     return system.pair.pinion_teeth * speed / (2.0 * math.pi)
 
 
-def pulse_shape(tau: np.ndarray, start: float, width: float) -> np.ndarray:
-    """Unit half sines of ``width`` mesh periods starting at phase ``start`` once per period;
-    pulses longer than a period overlap and add."""
-    s = np.mod(np.asarray(tau, dtype=float) - start, 1.0)
+def pulse_train(tau: np.ndarray, pulse: Pulse) -> np.ndarray:
+    """The pulse once per mesh period at phases ``tau`` (N); pulses longer than a period overlap and add."""
+    s = np.mod(np.asarray(tau, dtype=float) - pulse.start, 1.0)
     total = np.zeros_like(s)
-    for m in range(math.ceil(width)):
-        u = (s + m) / width
-        total += np.where(u < 1.0, np.sin(math.pi * np.clip(u, 0.0, 1.0)), 0.0)
+    for m in range(max(math.ceil(pulse.width), 1)):
+        total += pulse.force(s + m)
     return total
 
 
@@ -169,7 +176,7 @@ def check_step(system: System, k_values: np.ndarray, h: float) -> None:
             )
 
 
-def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, impact: tuple[float, float, float] | None) -> np.ndarray:
+def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, pulse: Pulse | None) -> np.ndarray:
     """(4, n) rows kappa, e_bar, de_bar/dt_bar, fx_bar at phases ``tau``."""
     p = system.pair
     k = fourier(p.stiffness, tau)
@@ -181,16 +188,14 @@ def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, impact
         de_dtau = cb * fourier(p.transmission_error, tau, 1) + w * fourier(p.stiffness, tau, 1) / (k * k)
         out[1] = e / b
         out[2] = de_dtau * f_mesh / (system.w_n * b)
-    if impact is not None:
-        force, start, width = impact
-        out[3] = force * pulse_shape(tau, start, width) / (system.k_mean * b)
+    if pulse is not None:
+        out[3] = pulse_train(tau, pulse) / (system.k_mean * b)
     return out
 
 
 def excitation_at(d: Discrete, system: System, tau: np.ndarray, numerics: Numerics) -> np.ndarray:
     """(4, n) excitation rows of :class:`Discrete` ``d`` at arbitrary phases (reference solver)."""
-    imp = None if d.pulse is None else (d.impact_force, *d.pulse)
-    return _excitation(system, np.asarray(tau, dtype=float), d.mesh_frequency, numerics.displacement_scale, imp)
+    return _excitation(system, np.asarray(tau, dtype=float), d.mesh_frequency, numerics.displacement_scale, d.impact)
 
 
 def discretize(system: System, speed: float, numerics: Numerics = Numerics(), impact: bool = True) -> Discrete:
@@ -207,15 +212,10 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
     period = system.w_n / f_mesh
     breaks: list[tuple[float, int]] = []
     h_max = math.inf
-    pulse = None
-    imp = None
-    if impact and p.impact is not None:
-        width = p.impact.duration * f_mesh
-        pulse = (p.impact.tau, width)
-        end = (p.impact.tau + width) % 1.0
-        breaks = [(p.impact.tau, 2), (end, 1)]  # even steps over the pulse: its peak is a node
-        h_max = width * period / numerics.steps_per_pulse
-        imp = (p.impact.force_at(speed), p.impact.tau, width)
+    pulse = p.impact.pulse(speed, f_mesh) if impact and p.impact is not None else None
+    if pulse is not None:
+        breaks = [(pulse.start, 2), ((pulse.start + pulse.width) % 1.0, 1)]  # even steps over the pulse: a half sine's peak is a node
+        h_max = pulse.width * period / numerics.steps_per_pulse
     n_harm = max(harmonics(p.stiffness), harmonics(p.transmission_error))
     if n_harm:
         h_max = min(h_max, period / (numerics.steps_per_harmonic * n_harm))
@@ -228,8 +228,8 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
     h_max = min(h_max, system.w_n / (f_top * numerics.steps_per_natural_period))
     grid = period_grid(period, h_max, breaks)
     b = numerics.displacement_scale
-    node = _excitation(system, grid.tau, f_mesh, b, imp)
-    mid = _excitation(system, grid.tau_mid, f_mesh, b, imp)
+    node = _excitation(system, grid.tau, f_mesh, b, pulse)
+    mid = _excitation(system, grid.tau_mid, f_mesh, b, pulse)
     check_step(system, node[0] * system.k_mean, float(grid.h.max()) / system.w_n)
     return Discrete(
         scaled=scale(system, numerics),
@@ -237,6 +237,5 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
         node=node,
         mid=mid,
         mesh_frequency=f_mesh,
-        impact_force=0.0 if imp is None else imp[0],
-        pulse=pulse,
+        impact=pulse,
     )

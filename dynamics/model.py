@@ -37,6 +37,7 @@ from typing import Protocol
 
 import numpy as np
 
+from dynamics.impact import MeshingInImpact
 from geometry.errors import InputError
 
 DOF_NAMES: tuple[str, ...] = ("x1", "y1", "z1", "x2", "y2", "z2", "p")
@@ -49,27 +50,6 @@ class PeriodicCoefficients(Protocol):
     mean: float
     cos: np.ndarray
     sin: np.ndarray
-
-
-@dataclass(frozen=True)
-class Impact:
-    """Meshing-in impact pulse: a half sine once per mesh period (Eq. 9 amplitude).
-
-    force : peak impact force F_s at ``speed``, N
-    duration : pulse length, s (half period of the equivalent mass on the contact compliance)
-    tau : mesh phase of the meshing-in instant, mesh periods in [0, 1)
-    speed : pinion speed at which ``force`` holds, rad/s; F_s scales with the impact
-        velocity of Eq. (9), i.e. linearly with the speed
-    """
-
-    force: float
-    duration: float
-    tau: float
-    speed: float
-
-    def force_at(self, speed: float) -> float:
-        """Peak impact force at pinion speed ``speed`` (rad/s), N."""
-        return self.force * speed / self.speed
 
 
 @dataclass(frozen=True)
@@ -88,7 +68,7 @@ class GearPair:
         e(tau) = cos(beta_b) T_L(tau) - W / k(tau), excites the mesh
     backlash : total normal backlash B, m (0: the teeth never separate)
     installation_error : (6,) m, (Delta x1, Delta y1, Delta z1, Delta x2, Delta y2, Delta z2)
-    impact : the meshing-in pulse or None
+    impact : the meshing-in impact model (dynamics.impact) or None
     """
 
     pinion_teeth: int
@@ -106,7 +86,7 @@ class GearPair:
     transmission_error: PeriodicCoefficients | None = None
     backlash: float = 0.0
     installation_error: tuple[float, ...] = (0.0,) * 6
-    impact: Impact | None = None
+    impact: MeshingInImpact | None = None
 
 
 @dataclass(frozen=True)
@@ -199,13 +179,7 @@ def check(pair: GearPair) -> None:
     if len(pair.installation_error) != 6 or not all(math.isfinite(v) for v in pair.installation_error):
         raise InputError("dynamics.installation_error_um", "expected 6 finite values")
     if pair.impact is not None:
-        imp = pair.impact
-        _positive("impact.impact_duration", imp.duration)
-        _positive("impact.speed", imp.speed)
-        if not (math.isfinite(imp.force) and imp.force >= 0.0):
-            raise InputError("impact.impact_force", f"must be >= 0 and finite, got {imp.force!r}")
-        if not (math.isfinite(imp.tau) and 0.0 <= imp.tau < 1.0):
-            raise InputError("impact.tau", f"must be in [0, 1), got {imp.tau!r}")
+        pair.impact.check()
 
 
 def reduce(pair: GearPair) -> System:
@@ -308,13 +282,5 @@ def model_parameters(system: System) -> dict[str, object]:
         "installation_error_m": list(p.installation_error),
         "mesh_offset_m": system.offset,
         "transmission_error_excitation": p.transmission_error is not None,
-        "impact": None
-        if p.impact is None
-        else {
-            "force_N": p.impact.force,
-            "duration_s": p.impact.duration,
-            "tau": p.impact.tau,
-            "reference_speed_rad_per_s": p.impact.speed,
-            "shape": "half sine",
-        },
+        "impact": None if p.impact is None else p.impact.record(),
     }

@@ -14,7 +14,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from dynamics.model import GearPair, Impact
+from dynamics.impact import HalfSineImpact
+from dynamics.model import GearPair
 
 #: Pinion speed of the paper's case study, rad/s.
 SPEED = 10000 * math.pi / 30
@@ -43,6 +44,6 @@ def pair(**changes: object) -> GearPair:
         mesh_damping_ratio=0.1,
         torque=100.0,
         stiffness=STIFFNESS,
-        impact=Impact(force=500.0, duration=6e-5, tau=0.3, speed=SPEED),
+        impact=HalfSineImpact(force=500.0, duration=6e-5, tau=0.3, speed=SPEED),
     )
     return replace(base, **changes)

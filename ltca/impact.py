@@ -1,5 +1,9 @@
 """Meshing-in impact (paper Eqs. 4-9): off-line meshing-in point, impact velocity, force, pulse.
 
+Two models ([impact] model): "bounded" (default), the force history of a 1-DOF impact of
+the equivalent mass against the overlap ramp from D to B (ltca.pulse), and "paper", Eq. 9
+as printed with a half-sine pulse from B (kept for comparison).
+
 Transverse frame of the drive flanks (one section; a helical pair meets at the corner
 of its face where each new contact line enters the zone of action): pinion centre O1 at
 the origin, pinion base tangent point T1 = (r_b1, 0), the line of action
@@ -27,15 +31,21 @@ pair's spring q_s in series with the other pairs' q_q seen through cos(theta),
 
     E_k = 1/2 m v^2 = F_s^2 (q_s + cos^2(theta) q_q) / 2,   F_s = v sqrt(m / (q_s + cos^2(theta) q_q)),
 
-and the pulse lasts half a period of m on that compliance: ``pi sqrt(m (q_s + cos^2 theta q_q))``.
-The sharp gear tip corner is assumed (no tip round or chamfer); the gear speed is the
+and (model "paper") the pulse is a half sine from B lasting half a period of m on that
+compliance, ``pi sqrt(m (q_s + cos^2 theta q_q))``. Applied on top of the mesh force this is
+inadmissible when F_s q_s exceeds the normal approach delta_n that causes the impact: the
+entering pair would compress more than it overlaps. Model "bounded" integrates the mass
+against the overlap ramp over [t_D, t_B] instead (ltca.pulse), so F_s <= delta_n / q_s
+(to the small rebound of the others), the impulse stays below m v_s and the pulse ends at
+B, where the LTCA's K_m takes the pair over. ``crossover_speed`` is where Eq. 9 reaches
+delta_n / q_s. The sharp gear tip corner is assumed (no tip round or chamfer); the gear speed is the
 nominal ratio (the TE rate is neglected).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from scipy.optimize import brentq
@@ -45,6 +55,7 @@ from geometry.errors import InputError
 from ltca.analysis import LTCAModel
 from ltca.modifications import Modifications, transverse_deviation
 from ltca.plane import ContactPoints, PlaneOfAction
+from ltca.pulse import SAMPLES, Ramp, bounded_pulse
 from ltca.result import LTCAResult
 
 #: Relative tolerance of the meshing-in root, on the roll distance.
@@ -245,29 +256,76 @@ def entry_deviation(plane: PlaneOfAction, mods: Modifications, samples: int = 10
     return float(transverse_deviation(plane, corner, mods).min())
 
 
+#: The models of [impact] model: the bounded pulse (1-DOF against the overlap ramp) and Eq. 9 as printed.
+MODELS = ("bounded", "paper")
+#: Samples of the overlap ramp from D to B.
+RAMP_SAMPLES = 129
+
+
+def overlap_ramp(r_b1: float, r_b2: float, r_a2: float, centre_distance: float, approach: float, base_helix_angle: float) -> Ramp:
+    """The rigid normal overlap of the entering pair (m) against pinion rotation (rad) from D to B.
+
+    0 at D, ``approach cos(beta_b)`` (the normal approach delta_n) at B; its slope at D
+    times the pinion speed is the impact velocity. approach <= 0: an empty ramp (no impact).
+    """
+    point = mesh_in_point(r_b1, r_b2, r_a2, centre_distance, approach)
+    if point.advance <= 0.0:
+        return Ramp(np.zeros(1), np.zeros(1))
+    mesh = _Mesh(r_b1, r_b2, r_a2, centre_distance)
+    s2 = mesh.start - point.advance * (1.0 - np.linspace(0.0, 1.0, RAMP_SAMPLES))
+    overlap = np.array([mesh.overlap(float(s), approach) for s in s2]) * math.cos(base_helix_angle)
+    overlap[0] = 0.0  # D is the root of the overlap
+    return Ramp((s2 - s2[0]) / r_b1, overlap)
+
+
 @dataclass(frozen=True)
 class ImpactResult:
     """The meshing-in impact of one pair at one operating point (SI).
 
-    impact_force : N, F_s, peak, normal to the flanks (Eq. 9)
-    impact_duration : s, half period of the equivalent mass on the impact compliance
+    model : "bounded" (1-DOF pulse against the overlap ramp, ltca.pulse) or "paper" (Eq. 9 half sine)
+    impact_force : N, F_s, the peak of the pulse, normal to the flanks
+    impact_duration : s, pulse length (bounded: t_B - t_D; paper: the half sine's)
+    impact_start_tau, impact_end_tau : mesh phase (periods) where the pulse starts, in [0, 1),
+        and ends, start + duration / mesh period (bounded: tau_D and tau_B; paper: from B = tau)
     impact_velocity : m/s, v_s, normal to the flanks at D
     kinetic_energy : J, E_k (Eq. 5)
+    impulse : N s, integral of the pulse; pulse_work : J, work of the pulse on the relative
+        motion (bounded, ltca.pulse) or E_k (paper: the half sine stores E_k at its peak)
+    eq9_force : N, Eq. (9) with q_s and q_q of this record; bound_force : N, delta_n / q_s
+    crossover_speed : rad/s, pinion speed above which Eq. 9 exceeds delta_n / q_s
+    normal_approach : m, delta_n = approach cos(beta_b), the overlap at B
+    pulse_time : (k,) s since the pulse start; pulse_force : (k,) N, its history
+    ramp_angle : (n,) rad, ramp_overlap : (n,) m, the overlap ramp (ltca.pulse.Ramp)
     theta : rad, Eq. (7)
-    q_s, q_q : m/N, normal compliance of the entering pair and of the other pairs
-    tau : mesh phase (periods) of the meshing-in instant
+    q_s, q_q : m/N, normal compliance of the entering pair (bounded: the FE at its entry
+        corner; paper: 1 / K_s at its first loaded LTCA position) and of the other pairs
+    tau : mesh phase (periods) of the meshing-in instant (B)
     approach : m, transverse overlap of the entering pair that sets D
     advance : m, roll distance by which contact starts before the theoretical start
     pinion_radius : m, |O1 D|; gear_lever : m, r'_b2 of Eq. (7)
     equivalent_mass : kg, Eq. (5) mass normal to the flanks, from ``inertia``
     inertia : (2,) kg m^2, (I1, I2) used
-    pinion_speed : rad/s at which force and velocity hold (both scale linearly with it)
+    pinion_speed : rad/s at which force and velocity hold
+    mesh_period : s, at pinion_speed
     """
 
+    model: str
     impact_force: float
     impact_duration: float
+    impact_start_tau: float
+    impact_end_tau: float
     impact_velocity: float
     kinetic_energy: float
+    impulse: float
+    pulse_work: float
+    eq9_force: float
+    bound_force: float
+    crossover_speed: float
+    normal_approach: float
+    pulse_time: np.ndarray
+    pulse_force: np.ndarray
+    ramp_angle: np.ndarray
+    ramp_overlap: np.ndarray
     theta: float
     q_s: float
     q_q: float
@@ -279,13 +337,60 @@ class ImpactResult:
     equivalent_mass: float
     inertia: np.ndarray
     pinion_speed: float
+    mesh_period: float
+
+    @property
+    def ramp(self) -> Ramp:
+        return Ramp(self.ramp_angle, self.ramp_overlap)
 
     def to_arrays(self) -> dict[str, np.ndarray]:
-        return {f.name: np.asarray(getattr(self, f.name), dtype=float) for f in fields(self)}
+        return {f.name: np.asarray(getattr(self, f.name), dtype=str if f.type == "str" else float) for f in fields(self)}
 
     @classmethod
     def from_arrays(cls, d: dict[str, np.ndarray]) -> "ImpactResult":
-        return cls(**{f.name: (np.asarray(d[f.name]) if f.type == "np.ndarray" else float(d[f.name])) for f in fields(cls)})
+        convert = {"np.ndarray": np.asarray, "str": lambda v: str(np.asarray(v)), "float": float}
+        return cls(**{f.name: convert[f.type](d[f.name]) for f in fields(cls)})
+
+
+def _half_sine(force: float, duration: float) -> tuple[np.ndarray, np.ndarray]:
+    t = np.linspace(0.0, duration, SAMPLES)
+    return t, force * np.sin(math.pi * t / duration) if duration > 0.0 else np.zeros_like(t)
+
+
+def chain(
+    model: str, point: MeshInPoint, ramp: Ramp, velocity: float, mass: float, q_s: float, q_q: float,
+    pinion_speed: float, mesh_period: float, tau: float,
+) -> dict[str, float | np.ndarray]:
+    """The mass-dependent part of the impact: force, pulse, timing, admissibility numbers.
+
+    model : one of :data:`MODELS`; point : D; ramp : the overlap ramp; velocity : m/s, v_s;
+    mass : kg, normal; q_s, q_q : m/N; pinion_speed : rad/s; mesh_period : s; tau : phase of B
+    """
+    if model not in MODELS:
+        raise InputError("impact.model", f"must be one of {', '.join(MODELS)}, got {model!r}")
+    eq9 = impact_force(velocity, mass, q_s, q_q, point.theta)
+    delta_n = float(ramp.overlap[-1])
+    bound = delta_n / q_s
+    crossover = math.inf if eq9 <= bound * 1e-300 else pinion_speed * bound / eq9
+    energy = kinetic_energy(mass, velocity)
+    if model == "paper":
+        duration = impact_duration(mass, q_s, q_q, point.theta)
+        t, force = _half_sine(eq9, duration)
+        start, impulse, work = tau, 2.0 * eq9 * duration / math.pi, energy
+        peak = eq9
+    elif ramp.angle.size < 2:  # no approach: contact starts at B, no pulse
+        t, force = np.zeros(SAMPLES), np.zeros(SAMPLES)
+        duration, start, impulse, work, peak = 0.0, tau, 0.0, 0.0, 0.0
+    else:
+        h = bounded_pulse(ramp, pinion_speed, mass, q_s, q_q)
+        t, force, duration = h.t, h.force, h.duration
+        start, impulse, work, peak = tau - duration / mesh_period, h.impulse, h.work, h.peak
+    return {
+        "model": model, "impact_force": peak, "impact_duration": duration,
+        "impact_start_tau": start % 1.0, "impact_end_tau": start % 1.0 + duration / mesh_period, "kinetic_energy": energy,
+        "impulse": impulse, "pulse_work": work, "eq9_force": eq9, "bound_force": bound, "crossover_speed": crossover,
+        "normal_approach": delta_n, "pulse_time": t, "pulse_force": force, "equivalent_mass": mass,
+    }
 
 
 def meshing_in_impact(
@@ -295,22 +400,27 @@ def meshing_in_impact(
     r_a2: float,
     centre_distance: float,
     base_helix_angle: float,
+    base_pitch: float,
     approach: float,
     pinion_speed: float,
     q_s: float,
     q_q: float,
     inertia: tuple[float, float],
     tau: float,
+    model: str = "bounded",
 ) -> ImpactResult:
-    """The whole chain: D, v_s, E_k, F_s and the pulse duration (arguments as in the functions above)."""
+    """The whole chain: D, v_s, E_k, the ramp, the pulse of ``model`` (arguments as in the
+    functions above; base_pitch : m, transverse base pitch p_bt)."""
     point = mesh_in_point(r_b1, r_b2, r_a2, centre_distance, approach)
+    ramp = overlap_ramp(r_b1, r_b2, r_a2, centre_distance, approach, base_helix_angle)
     v = impact_velocity(point, pinion_speed, r_b1, r_b2, base_helix_angle)
     m = equivalent_mass(inertia, (r_b1, r_b2), base_helix_angle)
+    period = base_pitch / (r_b1 * pinion_speed)
     return ImpactResult(
-        impact_force=impact_force(v, m, q_s, q_q, point.theta),
-        impact_duration=impact_duration(m, q_s, q_q, point.theta),
+        **chain(model, point, ramp, v, m, q_s, q_q, pinion_speed, period, tau),
         impact_velocity=v,
-        kinetic_energy=kinetic_energy(m, v),
+        ramp_angle=ramp.angle,
+        ramp_overlap=ramp.overlap,
         theta=point.theta,
         q_s=q_s,
         q_q=q_q,
@@ -319,10 +429,27 @@ def meshing_in_impact(
         advance=point.advance,
         pinion_radius=point.pinion_radius,
         gear_lever=point.gear_lever,
-        equivalent_mass=m,
         inertia=np.asarray(inertia, dtype=float),
         pinion_speed=pinion_speed,
+        mesh_period=period,
     )
+
+
+def with_inertia(r: ImpactResult, inertia: tuple[float, float], base_radius: tuple[float, float], base_helix_angle: float) -> ImpactResult:
+    """The same impact with other inertias (I1, I2) kg m^2 in Eq. 5 (base radii m, beta_b rad)."""
+    point = MeshInPoint(np.zeros(2), r.pinion_radius, 0.0, r.theta, r.gear_lever, 0.0, r.advance)
+    m = equivalent_mass(inertia, base_radius, base_helix_angle)
+    parts = chain(r.model, point, r.ramp, r.impact_velocity, m, r.q_s, r.q_q, r.pinion_speed, r.mesh_period, r.tau)
+    return replace(r, **parts, inertia=np.asarray(inertia, dtype=float))
+
+
+def at_speed(r: ImpactResult, pinion_speed: float) -> ImpactResult:
+    """The same impact at another pinion speed (rad/s): v_s scales with it, the ramp is fixed in angle."""
+    point = MeshInPoint(np.zeros(2), r.pinion_radius, 0.0, r.theta, r.gear_lever, 0.0, r.advance)
+    ratio = pinion_speed / r.pinion_speed
+    parts = chain(r.model, point, r.ramp, r.impact_velocity * ratio, r.equivalent_mass, r.q_s, r.q_q, pinion_speed,
+                  r.mesh_period / ratio, r.tau)
+    return replace(r, **parts, impact_velocity=r.impact_velocity * ratio, pinion_speed=pinion_speed, mesh_period=r.mesh_period / ratio)
 
 
 def others_approach(model: LTCAModel, tau: float) -> float:
@@ -336,26 +463,48 @@ def others_approach(model: LTCAModel, tau: float) -> float:
     return sol.solution.approach / math.cos(model.plane.base_helix_angle)
 
 
+def entry_compliance(model: LTCAModel) -> float:
+    """Normal compliance q_s (m/N) of the entering pair where it first touches, from the FE grids.
+
+    A helical pair enters at one corner of the zone of action (s = start, z = helix_sign b / 2):
+    pinion plus gear FE compliance of that grid point (bilinear in the grids, clamped to
+    them). A spur pair enters along its whole line at s = start: the compliance of a rigid
+    approach of that line, 1 / (1' A^-1 1). It does not depend on the LTCA positions. The
+    FE far field alone: the Hertz near field of the corner contact is left out, so q_s is
+    on the small side and delta_n / q_s on the large side.
+    """
+    plane = model.plane
+    half = 0.5 * plane.face_width
+    z = np.linspace(-half, half, model.axial_points) if plane.base_helix_angle == 0.0 else np.array([plane.helix_sign * half])
+    points = ContactPoints(s=np.full(z.size, plane.start), z=z, length=np.ones(z.size), pair=np.zeros(z.size, dtype=int))
+    a = model.fe_matrix(points)
+    return 1.0 / float(np.linalg.solve(a, np.ones(z.size)).sum())
+
+
 def impact_from_ltca(
-    pair: PairGeometry, model: LTCAModel, ltca: LTCAResult, pinion_speed: float, inertia: tuple[float, float]
+    pair: PairGeometry, model: LTCAModel, ltca: LTCAResult, pinion_speed: float, inertia: tuple[float, float], kind: str = "bounded"
 ) -> ImpactResult:
     """The meshing-in impact of a pair from its LTCA (the drive flanks).
 
     pair : the built geometry; model : its LTCA model; ltca : the LTCA of ``model``
-    pinion_speed : rad/s; inertia : (I1, I2) kg m^2 for Eq. (5)
+    pinion_speed : rad/s; inertia : (I1, I2) kg m^2 for Eq. (5); kind : one of :data:`MODELS`
     The approach is :func:`others_approach` less the entering pair's :func:`entry_deviation`.
+    q_q is the other pairs' at the meshing-in instant; q_s is :func:`entry_compliance`
+    (bounded) or the LTCA's first loaded position (paper, Eq. 9 as printed).
     """
-    q_s, q_q = mesh_in_compliances(ltca.tau, ltca.mesh_stiffness, ltca.pair_stiffness[:, 0], ltca.tau_mesh_in)
+    q_first, q_q = mesh_in_compliances(ltca.tau, ltca.mesh_stiffness, ltca.pair_stiffness[:, 0], ltca.tau_mesh_in)
     return meshing_in_impact(
         r_b1=pair.pinion.base_radius_drive,
         r_b2=pair.gear.base_radius_drive,
         r_a2=pair.gear.tip_radius,
         centre_distance=pair.centre_distance,
         base_helix_angle=pair.pinion.base_helix_angle_drive,
+        base_pitch=pair.base_pitch_drive,
         approach=others_approach(model, ltca.tau_mesh_in) - entry_deviation(model.plane, model.modifications),
         pinion_speed=pinion_speed,
-        q_s=q_s,
+        q_s=q_first if kind == "paper" else entry_compliance(model),
         q_q=q_q,
         inertia=inertia,
         tau=ltca.tau_mesh_in,
+        model=kind,
     )

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from dynamics import analysis, integrate
-from dynamics.discretize import Numerics, discretize, period_grid, pulse_shape
-from dynamics.model import Impact, modes, reduce, stiffness_matrix
+from dynamics.discretize import Numerics, discretize, period_grid, pulse_train
+from dynamics.impact import HalfSineImpact, HalfSinePulse
+from dynamics.model import modes, reduce, stiffness_matrix
 from dynamics.simulate import reference, simulate, sweep
 from dynamics.synthetic import SPEED, fit, pair
 from geometry.errors import InputError
@@ -212,7 +213,7 @@ def test_static_te_excitation_reproduces_loaded_te_quasi_statically() -> None:
         (dict(inertia=(2.1e-4, -1.0)), "gear.polar_inertia"),
         (dict(stiffness=fit(7e8, [np.nan], [0.0])), "stiffness"),
         (dict(stiffness=fit(7e8, [8e8], [0.0])), "stiffness"),
-        (dict(impact=Impact(500.0, -5e-5, 0.3, SPEED)), "impact.impact_duration"),
+        (dict(impact=HalfSineImpact(500.0, -5e-5, 0.3, SPEED)), "impact.impact_duration"),
     ],
 )
 def test_bad_input_is_reported(changes: dict, field: str) -> None:
@@ -286,11 +287,11 @@ def test_parallel_sweep_equals_single_runs() -> None:
 def test_pulse_train_mean_and_overlap(width: float) -> None:
     # mean of a half sine train: (2 / pi) x duty, overlapping pulses included
     tau = (np.arange(20000) + 0.5) / 20000
-    shape = pulse_shape(tau, 0.8, width)
+    shape = pulse_train(tau, HalfSinePulse(0.8, width, 1.0))
     assert shape.mean() == pytest.approx(2 / math.pi * width, rel=1e-6)
     # with impact the time-mean mesh load still balances the torque: W (the pulse alone
     # adds 2/pi x width x 800 N, 5-30 % of W); trapezoidal mean, hence rel 2e-4
-    system = reduce(pair(impact=Impact(800.0, width / (26 * SPEED / (2 * math.pi)), 0.8, SPEED)))
+    system = reduce(pair(impact=HalfSineImpact(800.0, width / (26 * SPEED / (2 * math.pi)), 0.8, SPEED)))
     r = simulate(system, SPEED, 60)
     m = analysis.steady(r.poincare, r.stats, r.period, system.static_load, 1e-6, 1e-3)
     assert m["dynamic_load_mean"] == pytest.approx(system.static_load, rel=2e-4)

@@ -20,7 +20,8 @@ from matplotlib.figure import Figure
 
 from dynamics import analysis, plots
 from dynamics.discretize import Numerics
-from dynamics.model import DOF_NAMES, GearPair, Impact, System, model_parameters, modes, reduce
+from dynamics.impact import from_result
+from dynamics.model import DOF_NAMES, GearPair, System, model_parameters, modes, reduce
 from dynamics.simulate import Response, simulate
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
@@ -41,10 +42,7 @@ def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
     geo = geometry_stage.result(case, ctx)
     fit = stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
-    imp = None
-    if dyn.impact:
-        r = impact_stage.result(case, ctx)
-        imp = Impact(force=r.impact_force, duration=r.impact_duration, tau=r.tau % 1.0, speed=r.pinion_speed)
+    imp = from_result(impact_stage.result(case, ctx)) if dyn.impact else None
     return GearPair(
         pinion_teeth=geo.pinion.teeth,
         mass=(geo.pinion.mass, geo.gear.mass),

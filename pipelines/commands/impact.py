@@ -4,7 +4,7 @@ Stage module: ``result(case, ctx)`` -> cached :class:`ltca.impact.ImpactResult`,
 ``run_stage(case, ctx)`` writes ``impact.npz`` and ``impact.json`` into
 ``<runs>/<case>/impact/``. Inputs: the pair geometry (radii, solid and Eq. 4 inertias),
 the LTCA at the case's positions (loaded TE, K_m, K_s of the entering pair), the [ltca]
-flank deviations, the pinion speed and [impact] inertia.
+flank deviations, the pinion speed and [impact] inertia and model.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
 
 #: Bump when ltca/impact.py computes something different for the same inputs.
-ALGORITHM_VERSION = 1
+ALGORITHM_VERSION = 2
 UM = 1e6
 
 
@@ -50,7 +50,7 @@ def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
     pair = geometry_stage.result(case, ctx)
     chosen = inertias(case, ctx)[case.impact.inertia]
     model, res = ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)
-    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen)
+    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, case.impact.model)
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
@@ -64,27 +64,37 @@ def result(case: Case, ctx: common.StageContext) -> ImpactResult:
     return fetch(case, ctx)[0]
 
 
+def _numbers(r: ImpactResult) -> dict[str, Any]:
+    """The mass-dependent numbers of a record, with their units."""
+    return {
+        "equivalent_mass_kg": r.equivalent_mass,
+        "impact_force_N": r.impact_force,
+        "impact_duration_s": r.impact_duration,
+        "kinetic_energy_J": r.kinetic_energy,
+        "impulse_N_s": r.impulse,
+        "eq9_force_N": r.eq9_force,
+        "crossover_speed_rpm": r.crossover_speed * 30.0 / math.pi,
+    }
+
+
 def summary(case: Case, ctx: common.StageContext, r: ImpactResult, source: str) -> dict[str, Any]:
     """The JSON of the command: the issue's keys, then the details, both inertias side by side."""
     pair = geometry_stage.result(case, ctx)
     radii, beta_b = (pair.pinion.base_radius_drive, pair.gear.base_radius_drive), pair.pinion.base_helix_angle_drive
-    beside = {}
-    for name, inertia in inertias(case, ctx).items():
-        m = impact.equivalent_mass(inertia, radii, beta_b)
-        beside[name] = {
-            "inertia_kg_m2": list(inertia),
-            "equivalent_mass_kg": m,
-            "impact_force_N": impact.impact_force(r.impact_velocity, m, r.q_s, r.q_q, r.theta),
-            "impact_duration_s": impact.impact_duration(m, r.q_s, r.q_q, r.theta),
-            "kinetic_energy_J": impact.kinetic_energy(m, r.impact_velocity),
-        }
+    beside = {name: {"inertia_kg_m2": list(inertia), **_numbers(impact.with_inertia(r, inertia, radii, beta_b))}
+              for name, inertia in inertias(case, ctx).items()}
     return {
         "source": source,
+        "model": r.model,
         "impact_velocity_m_per_s": r.impact_velocity,
-        "impact_force_N": r.impact_force,
-        "impact_duration_s": r.impact_duration,
-        "impact_duration_mesh_periods": r.impact_duration * pair.pinion.teeth * r.pinion_speed / (2.0 * math.pi),
-        "kinetic_energy_J": r.kinetic_energy,
+        **_numbers(r),
+        "impact_duration_mesh_periods": r.impact_duration / r.mesh_period,
+        "impact_start_tau": r.impact_start_tau,
+        "impact_end_tau": r.impact_end_tau,
+        "bound_force_N": r.bound_force,
+        "pulse_work_J": r.pulse_work,
+        "bound_work_J": r.normal_approach * r.bound_force / 2.0,
+        "normal_approach_um": r.normal_approach * UM,
         "theta_deg": math.degrees(r.theta),
         "q_s_m_per_N": r.q_s,
         "q_q_m_per_N": r.q_q,
@@ -112,13 +122,14 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
 def _run(args: argparse.Namespace) -> int:
     case = common.load(args)
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda out: (
-        f"{case.name}: F_s {out['impact_force_N']:.4g} N over {out['impact_duration_s'] * 1e6:.4g} us, "
+        f"{case.name}: F_s {out['impact_force_N']:.4g} N ({out['model']}; Eq. 9 {out['eq9_force_N']:.4g} N, "
+        f"bound {out['bound_force_N']:.4g} N) over {out['impact_duration_s'] * 1e6:.4g} us, "
         f"v_s {out['impact_velocity_m_per_s']:.4g} m/s, E_k {out['kinetic_energy_J']:.4g} J, "
         f"theta {out['theta_deg']:.3g} deg, approach {out['approach_um']:.3g} um ({out['source']})"
     ))
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("impact", help="meshing-in impact: off-line point, impact velocity, force and pulse (Eqs. 4-9)")
+    p = sub.add_parser("impact", help="meshing-in impact: off-line point, impact velocity, bounded pulse and Eq. 9 force (Eqs. 4-9)")
     common.add_case_arguments(p)
     p.set_defaults(func=_run)

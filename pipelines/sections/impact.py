@@ -7,6 +7,10 @@ Tooth errors that move the meshing-in point (pitch deviations, tip and root reli
 from pipelines.config import Field
 
 SECTION: dict[str, Field] = {
+    "model": Field(
+        str, default="bounded", choices=("bounded", "paper"),
+        doc="pulse model: 'bounded' (1-DOF impact against the overlap ramp from D to B, F_s <= delta_n / q_s) or 'paper' (Eq. 9 half sine from B, as printed)",
+    ),
     "inertia": Field(
         str, default="solid", choices=("solid", "disk"),
         doc="inertias in Eq. 5: 'solid' (teeth + body - bore, from geometry) or 'disk' (the paper's Eq. 4); the other is reported beside",
