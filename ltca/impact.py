@@ -289,8 +289,13 @@ class ImpactResult:
         and ends, start + duration / mesh period (bounded: tau_D and tau_B; paper: from B = tau)
     impact_velocity : m/s, v_s, normal to the flanks at D
     kinetic_energy : J, E_k (Eq. 5)
-    impulse : N s, integral of the pulse; pulse_work : J, work of the pulse on the relative
-        motion (bounded, ltca.pulse) or E_k (paper: the half sine stores E_k at its peak)
+    impulse : N s, integral of the pulse; momentum : N s, momentum the pulse leaves in the
+        relative motion at its end (bounded: m |x'(t_B)|; paper: the elastic rebound 2 m v_s).
+        Below the crossover speed the bounded pulse is mostly the quasi-static load the
+        off-line contact takes from the other pairs: its integral can exceed m v_s while the
+        momentum it exchanges stays below it
+    pulse_work : J, work of the pulse on the relative motion (bounded, ltca.pulse) or E_k
+        (paper: the half sine stores E_k at its peak)
     eq9_force : N, Eq. (9) with q_s and q_q of this record; bound_force : N, delta_n / q_s
     crossover_speed : rad/s, pinion speed above which Eq. 9 exceeds delta_n / q_s
     normal_approach : m, delta_n = approach cos(beta_b), the overlap at B
@@ -317,6 +322,7 @@ class ImpactResult:
     impact_velocity: float
     kinetic_energy: float
     impulse: float
+    momentum: float
     pulse_work: float
     eq9_force: float
     bound_force: float
@@ -377,18 +383,19 @@ def chain(
         duration = impact_duration(mass, q_s, q_q, point.theta)
         t, force = _half_sine(eq9, duration)
         start, impulse, work = tau, 2.0 * eq9 * duration / math.pi, energy
-        peak = eq9
+        peak, momentum = eq9, 2.0 * mass * velocity
     elif ramp.angle.size < 2:  # no approach: contact starts at B, no pulse
         t, force = np.zeros(SAMPLES), np.zeros(SAMPLES)
-        duration, start, impulse, work, peak = 0.0, tau, 0.0, 0.0, 0.0
+        duration, start, impulse, work, peak, momentum = 0.0, tau, 0.0, 0.0, 0.0, 0.0
     else:
         h = bounded_pulse(ramp, pinion_speed, mass, q_s, q_q)
         t, force, duration = h.t, h.force, h.duration
         start, impulse, work, peak = tau - duration / mesh_period, h.impulse, h.work, h.peak
+        momentum = mass * abs(float(h.v[-1]))
     return {
         "model": model, "impact_force": peak, "impact_duration": duration,
         "impact_start_tau": start % 1.0, "impact_end_tau": start % 1.0 + duration / mesh_period, "kinetic_energy": energy,
-        "impulse": impulse, "pulse_work": work, "eq9_force": eq9, "bound_force": bound, "crossover_speed": crossover,
+        "impulse": impulse, "momentum": momentum, "pulse_work": work, "eq9_force": eq9, "bound_force": bound, "crossover_speed": crossover,
         "normal_approach": delta_n, "pulse_time": t, "pulse_force": force, "equivalent_mass": mass,
     }
 

@@ -51,13 +51,14 @@ class PulseHistory:
     """The entering pair's force over [t_D, t_B] at one pinion speed (SI).
 
     t : (SAMPLES,) s since D; force : (SAMPLES,) N; x : (SAMPLES,) m, change of the
-    normal approach of the pair (<= 0: the mass is pushed back)
+    normal approach of the pair (<= 0: the mass is pushed back); v : (SAMPLES,) m/s, its rate
     impulse : N s, the integral of force; work : J, work of the force on the mass
     """
 
     t: np.ndarray
     force: np.ndarray
     x: np.ndarray
+    v: np.ndarray
     impulse: float
     work: float
 
@@ -102,4 +103,4 @@ def bounded_pulse(ramp: Ramp, speed: float, mass: float, q_s: float, q_q: float)
         raise InputError("impact", f"1-DOF impact integration failed: {sol.message}")
     x, v = sol.y
     force = np.maximum(shape(speed * t) + x, 0.0) * k_s
-    return PulseHistory(t=t, force=force, x=x, impulse=float(np.trapezoid(force, t)), work=float(np.trapezoid(-force * v, t)))
+    return PulseHistory(t=t, force=force, x=x, v=v, impulse=float(np.trapezoid(force, t)), work=float(np.trapezoid(-force * v, t)))

@@ -20,6 +20,7 @@ BETA_B = math.atan(math.tan(BETA) * math.cos(ALPHA_T))
 OMEGA = 10000 * 2 * math.pi / 60
 INERTIA = (7.0e-4, 4.4e-2)  # kg m^2, the order of the paper's bodies
 Q_S, Q_Q = 1 / 2.0e8, 1 / 6.0e8  # m/N, normal
+PB = 2 * math.pi * RB1 / 26  # m, transverse base pitch
 
 
 def _point(approach: float) -> im.MeshInPoint:
@@ -87,10 +88,11 @@ def test_impact_velocity_vanishes_with_the_load() -> None:
     assert np.polyfit(np.log(loads[small]), np.log(v[small]), 1)[0] == pytest.approx(0.5, abs=2e-3)
 
 
-def _impact(approach: float = 8e-6, speed: float = OMEGA, q_s: float = Q_S, q_q: float = Q_Q) -> im.ImpactResult:
+def _impact(approach: float = 8e-6, speed: float = OMEGA, q_s: float = Q_S, q_q: float = Q_Q, model: str = "paper") -> im.ImpactResult:
+    """Eq. 9 as printed by default (the tests below check the paper's chain); test_impact_pulse.py the bounded one."""
     return im.meshing_in_impact(
-        r_b1=RB1, r_b2=RB2, r_a2=RA2, centre_distance=A, base_helix_angle=BETA_B, approach=approach,
-        pinion_speed=speed, q_s=q_s, q_q=q_q, inertia=INERTIA, tau=0.0,
+        r_b1=RB1, r_b2=RB2, r_a2=RA2, centre_distance=A, base_helix_angle=BETA_B, base_pitch=PB, approach=approach,
+        pinion_speed=speed, q_s=q_s, q_q=q_q, inertia=INERTIA, tau=0.0, model=model,
     )
 
 
@@ -175,11 +177,13 @@ def test_compliances_from_ltca_positions() -> None:
         im.mesh_in_compliances(tau, others, np.zeros(8), 0.0)
 
 
-def test_record_round_trips_through_arrays() -> None:
-    r = _impact()
+@pytest.mark.parametrize("model", im.MODELS)
+def test_record_round_trips_through_arrays(model: str) -> None:
+    r = _impact(model=model)
     back = im.ImpactResult.from_arrays(r.to_arrays())
-    assert back.impact_force == r.impact_force and isinstance(back.tau, float)
+    assert back.impact_force == r.impact_force and isinstance(back.tau, float) and back.model == model
     np.testing.assert_array_equal(back.inertia, r.inertia)
+    np.testing.assert_array_equal(back.pulse_force, r.pulse_force)
 
 
 def test_bad_geometry_is_an_input_error() -> None:

@@ -16,7 +16,8 @@ from pipelines.commands import ltca as ltca_stage
 
 CASE = str(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
 KEYS = {"impact_velocity_m_per_s", "impact_force_N", "impact_duration_s", "kinetic_energy_J", "theta_deg",
-        "q_s_m_per_N", "q_q_m_per_N", "source"}
+        "q_s_m_per_N", "q_q_m_per_N", "source", "model", "equivalent_mass_kg", "impact_start_tau", "impact_end_tau",
+        "impulse_N_s", "eq9_force_N", "bound_force_N", "crossover_speed_rpm"}
 
 
 def _synthetic(case, ctx):
@@ -55,9 +56,14 @@ def test_impact_command_json_cache_and_files(run, tmp_path: Path) -> None:
     assert saved["impact_force_N"] == first["impact_force_N"]
     half = run("--set", "operating.pinion_speed_rpm=5000")
     assert half["source"] == "computed"
-    assert half["impact_force_N"] == pytest.approx(first["impact_force_N"] / 2, rel=1e-12)
+    assert half["eq9_force_N"] == pytest.approx(first["eq9_force_N"] / 2, rel=1e-12)
+    assert half["crossover_speed_rpm"] == pytest.approx(first["crossover_speed_rpm"], rel=1e-12)
+    assert first["model"] == "bounded" and first["impact_force_N"] <= first["bound_force_N"]
+    assert first["impact_end_tau"] - first["impact_start_tau"] == pytest.approx(first["impact_duration_mesh_periods"])
     early = run("--set", "ltca.pitch_deviation_um=[-5.0]")
     assert early["source"] == "computed" and early["impact_force_N"] > first["impact_force_N"]
+    paper = run("--set", "impact.model=\"paper\"")
+    assert paper["source"] == "computed" and paper["impact_force_N"] == pytest.approx(paper["eq9_force_N"], rel=1e-12)
     disk = run("--set", "impact.inertia=\"disk\"")
     assert disk["source"] == "computed"
     assert disk["impact_force_N"] == pytest.approx(first["by_inertia"]["disk"]["impact_force_N"], rel=1e-12)
@@ -70,3 +76,9 @@ def test_bad_cache_file_is_one_line_exit_2(tmp_path: Path, monkeypatch: pytest.M
     assert main(["impact", CASE, "--cache", str(bad), "--runs", str(tmp_path / "runs")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "not a readable SQLite database" in err[0]
+
+
+def test_bad_impact_model_is_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["impact", CASE, "--cache", str(tmp_path / "c.sqlite"), "--runs", str(tmp_path / "runs"), "--set", "impact.model=\"elastic\""]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "impact.model" in err[0]

@@ -36,11 +36,11 @@ GEAR = _body(float(PLANE.gear_roll(PLANE.end)), float(PLANE.gear_roll(PLANE.star
 
 
 @lru_cache(maxsize=None)
-def _impact(torque: float = 100.0, mods: Modifications = Modifications()) -> tuple[im.ImpactResult, object]:
+def _impact(torque: float = 100.0, mods: Modifications = Modifications(), positions: int = 8, kind: str = "bounded") -> tuple[im.ImpactResult, object]:
     force = torque / (PLANE.pinion_base_radius * math.cos(PLANE.base_helix_angle))
     model = LTCAModel(PLANE, PINION, GEAR, mods, 206e9, 0.3, force, 20, True)
-    lt = analyse(model, 8)
-    return im.impact_from_ltca(PAIR, model, lt, SPEED, INERTIA), lt
+    lt = analyse(model, positions)
+    return im.impact_from_ltca(PAIR, model, lt, SPEED, INERTIA, kind), lt
 
 
 def test_perfect_flanks_overlap_by_the_loaded_deflection() -> None:
@@ -122,3 +122,27 @@ def test_spur_pair_approach_is_that_of_the_other_pairs_alone() -> None:
     # the others alone: their stiffness with the entering pair's share taken away, 1 / q_q
     _, q_q = im.mesh_in_compliances(lt.tau, lt.mesh_stiffness, lt.pair_stiffness[:, 0], lt.tau_mesh_in)
     assert 4000.0 * q_q == pytest.approx(alone, rel=0.2)
+
+
+def test_bounded_force_does_not_depend_on_the_ltca_positions() -> None:
+    """q_s from the FE grid at the entry corner, q_q and the approach at the meshing-in instant
+    (a position of every LTCA): F_s at 8 and 64 positions agree; Eq. 9 with q_s from the first
+    loaded position (the paper's reading) does not converge."""
+    coarse, fine = _impact()[0], _impact(positions=64)[0]
+    assert fine.impact_force == pytest.approx(coarse.impact_force, rel=0.05)
+    paper = [_impact(positions=n, kind="paper")[0].impact_force for n in (8, 64)]
+    assert abs(paper[1] / paper[0] - 1.0) > 0.05
+
+
+def test_entry_compliance_is_the_fe_at_the_entering_corner() -> None:
+    """Helical: pinion + gear grid compliance at (start, helix_sign b / 2), both on tooth 0."""
+    model = LTCAModel(PLANE, PINION, GEAR, Modifications(), 206e9, 0.3, 4000.0, 20, True)
+    corner = PLANE.helix_sign * PLANE.face_width / 2
+    expected = 0.0
+    for body, roll in ((PINION, PLANE.start / PLANE.pinion_base_radius), (GEAR, float(PLANE.gear_roll(PLANE.start)))):
+        i = int(np.argmin(np.abs(body.roll_angles - roll)))
+        j = int(np.argmin(np.abs(body.axial - corner)))
+        assert body.roll_angles[i] == pytest.approx(roll, rel=1e-9) and body.axial[j] == pytest.approx(corner)
+        own = list(body.offsets).index(0)
+        expected += body.matrix[own, i * body.axial.size + j, i * body.axial.size + j]
+    assert im.entry_compliance(model) == pytest.approx(expected, rel=1e-12)
