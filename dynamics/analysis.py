@@ -8,7 +8,9 @@ band has held for at least half of it.
 Periodicity of the settled Poincare points (y, y'): period-n for the smallest n <= n_max with
 |P_{k+n} - P_k| <= ``tol`` x (the steady range of each component) for all k; otherwise the
 0-1 test for chaos (Gottwald & Melbourne 2009, correlation method) on y_k: K > 0.5 chaotic,
-else quasi-periodic.
+else quasi-periodic. :func:`steady` first rules out growing responses ("unstable") and runs
+too short to settle ("not settled"), and keeps to the regimes the model admits (a linear
+model, zero backlash, is never chaotic).
 """
 
 from __future__ import annotations
@@ -128,6 +130,15 @@ def spectrum(y: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     return np.fft.rfftfreq(y.size, dt), amp
 
 
+def response_spectrum(t: np.ndarray, y: np.ndarray, dy: np.ndarray, period: float, samples: int, harmonics: int) -> tuple[np.ndarray, np.ndarray, list[tuple[int, float, float]]]:
+    """Spectrum of a displacement history (t s, y m, dy m/s; uneven grid) resampled on
+    ``samples`` steps per mesh period (``period`` s): (frequencies Hz, amplitudes m, the first
+    ``harmonics`` mesh harmonics as :func:`harmonic_amplitudes`)."""
+    _, yu = uniform(t, y, dy, samples, period)
+    freq, amp = spectrum(yu, period / samples)
+    return freq, amp, harmonic_amplitudes(freq, amp, 1.0 / period, harmonics)
+
+
 def harmonic_amplitudes(freq: np.ndarray, amp: np.ndarray, f_mesh: float, n: int) -> list[tuple[int, float, float]]:
     """[(h, f_h Hz, amplitude)] at the first ``n`` mesh harmonics (largest line within
     +-f_mesh/4 of each)."""
@@ -141,18 +152,99 @@ def harmonic_amplitudes(freq: np.ndarray, amp: np.ndarray, f_mesh: float, n: int
     return out
 
 
-def steady(poincare: np.ndarray, stats: np.ndarray, period: float, static_load: float, settling_tol: float, periodicity_tol: float) -> dict[str, object]:
-    """Settle, then :func:`metrics` and :func:`periodicity` over the settled periods.
+#: A Floquet multiplier within this of 1 is marginal (an undamped model).
+FLOQUET_TOL = 1e-6
+#: The response grows when the largest per-period peak-to-peak of the last quarter exceeds
+#: that of the earlier periods by this fraction.
+GROWTH_TOL = 1e-3
 
-    The periodicity scale is the steady peak-to-peak displacement (floored at 1e-6 of the
-    mean displacement, so a static response is period-1) and that times 2 pi / period.
-    Adds settled_after_periods (int), settled (bool) and periodicity (str).
+
+def growing(stats: np.ndarray) -> bool:
+    """Whether the per-period peak-to-peak displacement is still growing at the end of the run
+    (or is not finite)."""
+    pp = stats[:, _Y_MAX] - stats[:, _Y_MIN]
+    if not np.all(np.isfinite(pp)):
+        return True
+    tail = max(pp.size // 4, 1)
+    if pp.size <= tail:
+        return False
+    return bool(pp[-tail:].max() > (1.0 + GROWTH_TOL) * pp[:-tail].max())
+
+
+def floquet_settling(poincare_y: np.ndarray, pp: float, tol: float, floquet: float) -> int:
+    """Periods the slowest free vibration (multiplier ``floquet`` < 1 per period) needs to fall
+    from the first Poincare point's distance to the last below ``tol`` x ``pp``."""
+    start = float(np.abs(poincare_y - poincare_y[-1]).max())
+    band = tol * max(pp, np.finfo(float).tiny)
+    if start <= band or not 0.0 < floquet < 1.0:
+        return 0
+    return int(np.ceil(np.log(band / start) / np.log(floquet)))
+
+
+def contact_loss_periods(stats: np.ndarray) -> int:
+    """Mesh periods in which delta_12 falls below zero or the load reaches zero."""
+    return int(np.count_nonzero((stats[:, _Y_MIN] < 0.0) | (stats[:, _F_MIN] <= 0.0)))
+
+
+def classify(pts: np.ndarray, scale: tuple[float, float], tol: float, floquet: float | None, linear: bool) -> str:
+    """Periodicity of settled Poincare points, within the regimes the model admits.
+
+    linear (zero backlash): a linear T-periodic system with T-periodic forcing settles to
+    period-1 when damped (anything else means the transient has not died out: "not
+    settled") and is never chaotic; when marginal (undamped) its free vibration stays, so
+    quasi-periodic (or period-n) is admitted.
     """
+    found = periodicity(pts, scale, tol)
+    if not linear:
+        return found
+    marginal = floquet is None or floquet >= 1.0 - FLOQUET_TOL
+    if not marginal:
+        return found if found == "period-1" else "not settled"
+    return "quasi-periodic" if found == "chaotic" else found
+
+
+def steady(
+    poincare: np.ndarray, stats: np.ndarray, period: float, static_load: float, settling_tol: float, periodicity_tol: float,
+    floquet: float | None = None, linear: bool = False,
+) -> dict[str, object]:
+    """Settle, classify, then :func:`metrics` over the settled periods.
+
+    floquet : largest |Floquet multiplier| of the bilateral mesh (dynamics.stability) or None
+    linear : the model is linear (zero backlash)
+    Unstable: not finite, a multiplier above 1 in the linear model, or an amplitude still
+    growing while the largest multiplier is not below 1. Settling: :func:`settle`, and for a
+    damped linear model at least :func:`floquet_settling` periods; a run that has not
+    settled over half its length is "not settled" and not classified. The periodicity
+    scale is the steady peak-to-peak displacement (floored at 1e-6 of the mean displacement,
+    so a static response is period-1) and that times 2 pi / period.
+    Adds settled_after_periods (int), settled (bool), periodicity (str: the class, also
+    "unstable" or "not settled"), stability {floquet_max, class}, contact_loss_periods.
+    """
+    n = poincare.shape[0]
+    grows = growing(stats)
+    marginal = floquet is None or floquet >= 1.0 - FLOQUET_TOL
+    unstable = (not np.all(np.isfinite(stats))) or (linear and floquet is not None and floquet > 1.0 + FLOQUET_TOL) or (grows and marginal)
     s = settle(poincare[:, 0], stats, settling_tol)
-    pts, st = poincare[s.first :], stats[s.first :]
+    first = s.first
+    tail = max(n // 4, 1)
+    if linear and not marginal:
+        pp_tail = float(stats[-tail:, _Y_MAX].max() - stats[-tail:, _Y_MIN].min())
+        first = max(first, floquet_settling(poincare[:, 0], pp_tail, settling_tol, float(floquet)))
+    settled = (not unstable) and first <= n // 2
+    window = min(first, n - tail)
+    pts, st = poincare[window:], stats[window:]
     out: dict[str, object] = dict(metrics(pts, st, period, static_load))
-    pp = max(float(out["displacement_pp"]), 1e-6 * abs(float(out["displacement_mean"])))
-    out["periodicity"] = periodicity(pts, (pp, 2.0 * np.pi * pp / period), periodicity_tol)
-    out["settled_after_periods"] = s.first
-    out["settled"] = s.settled
+    if unstable:
+        kind = "unstable"
+    elif not settled:
+        kind = "not settled"
+    else:
+        pp = max(float(out["displacement_pp"]), 1e-6 * abs(float(out["displacement_mean"])))
+        kind = classify(pts, (pp, 2.0 * np.pi * pp / period), periodicity_tol, floquet, linear)
+        settled = kind != "not settled"
+    out["periodicity"] = kind
+    out["settled_after_periods"] = first
+    out["settled"] = settled
+    out["stability"] = {"floquet_max": floquet, "class": kind}
+    out["contact_loss_periods"] = contact_loss_periods(st)
     return out

@@ -235,6 +235,11 @@ def modes(system: System, k_mesh: float | None = None) -> tuple[np.ndarray, np.n
     return np.sqrt(np.clip(w2, 0.0, None)) / (2.0 * math.pi), s[:, None] * v
 
 
+def resonance_speeds(system: System, frequencies: np.ndarray) -> np.ndarray:
+    """Pinion speeds (rad/s) at which the mesh frequency z1 Omega / 2 pi equals ``frequencies`` (Hz)."""
+    return 2.0 * math.pi * np.asarray(frequencies, dtype=float) / system.pair.pinion_teeth
+
+
 def static_state(system: System, k_mesh: float | None = None) -> np.ndarray:
     """Static displacement X (7,) m under the load f0 with constant mesh stiffness."""
     k = system.k_mean if k_mesh is None else k_mesh

@@ -76,22 +76,30 @@ def modes_figure(freq_hz: np.ndarray, shapes: np.ndarray, names: tuple[str, ...]
 
 
 def sweep_figure(speed_rpm: np.ndarray, poincare: list[np.ndarray], dynamic_factor: np.ndarray, pp: np.ndarray,
-                 contact_loss: np.ndarray, resonance_rpm: np.ndarray, title: str) -> Figure:
+                 contact_loss: np.ndarray, unstable: np.ndarray, resonance_rpm: np.ndarray, title: str) -> Figure:
     """Bifurcation diagram (settled Poincare displacements against speed), dynamic factor and
     peak-to-peak displacement against speed; dotted lines where f_mesh = f_natural, red
-    marks where the mesh load reaches zero (contact_loss, (m,) bool)."""
+    marks on every panel where contact is lost (contact_loss, (m,) bool) and black crosses
+    where the response grows (unstable, (m,) bool)."""
     fig = Figure(figsize=(10, 9), constrained_layout=True)
     a, b, c = fig.subplots(3, 1, sharex=True)
     for s, p in zip(speed_rpm, poincare):
         a.plot(np.full(p.size, s), p * UM, ",k")
-    a.set(ylabel="Poincare displacement (um)", title="bifurcation diagram")
+    a.set(ylabel="Poincare displacement (um)", title=f"bifurcation diagram; contact lost at {int(np.count_nonzero(contact_loss))} "
+          f"of {speed_rpm.size} speeds, unstable at {int(np.count_nonzero(unstable))}")
     b.plot(speed_rpm, dynamic_factor, lw=1)
-    if np.any(contact_loss):
-        b.plot(speed_rpm[contact_loss], dynamic_factor[contact_loss], "r.", ms=3, label="load reaches 0 (contact loss)")
-        b.legend()
     b.set(ylabel="dynamic factor F_max / W")
     c.plot(speed_rpm, pp * UM, lw=1)
     c.set(xlabel="pinion speed (rpm)", ylabel="peak-to-peak displacement (um)")
+    for ax, values in ((b, dynamic_factor), (c, pp * UM)):
+        if np.any(contact_loss):
+            ax.plot(speed_rpm[contact_loss], values[contact_loss], "r.", ms=4, label="contact lost (delta_12 < 0 or load 0)")
+        if np.any(unstable):
+            ax.plot(speed_rpm[unstable], values[unstable], "kx", ms=4, label="unstable (growing)")
+        if np.any(contact_loss) or np.any(unstable):
+            ax.legend(fontsize=8)
+    if np.any(contact_loss):
+        a.plot(speed_rpm[contact_loss], np.zeros(int(np.count_nonzero(contact_loss))), "r|", ms=8)
     for ax in (a, b, c):
         for r in resonance_rpm:
             if speed_rpm.min() <= r <= speed_rpm.max():

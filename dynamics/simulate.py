@@ -15,6 +15,7 @@ from scipy.integrate import solve_ivp
 from dynamics import integrate
 from dynamics.discretize import Discrete, Numerics, discretize, excitation_at
 from dynamics.model import System, static_state
+from dynamics.stability import floquet_max
 from geometry.errors import InputError
 
 
@@ -46,7 +47,8 @@ class Sweep:
     """A batch of speeds, SI.
 
     speeds : (m,) rad/s; poincare : (m, periods, 2) (m, m/s); stats : (m, periods, 7) SI;
-    periods_s : (m,) mesh periods, s; impact_force : (m,) N; steps : (m,) steps per period
+    periods_s : (m,) mesh periods, s; impact_force : (m,) N, peak of the pulse at each speed;
+    steps : (m,) steps per period; floquet : (m,) largest |Floquet multiplier| of the bilateral mesh
     """
 
     speeds: np.ndarray
@@ -55,6 +57,7 @@ class Sweep:
     periods_s: np.ndarray
     impact_force: np.ndarray
     steps: np.ndarray
+    floquet: np.ndarray
 
 
 def _stats_si(stats: np.ndarray, system: System, numerics: Numerics) -> np.ndarray:
@@ -198,4 +201,5 @@ def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics =
         periods_s=np.array([d.grid.period for d in ds]) / system.w_n,
         impact_force=np.array([d.impact_force for d in ds]),
         steps=steps,
+        floquet=np.array([floquet_max(d) for d in ds]),
     )

@@ -50,13 +50,13 @@ def _json(capsys: pytest.CaptureFixture[str], argv: list[str]) -> dict:
 
 
 def test_dynamics_json_and_files(synthetic: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    out = _json(capsys, ["dynamics", CASE, "--periods", "60", "--json", "--runs", str(tmp_path)])
+    out = _json(capsys, ["dynamics", CASE, "--periods", "120", "--json", "--runs", str(tmp_path)])
     assert ISSUE_KEYS <= set(out)
     assert MODEL_KEYS <= set(out["model"])
     assert out["mesh_frequency_hz"] == pytest.approx(26 * 10000 / 60)
     assert len(out["natural_frequencies_hz"]) == 7
     assert out["impact"] and out["model"]["impact"]["force_N"] == 400.0
-    assert out["periodicity"] == "period-1"
+    assert out["periodicity"] == "period-1", (out["settled_after_periods"], out["stability"])
     assert out["dynamic_load_max_N"] > out["dynamic_load_mean_N"] > out["dynamic_load_min_N"] > 0
     assert not out["contact_loss"]
     # the steady mean load is the static normal load (time average of the torque balance)
@@ -68,8 +68,8 @@ def test_dynamics_json_and_files(synthetic: None, tmp_path: Path, capsys: pytest
     assert json.loads((folder / "summary.json").read_text()) == out
     arrays = np.load(folder / "response.npz")
     steps = out["model"]["steps_per_mesh_period"]
-    assert arrays["y_m"].shape == arrays["t_s"].shape == (60 * steps + 1,)
-    assert arrays["poincare"].shape == arrays["poincare_without_impact"].shape == (60, 2)
+    assert arrays["y_m"].shape == arrays["t_s"].shape == (120 * steps + 1,)
+    assert arrays["poincare"].shape == arrays["poincare_without_impact"].shape == (120, 2)
     assert np.allclose(arrays["poincare"][:, 0], arrays["y_m"][:-1:steps])
 
 

@@ -23,6 +23,7 @@ from dynamics.discretize import Numerics
 from dynamics.impact import from_result
 from dynamics.model import DOF_NAMES, GearPair, System, model_parameters, modes, reduce
 from dynamics.simulate import Response, simulate
+from dynamics.stability import floquet_max
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import impact as impact_stage
@@ -108,9 +109,11 @@ def in_units(m: dict[str, Any]) -> dict[str, Any]:
         "dynamic_load_min_N": m["dynamic_load_min"],
         "displacement_min_um": m["displacement_min"] * 1e6,
         "contact_loss": m["contact_loss"],
+        "contact_loss_periods": m["contact_loss_periods"],
         "periodicity": m["periodicity"],
         "settled_after_periods": m["settled_after_periods"],
         "settled": m["settled"],
+        "stability": m["stability"],
     }
 
 
@@ -130,7 +133,8 @@ class DynamicsResult:
 
 def _steady(case: Case, system: System, r: Response) -> dict[str, Any]:
     d = case.dynamics
-    return analysis.steady(r.poincare, r.stats, r.period, system.static_load, d.settling_tolerance, d.periodicity_tolerance)
+    return analysis.steady(r.poincare, r.stats, r.period, system.static_load, d.settling_tolerance, d.periodicity_tolerance,
+                           floquet_max(r.discrete), system.pair.backlash == 0.0)
 
 
 def result(case: Case, ctx: common.StageContext) -> DynamicsResult:
@@ -184,9 +188,7 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     freq, shapes = modes(system)
     first = int(res.steady["settled_after_periods"])
     win = _window(r, first, case.dynamics.periods - first)
-    _, yu = analysis.uniform(r.t[win], r.y[win], r.dy[win], SPECTRUM_SAMPLES, r.period)
-    f, amp = analysis.spectrum(yu, r.period / SPECTRUM_SAMPLES)
-    lines = analysis.harmonic_amplitudes(f, amp, r.discrete.mesh_frequency, HARMONICS)
+    f, amp, lines = analysis.response_spectrum(r.t[win], r.y[win], r.dy[win], r.period, SPECTRUM_SAMPLES, HARMONICS)
     files = _figures(case, res, out, (f, amp, lines), freq, shapes)
     atomic_write_npz(out / "response.npz", {
         "t_s": r.t, "y_m": r.y, "dy_m_per_s": r.dy, "force_N": r.force, "poincare": r.poincare, "stats": r.stats,

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from dynamics import analysis, plots
-from dynamics.model import modes, model_parameters, reduce
+from dynamics.model import model_parameters, modes, reduce, resonance_speeds
 from dynamics.simulate import sweep
 from geometry.errors import InputError
 from pipelines.commands import common
@@ -52,18 +52,20 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     speeds = speed_grid(start, stop, step)
     sw = sweep(system, speeds, dyn.sweep_periods, num, impact=dyn.impact)
     per_speed = [
-        analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load, dyn.settling_tolerance, dyn.periodicity_tolerance)
+        analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load, dyn.settling_tolerance,
+                        dyn.periodicity_tolerance, float(sw.floquet[i]), system.pair.backlash == 0.0)
         for i in range(speeds.size)
     ]
     rows = [in_units(m) for m in per_speed]
     freq, _ = modes(system)
     rpm = speeds / RPM
-    resonance = 60.0 * freq / system.pair.pinion_teeth
+    resonance = resonance_speeds(system, freq) / RPM
     settled_points = [sw.poincare[i, m["settled_after_periods"] :, 0] for i, m in enumerate(per_speed)]
     out = ctx.stage_dir(case, "sweep")
     columns = {key: [r[key] for r in rows] for key in rows[0]}
     fig = plots.sweep_figure(rpm, settled_points, np.array(columns["dynamic_factor"]), np.array(columns["displacement_pp_um"]) * 1e-6,
-                             np.array(columns["contact_loss"]), resonance, f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
+                             np.array(columns["contact_loss"]), np.array([k == "unstable" for k in columns["periodicity"]]), resonance,
+                             f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
     files = [save_figure(out / "sweep.png", fig)]
     atomic_write_npz(out / "sweep.npz", {
         "speed_rpm": rpm, "poincare": sw.poincare, "stats": sw.stats, "settled_after_periods": np.array(columns["settled_after_periods"]),
@@ -71,14 +73,19 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     })
     files.append("sweep.npz")
     model = model_parameters(system)
+    scaling = {"paper": "F_s proportional to speed (Eq. 9), duration fixed",
+               "bounded": "1-DOF pulse against the overlap ramp recomputed at each speed, D to B"}
     model.update({"sweep_periods": dyn.sweep_periods, "numerics": numerics_record(num),
-                  "impact_scaling": "F_s proportional to speed (Eq. 9), duration fixed"})
+                  "impact_scaling": scaling[case.impact.model] if system.pair.impact is not None else None})
     summary = {
         "speed_rpm": rpm,
         **columns,
         "mesh_frequency_hz": rpm * system.pair.pinion_teeth / 60.0,
         "natural_frequencies_hz": freq,
         "resonance_speed_rpm": resonance,
+        "impact_force_N": sw.impact_force,
+        "contact_loss_speeds": int(np.count_nonzero(columns["contact_loss"])),
+        "unstable_speeds": int(sum(k == "unstable" for k in columns["periodicity"])),
         "impact": bool(dyn.impact and system.pair.impact is not None),
         "model": model,
         "files": sorted(files + ["summary.json"]),
@@ -100,7 +107,8 @@ def _run(args: argparse.Namespace) -> int:
         df = np.array(summary["dynamic_factor"])
         i = int(np.argmax(df))
         return (f"{case.name}: {df.size} speeds, largest dynamic factor {df[i]:.3f} at {summary['speed_rpm'][i]:.0f} rpm; "
-                f"periodicity: {', '.join(sorted(set(summary['periodicity'])))}")
+                f"periodicity: {', '.join(sorted(set(summary['periodicity'])))}; "
+                f"contact lost at {summary['contact_loss_speeds']} speeds, unstable at {summary['unstable_speeds']}")
 
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), text)
 
