@@ -23,6 +23,10 @@ from geometry.errors import InputError
 from ltca.impact import ImpactResult, at_speed
 
 
+#: Phases within this (mesh periods, relative) of a table pulse's end are its end node.
+END_TOL = 1e-9
+
+
 class Pulse(Protocol):
     """One pulse at one speed: ``force(s)`` (N) at ``s`` mesh periods after ``start`` (0 outside [0, width])."""
 
@@ -58,7 +62,14 @@ class HalfSinePulse:
 
 @dataclass(frozen=True)
 class TablePulse:
-    """A force history sampled at ``s`` (mesh periods after start, 0 .. width) ``values`` (N), linear between."""
+    """A force history sampled at ``s`` (mesh periods after start, 0 .. width) ``values`` (N),
+    linear between.
+
+    It may end with a jump (the bounded pulse at B, where the LTCA's K_m takes the pair over):
+    exactly at its end it takes the mean of the two sides. The end is a node of the step
+    grid, used by the step before it and the step after it, so their first-order errors
+    cancel and the pulse's impulse stays second-order accurate.
+    """
 
     start: float
     width: float
@@ -67,7 +78,10 @@ class TablePulse:
     values: np.ndarray
 
     def force(self, s: np.ndarray) -> np.ndarray:
-        return np.interp(np.asarray(s, dtype=float), self.s, self.values, left=0.0, right=0.0)
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        out = np.interp(s, self.s, self.values, left=0.0, right=0.0)
+        out[np.abs(s - self.width) <= END_TOL * max(self.width, 1.0)] = 0.5 * float(self.values[-1])
+        return out
 
 
 def _positive(name: str, value: float) -> None:
