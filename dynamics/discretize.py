@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dynamics.impact import Pulse
-from dynamics.model import System, fourier, harmonics, modes, state_matrix
+from dynamics.model import System, fourier, harmonics, mesh_stiffness, modes, state_matrix
 from geometry.errors import InputError
 
 
@@ -179,13 +179,20 @@ def check_step(system: System, k_values: np.ndarray, h: float) -> None:
 def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, pulse: Pulse | None) -> np.ndarray:
     """(4, n) rows kappa, e_bar, de_bar/dt_bar, fx_bar at phases ``tau``."""
     p = system.pair
-    k = fourier(p.stiffness, tau)
+    tangent = mesh_stiffness(p)
+    k = fourier(tangent, tau)
     out = np.zeros((4, tau.size))
     out[0] = k / system.k_mean
-    if p.transmission_error is not None:
+    if p.transmission_error is not None or p.tangent_stiffness is not None:
+        # e = delta_static - W / k_t: the static deflection is cos(beta_b) T_L or W / K_m
         w, cb = system.static_load, math.cos(p.base_helix_angle)
-        e = cb * fourier(p.transmission_error, tau) - w / k
-        de_dtau = cb * fourier(p.transmission_error, tau, 1) + w * fourier(p.stiffness, tau, 1) / (k * k)
+        if p.transmission_error is not None:
+            static, d_static = cb * fourier(p.transmission_error, tau), cb * fourier(p.transmission_error, tau, 1)
+        else:
+            k_sec = fourier(p.stiffness, tau)
+            static, d_static = w / k_sec, -w * fourier(p.stiffness, tau, 1) / (k_sec * k_sec)
+        e = static - w / k
+        de_dtau = d_static + w * fourier(tangent, tau, 1) / (k * k)
         out[1] = e / b
         out[2] = de_dtau * f_mesh / (system.w_n * b)
     if pulse is not None:
@@ -216,12 +223,12 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
     if pulse is not None:
         breaks = [(pulse.start, 2), ((pulse.start + pulse.width) % 1.0, 1)]  # even steps over the pulse: a half sine's peak is a node
         h_max = pulse.width * period / numerics.steps_per_pulse
-    n_harm = max(harmonics(p.stiffness), harmonics(p.transmission_error))
+    n_harm = max(harmonics(p.stiffness), harmonics(p.transmission_error), harmonics(p.tangent_stiffness))
     if n_harm:
         h_max = min(h_max, period / (numerics.steps_per_harmonic * n_harm))
     # the highest natural frequency, over the stiffness the fit actually reaches
     probe = np.linspace(0.0, 1.0, 64 * max(n_harm, 1), endpoint=False)
-    k_probe = fourier(p.stiffness, probe)
+    k_probe = fourier(mesh_stiffness(p), probe)
     if not np.all(k_probe > 0.0):
         raise InputError("stiffness", f"mesh stiffness must stay positive over the period (min {k_probe.min():.3e} N/m)")
     f_top = float(modes(system, float(k_probe.max()))[0][-1])

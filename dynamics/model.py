@@ -62,10 +62,14 @@ class GearPair:
     support_stiffness : (6,) N/m for (x1, y1, z1, x2, y2, z2)
     support_damping_ratio : xi of every support; mesh_damping_ratio : xi_12 of Eq. (14)
     torque : pinion torque T_M, N m
-    stiffness : mesh stiffness k(tau), N/m (PeriodicCoefficients)
+    stiffness : mesh stiffness K_m(tau) = F_n / delta_n, N/m (PeriodicCoefficients; the LTCA's
+        secant): the static deflection W / K_m the mesh is linearised about
     transmission_error : loaded static TE T_L (m along the transverse line of action, as
-        ltca gives it) or None; when given, its unloaded part along the normal,
-        e(tau) = cos(beta_b) T_L(tau) - W / k(tau), excites the mesh
+        ltca gives it) or None; when given, the static deflection is cos(beta_b) T_L(tau) instead
+    tangent_stiffness : dF_n / d delta_n at the operating load, N/m, or None (= stiffness).
+        The mesh law is F = k_t (delta_12 - e) + c_m d/dt (delta_12 - e) with
+        e(tau) = delta_static(tau) - W / k_t(tau), so the quasi-static response is delta_static
+        with the load W, and small motions about it see k_t
     backlash : total normal backlash B, m (0: the teeth never separate)
     installation_error : (6,) m, (Delta x1, Delta y1, Delta z1, Delta x2, Delta y2, Delta z2)
     impact : the meshing-in impact model (dynamics.impact) or None
@@ -84,9 +88,15 @@ class GearPair:
     torque: float
     stiffness: PeriodicCoefficients
     transmission_error: PeriodicCoefficients | None = None
+    tangent_stiffness: PeriodicCoefficients | None = None
     backlash: float = 0.0
     installation_error: tuple[float, ...] = (0.0,) * 6
     impact: MeshingInImpact | None = None
+
+
+def mesh_stiffness(pair: GearPair) -> PeriodicCoefficients:
+    """The stiffness the motion sees: the tangent when given, else K_m."""
+    return pair.stiffness if pair.tangent_stiffness is None else pair.tangent_stiffness
 
 
 @dataclass(frozen=True)
@@ -98,7 +108,7 @@ class System:
     load : (7,) static load f0, N
     offset : e_0 = n . (Delta_1 - Delta_2), m
     normal : (3,) contact normal n
-    k_mean : mean mesh stiffness, N/m; c_mesh : mesh damping, N s/m
+    k_mean : mean of the stiffness the motion sees (:func:`mesh_stiffness`), N/m; c_mesh : mesh damping, N s/m
     m_e : equivalent mass on the line of action, kg; w_n = sqrt(k_mean / m_e), rad/s
     static_load : normal load W = T_M / (r_b1 cos beta_b), N
     """
@@ -174,6 +184,9 @@ def check(pair: GearPair) -> None:
     _positive("stiffness.mean", float(pair.stiffness.mean))
     if pair.transmission_error is not None:
         _check_fit("transmission_error", pair.transmission_error)
+    if pair.tangent_stiffness is not None:
+        _check_fit("tangent_stiffness", pair.tangent_stiffness)
+        _positive("tangent_stiffness.mean", float(pair.tangent_stiffness.mean))
     if not (math.isfinite(pair.backlash) and pair.backlash >= 0.0):
         raise InputError("dynamics.backlash_um", f"must be >= 0, got {pair.backlash!r}")
     if len(pair.installation_error) != 6 or not all(math.isfinite(v) for v in pair.installation_error):
@@ -197,7 +210,7 @@ def reduce(pair: GearPair) -> System:
     load = np.zeros(7)
     load[6] = pair.torque / r1
     err = np.asarray(pair.installation_error, dtype=float)
-    k_mean = float(pair.stiffness.mean)
+    k_mean = float(mesh_stiffness(pair).mean)
     return System(
         pair=pair,
         mass=mass,
@@ -274,9 +287,12 @@ def model_parameters(system: System) -> dict[str, object]:
         "support_stiffness_N_per_m": dict(zip(DOF_NAMES[:6], p.support_stiffness)),
         "support_damping_N_s_per_m": dict(zip(DOF_NAMES[:6], system.support_damping[:6].tolist())),
         "support_damping_ratio": p.support_damping_ratio,
-        "mesh_stiffness_mean_N_per_m": system.k_mean,
+        "mesh_stiffness_mean_N_per_m": float(p.stiffness.mean),
         "mesh_stiffness_cos_N_per_m": np.asarray(p.stiffness.cos, dtype=float).tolist(),
         "mesh_stiffness_sin_N_per_m": np.asarray(p.stiffness.sin, dtype=float).tolist(),
+        "tangent_mesh_stiffness_mean_N_per_m": system.k_mean,
+        "tangent_mesh_stiffness_cos_N_per_m": np.asarray(mesh_stiffness(p).cos, dtype=float).tolist(),
+        "tangent_mesh_stiffness_sin_N_per_m": np.asarray(mesh_stiffness(p).sin, dtype=float).tolist(),
         "mesh_damping_ratio": p.mesh_damping_ratio,
         "mesh_damping_N_s_per_m": system.c_mesh,
         "equivalent_mass_kg": system.m_e,

@@ -131,20 +131,23 @@ class LTCAResult:
 class StiffnessFit:
     """The periodic functions dynamics uses, over one mesh period (tau in periods).
 
-    stiffness : PeriodicFit of K_m, N/m
+    stiffness : PeriodicFit of K_m, N/m (the secant F_n / delta_n)
     transmission_error : PeriodicFit of the loaded TE T_L, m along the transverse line of action
     tau_mesh_in : mesh phase (periods) at which a new pair starts contact
+    tangent : PeriodicFit of the tangent stiffness dF_n / d delta_n at the operating load, N/m (ltca.tangent)
     """
 
     stiffness: PeriodicFit
     transmission_error: PeriodicFit
     tau_mesh_in: float
+    tangent: PeriodicFit
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         return {
             **self.stiffness.to_arrays("stiffness"),
             **self.transmission_error.to_arrays("transmission_error"),
             "tau_mesh_in": np.asarray(self.tau_mesh_in),
+            **self.tangent.to_arrays("tangent"),
         }
 
     @classmethod
@@ -153,4 +156,5 @@ class StiffnessFit:
             PeriodicFit.from_arrays(d, "stiffness"),
             PeriodicFit.from_arrays(d, "transmission_error"),
             float(d["tau_mesh_in"]),
+            PeriodicFit.from_arrays(d, "tangent"),
         )

@@ -38,6 +38,7 @@ def synthetic(monkeypatch: pytest.MonkeyPatch) -> None:
         PeriodicFit(7.1e8, np.array([6e7, 2e7]), np.array([2e7, -5e6])),
         PeriodicFit(6.6e-6, np.array([5e-7, 1e-7]), np.array([1e-7, 0.0])),
         0.0,
+        PeriodicFit(7.3e8, np.array([6e7, 2e7]), np.array([2e7, -5e6])),
     )
     hit = SimpleNamespace(model="paper", impact_force=400.0, impact_duration=5e-5, impact_start_tau=0.0, pinion_speed=10000 * math.pi / 30)
     monkeypatch.setattr(stiffness_stage, "result", lambda case, ctx: fit)
@@ -58,7 +59,9 @@ def test_dynamics_json_and_files(synthetic: None, tmp_path: Path, capsys: pytest
     assert out["impact"] and out["model"]["impact"]["force_N"] == 400.0
     assert out["periodicity"] == "period-1", (out["settled_after_periods"], out["stability"])
     assert out["dynamic_load_max_N"] > out["dynamic_load_mean_N"] > out["dynamic_load_min_N"] > 0
-    assert not out["contact_loss"]
+    assert not out["contact_loss"] and out["contact_loss_periods"] == 0
+    assert out["stability"]["class"] == "period-1" and 0.0 < out["stability"]["floquet_max"] < 1.0
+    assert out["tangent_mesh_stiffness_N_per_m"] == pytest.approx(7.3e8) and out["secant_mesh_stiffness_N_per_m"] == pytest.approx(7.1e8)
     # the steady mean load is the static normal load (time average of the torque balance)
     assert out["dynamic_load_mean_N"] == pytest.approx(out["model"]["static_normal_load_N"], rel=1e-3)
     folder = tmp_path / "paper_asymmetric_25" / "dynamics"
@@ -83,8 +86,11 @@ def test_no_impact_and_speed_flags(synthetic: None, tmp_path: Path, capsys: pyte
 def test_sweep_json(synthetic: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = _json(capsys, ["sweep", CASE, "--speed-rpm", "4000:6000:500", "--periods", "40", "--json", "--runs", str(tmp_path)])
     assert out["speed_rpm"] == pytest.approx([4000, 4500, 5000, 5500, 6000])
-    for key in ("displacement_pp_um", "dynamic_factor", "periodicity", "poincare_spread_um"):
+    for key in ("displacement_pp_um", "dynamic_factor", "periodicity", "poincare_spread_um", "contact_loss_periods", "stability", "impact_force_N"):
         assert len(out[key]) == 5
+    assert out["contact_loss_speeds"] == sum(out["contact_loss"]) and out["unstable_speeds"] == 0
+    # 40 periods are too few to settle at this damping: reported, not classified
+    assert set(out["periodicity"]) <= {"period-1", "not settled"}
     folder = tmp_path / "paper_asymmetric_25" / "sweep"
     assert (folder / "sweep.png").stat().st_size > 0
     assert (folder / "sweep.npz").stat().st_size > 0

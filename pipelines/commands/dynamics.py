@@ -61,6 +61,7 @@ def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
         torque=case.operating.pinion_torque,
         stiffness=fit.stiffness,
         transmission_error=fit.transmission_error if dyn.te_excitation else None,
+        tangent_stiffness=fit.tangent,
         backlash=dyn.backlash,
         installation_error=(*dyn.pinion_installation_error, *dyn.gear_installation_error),
         impact=imp,
@@ -213,6 +214,8 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
         "natural_frequencies_hz": freq,
         "mesh_frequency_hz": r.discrete.mesh_frequency,
         "impact": system.pair.impact is not None,
+        "tangent_mesh_stiffness_N_per_m": system.k_mean,
+        "secant_mesh_stiffness_N_per_m": float(system.pair.stiffness.mean),
         "mesh_harmonics": [{"harmonic": h, "frequency_hz": fh, "amplitude_um": a * 1e6} for h, fh, a in lines],
         "without_impact": in_units(res.steady_without),
         "model": model,
@@ -220,6 +223,12 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     })
     atomic_write_json(out / "summary.json", summary)
     return summary
+
+
+def _contact_note(summary: dict[str, Any]) -> str:
+    """', CONTACT LOST in N periods' when the run loses contact (these numbers then hold for a mesh in tension), else ''."""
+    n = summary["contact_loss_periods"]
+    return f", CONTACT LOST in {n} periods" if summary["contact_loss"] else ""
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -233,7 +242,8 @@ def _run(args: argparse.Namespace) -> int:
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda summary: (
         f"{case.name}: pp {summary['displacement_pp_um']:.3f} um, rms {summary['displacement_rms_um']:.3f} um, "
         f"Poincare spread {summary['poincare_spread_um']:.2e} um, F max {summary['dynamic_load_max_N']:.0f} N "
-        f"(factor {summary['dynamic_factor']:.3f}), {summary['periodicity']}; "
+        f"(factor {summary['dynamic_factor']:.3f}), {summary['periodicity']} (Floquet {summary['stability']['floquet_max']:.4f})"
+        f"{_contact_note(summary)}; "
         f"f_mesh {summary['mesh_frequency_hz']:.0f} Hz -> {Path(args.runs) / case.name / 'dynamics'}"
     ))
 

@@ -1,4 +1,4 @@
-"""``asymgear stiffness CASE [--json]``: periodic mesh-stiffness function, its fit error, ISO 6336.
+"""``asymgear stiffness CASE [--json]``: periodic mesh-stiffness function (secant and tangent), its fit error, ISO 6336.
 
 Stage module: ``result(case, ctx)`` -> cached :class:`ltca.StiffnessFit` (the K_m and loaded
 TE fits dynamics uses), ``run_stage(case, ctx)`` also runs a dense LTCA ([ltca]
@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from ltca import tangent
+from ltca.fourier import fit_periodic
 from ltca.iso6336 import method_b
 from ltca.result import LTCAResult, StiffnessFit
 from pipelines import cache
@@ -26,12 +28,13 @@ from pipelines.io import atomic_write_json
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
     """(fit of the LTCA at the case's positions, "cache" | "computed")."""
-    inputs = {**ltca_stage.cache_inputs(case, case.ltca.positions), "harmonics": case.ltca.harmonics}
+    inputs = {**ltca_stage.cache_inputs(case, case.ltca.positions), "harmonics": case.ltca.harmonics, "tangent_step": tangent.STEP}
 
     def compute() -> dict[str, np.ndarray]:
         res = ltca_stage.result(case, ctx)
         k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
-        return StiffnessFit(k_fit, te_fit, res.tau_mesh_in).to_arrays()
+        k_t = tangent.tangent_stiffness(ltca_stage.model(case, ctx), res.tau)
+        return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics)).to_arrays()
 
     arrays, source = cache.fetch(ctx.cache, "stiffness", inputs, compute)
     return StiffnessFit.from_arrays(arrays), source
@@ -87,6 +90,9 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     out["fit_error"] = fit_error(fit, dense)
     out["iso6336"] = iso_comparison(case, res)
     out["harmonics"] = fit.stiffness.harmonics
+    out["tangent_mean_N_per_m"] = fit.tangent.mean
+    out["tangent_to_secant_mean"] = fit.tangent.mean / fit.stiffness.mean
+    out["tangent_fourier"] = {"mean": fit.tangent.mean, "cos": fit.tangent.cos, "sin": fit.tangent.sin}
     out["transmission_error_fourier"] = {"mean": fit.transmission_error.mean, "cos": fit.transmission_error.cos, "sin": fit.transmission_error.sin}
     folder = ctx.stage_dir(case, "stiffness")
     out["figures"] = ["mesh_stiffness.png"]
@@ -102,7 +108,7 @@ def _run(args: argparse.Namespace) -> int:
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda out: (
         f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m; "
         f"fit vs {out['fit_error']['dense_positions']}-position LTCA: max {out['fit_error']['max_rel']:.2%}, "
-        f"rms {out['fit_error']['rms_rel']:.2%}; LTCA/ISO c_gamma {out['iso6336']['ratio_mean_K_m_to_c_gamma_alpha']:.3f}"
+        f"rms {out['fit_error']['rms_rel']:.2%}; tangent/secant {out['tangent_to_secant_mean']:.4f}; LTCA/ISO c_gamma {out['iso6336']['ratio_mean_K_m_to_c_gamma_alpha']:.3f}"
     ))
 
 
