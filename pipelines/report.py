@@ -236,14 +236,20 @@ DECISIONS: tuple[str, ...] = (
     "Eq. 9's q_p is Eq. 6's q_q (the compliance of the other engaged pairs).",
     "Mesh damping from Eq. 14 with xi = 0.1; each support's damping c = 2 xi sqrt(k m) with its own stiffness and mass.",
     "Transmission error (Eq. 1) is held in metres along the line of action; arc-seconds are shown beside it.",
-    "The meshing-in impact is a pulse once per mesh period at the meshing-in instant, amplitude from Eq. 9, "
-    "duration the half period of the equivalent mass on the contact compliance.",
+    "The meshing-in impact ([impact] model = 'bounded', the default) is the force history of a 1-DOF impact of the "
+    "Eq. 5 mass against the overlap ramp from the off-line meshing-in point D to the start of contact B, once per mesh "
+    "period: F_s <= delta_n / q_s and the pulse ends at B, where K_m takes the pair over. Eq. 9 as printed "
+    "(model = 'paper', a half sine from B) is reported beside it; above the crossover speed it would compress the "
+    "entering pair more than it overlaps.",
+    "The dynamics use the tangent mesh stiffness dF_n/d delta_n at the operating load about the static deflection "
+    "W / K_m (K_m the LTCA's secant); both are reported.",
     "Inputs the paper does not give (torque, Young's modulus, density, hub radii, rack tip radius, numerical "
     "resolution) are case-file values listed below; the paper's numbers are therefore compared as trends and orders "
     "of magnitude.",
     "Report measures: 'vibration amplitude' and 'displacement fluctuation range' are both the peak-to-peak steady-state "
     "relative displacement along the line of action; the Poincare section samples it once per mesh period and its "
-    "spread is max - min; the paper's 'peak meshing impact' is compared with the meshing-in impact force F_s of Eq. 9.",
+    "spread is max - min; the paper's 'peak meshing impact' (Fig. 10, a dynamic-load figure) is set beside our peak "
+    "dynamic mesh load with impact, our bounded F_s and Eq. 9's F_s.",
     "The paper's 20 deg row of Table 3 and Figs. 3-4 is the symmetric 20/20 pair; 25-40 deg are asymmetric with a 20 deg coast side.",
 )
 
@@ -474,10 +480,12 @@ def _dynamics_section(title: str, cases: dict[float, Any], ctx: Any, impact: boo
     motions = [(a, c, motion(c, ctx, impact)) for a, c in chosen]
     rows = []
     for a, c, m in motions:
-        rows.append(Row.of(f"peak-to-peak displacement, {_label(c)}", "pp_displacement", a, m.steady["displacement_pp_um"] * 1e-6, impact))
-        rows.append(Row.of(f"Poincare spread, {_label(c)}", "poincare_spread", a, m.steady["poincare_spread_um"] * 1e-6, impact))
+        lost = f" (contact lost in {m.steady['contact_loss_periods']} periods)" if m.steady["contact_loss"] else ""
+        rows.append(Row.of(f"peak-to-peak displacement{lost}, {_label(c)}", "pp_displacement", a, m.steady["displacement_pp_um"] * 1e-6, impact))
+        rows.append(Row.of(f"Poincare spread{lost}, {_label(c)}", "poincare_spread", a, m.steady["poincare_spread_um"] * 1e-6, impact))
     fig = _response_grid(title, [(_label(c), m) for _, c, m in motions])
-    state = ", ".join(f"{_label(c)}: {m.steady['periodicity']}" for _, c, m in motions)
+    state = ", ".join(f"{_label(c)}: {m.steady['periodicity']} (largest Floquet multiplier {m.steady['stability']['floquet_max']:.3f})"
+                      for _, c, m in motions)
     notes = [*(f"Paper, {k}: {paper.CLAIMS[k]}." for k in claim_keys), f"Ours, periodicity of the settled response: {state}.",
              "Displacement: delta_12 along the line of action (Eq. 11), after the transient has settled; "
              f"{'with' if impact else 'without'} the meshing-in impact."]
@@ -516,14 +524,19 @@ def fig_10(cases: dict[float, Any], ctx: Any) -> str:
         m = motion(c, ctx, True)
         ax.plot((m.t - m.t[0]) * 1e3, m.force, lw=0.8, label=_label(c))
         rec = impact_stage.result(c, ctx)
-        rows.append(Row.of(f"impact force F_s (Eq. 9), {_label(c)}", "peak_impact_load", a, float(rec.impact_force), True))
-        rows.append(Row(f"peak dynamic mesh load, {_label(c)}", "peak_impact_load", m.steady["dynamic_load_max_N"]))
+        lost = " (contact lost)" if m.steady["contact_loss"] else ""
+        rows.append(Row.of(f"peak dynamic mesh load with impact{lost}, {_label(c)}", "peak_impact_load", a, m.steady["dynamic_load_max_N"], True))
+        rows.append(Row.of(f"impact force F_s ({rec.model} model), {_label(c)}", "peak_impact_load", a, float(rec.impact_force), True))
+        rows.append(Row.of(f"impact force F_s of Eq. 9 as printed, {_label(c)}", "peak_impact_load", a, float(rec.eq9_force), True))
     ax.set(xlabel="time (ms)", ylabel="normal mesh load (N)", title=title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     notes = [f"Paper: {paper.CLAIMS['Fig. 10']}.",
-             "The paper's 'peak meshing impact' is compared with the impact force F_s of Eq. 9 (our reading); the peak "
-             "of the total dynamic mesh load (static load + vibration + pulse) is shown beside it without a paper value."]
+             "Reading: Fig. 10 plots the dynamic load, so its 'peak meshing impact' is most likely the peak of the dynamic "
+             "mesh load with impact (first row); the impact force alone is shown beside it, bounded (the default model) "
+             "and by Eq. 9. The paper states neither its torque nor its q_s, so compare trends.",
+             "Eq. 9 above the crossover speed would compress the entering pair by F_s q_s, more than the normal approach "
+             "delta_n that causes the impact; the bounded pulse stays below delta_n / q_s."]
     return section(title, fig, table(rows), notes)
 
 
