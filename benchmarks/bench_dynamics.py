@@ -12,6 +12,9 @@ Figures, measured side by side in this run:
 2. Sweep of M (1000) speeds x P (300) periods, batched and parallel (numba prange) on all
    cores, and the same batch on one thread; the batch's CPU time shows what it costs when
    other jobs share the cores.
+3. New (bounded pulse, classifier with Floquet multipliers) beside old (Eq. 9 half sine,
+   settling + periodicity only), on one impact record of a paper-like pair: mean deflection
+   and load with and without impact, contact-loss and class counts over a sweep, cost.
 Compile time is excluded (a warm-up run first; the compile is cached on disk anyway).
 """
 
@@ -19,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import time
 
 import numba
@@ -29,6 +33,7 @@ from timing import median_time
 from dynamics.discretize import Numerics, discretize
 from dynamics.model import reduce
 from dynamics.simulate import reference, simulate, sweep
+from dynamics.stability import floquet_max
 from dynamics.synthetic import SPEED, pair
 
 DEFAULT = Numerics()
@@ -83,7 +88,8 @@ def sweep_bench(n_speeds: int, periods: int) -> None:
     cpu0 = time.process_time()
     t_all, sw = median_time(lambda: sweep(system, speeds, periods), 3)
     cpu = (time.process_time() - cpu0) / 3
-    t_an, _ = median_time(lambda: [analysis.steady(sw.poincare[i], sw.stats[i], sw.periods_s[i], system.static_load, 1e-6, 1e-3) for i in range(n_speeds)], 1)
+    t_an, _ = median_time(lambda: [analysis.steady(sw.poincare[i], sw.stats[i], sw.periods_s[i], system.static_load, 1e-6, 1e-3,
+                                                   float(sw.floquet[i]), True) for i in range(n_speeds)], 1)
     numba.set_num_threads(1)
     t_one, _ = median_time(lambda: sweep(system, speeds, periods), 1)
     numba.set_num_threads(threads)
@@ -96,6 +102,47 @@ def sweep_bench(n_speeds: int, periods: int) -> None:
     print(f"   load average after: {os.getloadavg()[0]:.2f}")
 
 
+def _record(model: str):
+    """One impact record of a paper-like 25/20 pair (9 um approach, FE-like q_s, q_q) in ``model``."""
+    from ltca.impact import meshing_in_impact
+
+    mn, beta, alpha_n = 2e-3, np.radians(21.5), np.radians(25.0)
+    alpha_t = np.arctan(np.tan(alpha_n) / np.cos(beta))
+    r1, r2 = 26 * mn / np.cos(beta) / 2, 75 * mn / np.cos(beta) / 2
+    rb1, rb2 = r1 * np.cos(alpha_t), r2 * np.cos(alpha_t)
+    return meshing_in_impact(r_b1=rb1, r_b2=rb2, r_a2=r2 + mn, centre_distance=r1 + r2,
+                             base_helix_angle=float(np.arctan(np.tan(beta) * np.cos(alpha_t))), base_pitch=2 * np.pi * rb1 / 26,
+                             approach=9e-6, pinion_speed=SPEED, q_s=8e-9, q_q=2e-9, inertia=(2.2e-4, 1.5e-2), tau=0.0, model=model)
+
+
+def new_vs_old(n_speeds: int, periods: int) -> None:
+    from dynamics.impact import from_result
+
+    rpm = np.linspace(1000.0, 21000.0, n_speeds)
+    speeds = rpm * np.pi / 30
+    print(f"3. new (bounded) vs old (Eq. 9 half sine), same impact record, {n_speeds} speeds x {periods} periods, 10000 rpm single runs")
+    bare = reduce(pair(impact=None))
+    ref = analysis.steady(*(lambda r: (r.poincare, r.stats, r.period))(simulate(bare, SPEED, 400)), bare.static_load, 1e-6, 1e-3)
+    for label, model in (("old", "paper"), ("new", "bounded")):
+        rec = _record(model)
+        system = reduce(pair(impact=from_result(rec)))
+        r = simulate(system, SPEED, 400)
+        one = analysis.steady(r.poincare, r.stats, r.period, system.static_load, 1e-6, 1e-3, floquet_max(r.discrete), True)
+        t_sw, sw = median_time(lambda: sweep(system, speeds, periods), 1)
+        t_disc, _ = median_time(lambda: [discretize(system, w, DEFAULT) for w in speeds], 1)
+        new = [analysis.steady(sw.poincare[i], sw.stats[i], sw.periods_s[i], system.static_load, 1e-6, 1e-3, float(sw.floquet[i]), True)
+               for i in range(n_speeds)]
+        old = [analysis.periodicity(sw.poincare[i, analysis.settle(sw.poincare[i, :, 0], sw.stats[i], 1e-6).first:], (1e-6, 1.0), 1e-3)
+               for i in range(n_speeds)]
+        counts = lambda kinds: ", ".join(f"{k} {kinds.count(k)}" for k in sorted(set(kinds)))  # noqa: E731
+        print(f"   {label} ({model}): F_s {rec.impact_force:7.1f} N over {rec.impact_duration / rec.mesh_period:.3f} mesh periods; "
+              f"mean deflection {one['displacement_mean'] * 1e6:.3f} um (without impact {ref['displacement_mean'] * 1e6:.3f}); "
+              f"F_max {one['dynamic_load_max']:.0f} N; contact loss at {sum(m['contact_loss'] for m in new)} of {n_speeds} speeds")
+        print(f"      classes, new classifier: {counts([m['periodicity'] for m in new])}; old (settle + periodicity): {counts(old)}")
+        print(f"      sweep {t_sw:.2f} s, of which tables/grids (pulse per speed) {t_disc:.2f} s")
+    print(f"   peak RSS of this process {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3:.0f} MB")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--periods", type=int, default=1000)
@@ -105,6 +152,7 @@ def main() -> None:
     print(f"machine: {numba.config.NUMBA_NUM_THREADS} numba threads, load average {os.getloadavg()[0]:.2f} (other jobs)")
     single(args.periods)
     sweep_bench(args.speeds, args.sweep_periods)
+    new_vs_old(min(args.speeds, 200), args.sweep_periods)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Meshing-in impact of the paper cases, its sensitivity to the LTCA resolution, and its cost.
+"""Meshing-in impact of the paper cases, new (bounded) beside old (Eq. 9 half sine), their
+sensitivity to the LTCA resolution, their cost and peak memory.
 
 Run: .venv/bin/python benchmarks/bench_impact.py [--fe]
 
@@ -14,6 +15,7 @@ from __future__ import annotations
 import math
 import sys
 import tempfile
+import tracemalloc
 from pathlib import Path
 
 import numpy as np
@@ -46,40 +48,48 @@ def synthetic(case, ctx):
             body(float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start))))
 
 
-def _impact(case, ctx, positions: int) -> impact.ImpactResult:
+def _impact(case, ctx, positions: int, model: str = "bounded") -> impact.ImpactResult:
     pair = geometry_stage.result(case, ctx)
     res = ltca_stage.result(case, ctx, positions)
     inertia = (pair.pinion.polar_inertia, pair.gear.polar_inertia)
-    return impact.impact_from_ltca(pair, ltca_stage.model(case, ctx), res, case.operating.pinion_speed, inertia)
+    return impact.impact_from_ltca(pair, ltca_stage.model(case, ctx), res, case.operating.pinion_speed, inertia, model)
+
+
+def _admissible(r: impact.ImpactResult) -> float:
+    """F_s q_s / delta_n (<= 1: the entering pair compresses no more than it overlaps)."""
+    return r.impact_force * r.q_s / r.normal_approach if r.normal_approach > 0 else 0.0
 
 
 def cases(ctx) -> None:
-    print(f"{'case':22s} {'K_m mean':>9s} {'approach':>9s} {'advance':>8s} {'theta':>6s} {'v_s':>6s} {'F_s':>8s} "
-          f"{'F_s disk':>8s} {'pulse':>7s} {'E_k':>8s}   paper peak impact load")
-    print(f"{'':22s} {'N/m':>9s} {'um':>9s} {'mm':>8s} {'deg':>6s} {'m/s':>6s} {'N':>8s} {'N':>8s} {'us':>7s} {'mJ':>8s}")
+    print("new = [impact] model 'bounded' (1-DOF against the overlap ramp, D to B); old = 'paper' (Eq. 9 half sine from B)")
+    print(f"{'case':22s} {'K_m mean':>9s} {'approach':>8s} {'v_s':>6s} | {'F_s old':>8s} {'pulse':>6s} {'Fq/d':>6s} "
+          f"| {'F_s new':>8s} {'pulse':>6s} {'Fq/d':>6s} {'Eq. 9':>8s} {'d/q_s':>7s} {'cross':>6s} {'J/mv':>6s}  paper peak")
+    print(f"{'':22s} {'N/m':>9s} {'um':>8s} {'m/s':>6s} | {'N':>8s} {'T_m':>6s} {'':>6s} | {'N':>8s} {'T_m':>6s} {'':>6s} "
+          f"{'N':>8s} {'N':>7s} {'rpm':>6s} {'':>6s}  N")
     for name in CASES:
         case = load_case(ROOT / "cases" / f"{name}.toml")
         try:
-            r = _impact(case, ctx, case.ltca.positions)
+            old, new = (_impact(case, ctx, case.ltca.positions, m) for m in ("paper", "bounded"))
         except InputError as exc:
             print(f"{name:22s} not computed: {exc}")
             continue
-        pair = geometry_stage.result(case, ctx)
-        disk = (pair.pinion.polar_inertia_disk, pair.gear.polar_inertia_disk)
-        m_disk = impact.equivalent_mass(disk, (pair.pinion.base_radius_drive, pair.gear.base_radius_drive), pair.pinion.base_helix_angle_drive)
         k_mean = ltca_stage.result(case, ctx).mesh_stiffness.mean()
         paper = PAPER_PEAK_N.get(name)
-        print(f"{name:22s} {k_mean:9.3g} {r.approach * 1e6:9.3f} {r.advance * 1e3:8.3f} {math.degrees(r.theta):6.2f} "
-              f"{r.impact_velocity:6.3f} {r.impact_force:8.1f} {impact.impact_force(r.impact_velocity, m_disk, r.q_s, r.q_q, r.theta):8.1f} "
-              f"{r.impact_duration * 1e6:7.1f} {r.kinetic_energy * 1e3:8.3f}   {paper if paper else '-'}")
+        m_v = new.equivalent_mass * new.impact_velocity
+        print(f"{name:22s} {k_mean:9.3g} {new.approach * 1e6:8.3f} {new.impact_velocity:6.3f} | {old.impact_force:8.1f} "
+              f"{old.impact_duration / old.mesh_period:6.3f} {_admissible(old):6.2f} | {new.impact_force:8.1f} "
+              f"{new.impact_duration / new.mesh_period:6.3f} {_admissible(new):6.3f} {new.eq9_force:8.1f} {new.bound_force:7.1f} "
+              f"{new.crossover_speed * 30 / math.pi:6.0f} {new.impulse / m_v:6.3f}  {paper if paper else '-'}")
+    print("(T_m = mesh periods; Fq/d = F_s q_s / delta_n; J/mv = impulse / (m v_s); the paper's peak is a dynamic load)")
 
 
 def resolution(ctx) -> None:
     case = load_case(ROOT / "cases" / "paper_asymmetric_25.toml")
-    print("\nLTCA resolution (paper_asymmetric_25): q_s is the entering pair's compliance at its first loaded position")
+    print("\nLTCA resolution (paper_asymmetric_25): old q_s = entering pair at its first loaded position, new q_s = FE at the entry corner")
     for n in (8, 16, 32, 64):
-        r = _impact(case, ctx, n)
-        print(f"  {n:3d} positions: q_s {r.q_s:.3e} m/N, q_q {r.q_q:.3e} m/N, F_s {r.impact_force:7.1f} N, pulse {r.impact_duration * 1e6:6.1f} us")
+        old, new = (_impact(case, ctx, n, m) for m in ("paper", "bounded"))
+        print(f"  {n:3d} positions: old q_s {old.q_s:.3e} m/N F_s {old.impact_force:7.1f} N | new q_s {new.q_s:.3e} m/N "
+              f"F_s {new.impact_force:7.1f} N; q_q {new.q_q:.3e} m/N")
 
 
 def cost(ctx) -> None:
@@ -88,11 +98,18 @@ def cost(ctx) -> None:
     model = ltca_stage.model(case, ctx)
     res = ltca_stage.result(case, ctx)
     speed, inertia = case.operating.pinion_speed, (pair.pinion.polar_inertia, pair.gear.polar_inertia)
-
-    chain, _ = median_time(lambda: impact.impact_from_ltca(pair, model, res, speed, inertia), 21)
     one_position, _ = median_time(lambda: model.solve(0.0), 5)
-    print(f"\ncost: impact chain from an LTCAResult {chain * 1e3:.2f} ms (median of 21; one LTCA position of the other pairs included) "
-          f"vs one LTCA position {one_position * 1e3:.1f} ms (median of 5): x{chain / one_position:.3f}")
+    print(f"\ncost (one LTCA position of the other pairs included), against one LTCA position {one_position * 1e3:.1f} ms (median of 5):")
+    for kind in ("paper", "bounded"):
+        tracemalloc.start()
+        chain, _ = median_time(lambda: impact.impact_from_ltca(pair, model, res, speed, inertia, kind), 21)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        print(f"  {'old' if kind == 'paper' else 'new'} ({kind:7s}): {chain * 1e3:7.2f} ms (median of 21), x{chain / one_position:.3f}; "
+              f"peak Python memory {peak / 1e6:.1f} MB")
+    r = impact.impact_from_ltca(pair, model, res, speed, inertia)
+    resweep, _ = median_time(lambda: impact.at_speed(r, 0.5 * speed), 21)
+    print(f"  new pulse at another speed (a sweep point, ltca.impact.at_speed): {resweep * 1e3:.2f} ms")
 
 
 def main() -> None:

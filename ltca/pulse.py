@@ -23,15 +23,14 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
 from geometry.errors import InputError
 
 #: Samples of the force history over [t_D, t_B].
 SAMPLES = 257
-#: Relative tolerance of the 1-DOF integration.
-RTOL = 1e-9
+#: Largest RK4 step of the 1-DOF integration: this fraction of the mass-spring period.
+STEPS_PER_NATURAL_PERIOD = 64
 
 
 @dataclass(frozen=True)
@@ -84,23 +83,38 @@ def _check(ramp: Ramp, speed: float, mass: float, q_s: float, q_q: float) -> Non
 def bounded_pulse(ramp: Ramp, speed: float, mass: float, q_s: float, q_q: float) -> PulseHistory:
     """Integrate the 1-DOF impact of the module docstring at pinion speed ``speed`` (rad/s).
 
-    ramp : the overlap ramp; mass : kg, normal; q_s, q_q : m/N, entering pair and the others
+    ramp : the overlap ramp (a cubic spline through its samples); mass : kg, normal;
+    q_s, q_q : m/N, entering pair and the others. Classical RK4 on SAMPLES - 1 equal steps
+    over [t_D, t_B], more when a step would exceed 1/64 of the mass-spring period; the
+    ramp is tabulated at every stage time at once.
     """
     _check(ramp, speed, mass, q_s, q_q)
     shape = CubicSpline(ramp.angle, ramp.overlap)
     end = float(ramp.angle[-1]) / speed
     k_s, k_q = 1.0 / q_s, 1.0 / q_q
-
-    def rhs(t: float, u: np.ndarray) -> list[float]:
-        force = max(float(shape(speed * t)) + u[0], 0.0) * k_s
-        return [u[1], -(k_q * u[0] + force) / mass]
-
     natural = 2.0 * math.pi * math.sqrt(mass / (k_s + k_q))
-    t = np.linspace(0.0, end, SAMPLES)
-    sol = solve_ivp(rhs, (0.0, end), [0.0, 0.0], method="DOP853", t_eval=t, rtol=RTOL, atol=RTOL * float(ramp.overlap.max()) * 1e-3 + 1e-30,
-                    max_step=min(end, natural) / 64.0)
-    if sol.status != 0:  # pragma: no cover - smooth right-hand side
-        raise InputError("impact", f"1-DOF impact integration failed: {sol.message}")
-    x, v = sol.y
-    force = np.maximum(shape(speed * t) + x, 0.0) * k_s
-    return PulseHistory(t=t, force=force, x=x, v=v, impulse=float(np.trapezoid(force, t)), work=float(np.trapezoid(-force * v, t)))
+    per_sample = max(1, math.ceil((SAMPLES - 1) ** -1 * end / (natural / STEPS_PER_NATURAL_PERIOD)))
+    steps = (SAMPLES - 1) * per_sample
+    h = end / steps
+    t = np.linspace(0.0, end, 2 * steps + 1)  # nodes and midpoints
+    overlap = shape(np.minimum(speed * t, float(ramp.angle[-1])))
+    x, v = np.zeros(steps + 1), np.zeros(steps + 1)
+    xi = vi = 0.0
+
+    def accel(o: float, y: float) -> float:
+        return -(k_q * y + max(o + y, 0.0) * k_s) / mass
+
+    for j in range(steps):
+        o0, om, o1 = overlap[2 * j], overlap[2 * j + 1], overlap[2 * j + 2]
+        a1 = accel(o0, xi)
+        a2 = accel(om, xi + 0.5 * h * vi)
+        a3 = accel(om, xi + 0.5 * h * vi + 0.25 * h * h * a1)
+        a4 = accel(o1, xi + h * vi + 0.5 * h * h * a2)
+        xi, vi = xi + h * vi + h * h / 6.0 * (a1 + a2 + a3), vi + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        x[j + 1], v[j + 1] = xi, vi
+    nodes = slice(None, None, 2)
+    force_all = np.maximum(overlap[nodes] + x, 0.0) * k_s
+    keep = slice(None, None, per_sample)
+    tn, force, xs, vs = t[nodes][keep], force_all[keep], x[keep], v[keep]
+    return PulseHistory(t=tn, force=force, x=xs, v=vs, impulse=float(np.trapezoid(force_all, t[nodes])),
+                        work=float(np.trapezoid(-force_all * v, t[nodes])))
