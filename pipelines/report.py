@@ -526,6 +526,8 @@ def fig_10(cases: dict[float, Any], ctx: Any) -> str:
         rec = impact_stage.result(c, ctx)
         lost = " (contact lost)" if m.steady["contact_loss"] else ""
         rows.append(Row.of(f"peak dynamic mesh load with impact{lost}, {_label(c)}", "peak_impact_load", a, m.steady["dynamic_load_max_N"], True))
+        rows.append(Row.of(f"peak dynamic mesh load above its mean W{lost}, {_label(c)}", "peak_impact_load", a,
+                           m.steady["dynamic_load_max_N"] - m.steady["dynamic_load_mean_N"], True))
         rows.append(Row.of(f"impact force F_s ({rec.model} model), {_label(c)}", "peak_impact_load", a, float(rec.impact_force), True))
         rows.append(Row.of(f"impact force F_s of Eq. 9 as printed, {_label(c)}", "peak_impact_load", a, float(rec.eq9_force), True))
     ax.set(xlabel="time (ms)", ylabel="normal mesh load (N)", title=title)
@@ -533,8 +535,9 @@ def fig_10(cases: dict[float, Any], ctx: Any) -> str:
     ax.legend(fontsize=8)
     notes = [f"Paper: {paper.CLAIMS['Fig. 10']}.",
              "Reading: Fig. 10 plots the dynamic load, so its 'peak meshing impact' is most likely the peak of the dynamic "
-             "mesh load with impact (first row); the impact force alone is shown beside it, bounded (the default model) "
-             "and by Eq. 9. The paper states neither its torque nor its q_s, so compare trends.",
+             "mesh load with impact (first row) or its excess over the static load W (second row); the impact force alone "
+             "is shown beside it, bounded (the default model) and by Eq. 9. The paper states neither its torque nor its "
+             "q_s, so compare trends.",
              "Eq. 9 above the crossover speed would compress the entering pair by F_s q_s, more than the normal approach "
              "delta_n that causes the impact; the bounded pulse stays below delta_n / q_s."]
     return section(title, fig, table(rows), notes)

@@ -35,7 +35,7 @@ def _write_dynamics(ctx: StageContext, case, pp_without: float, pp_with: float) 
     tw, yw, _ = _harmonic(pp_without / 2, 40e-6, 0.7)
     first = 5
     steady = {"displacement_pp_um": pp_with * 1e6, "poincare_spread_um": 0.0, "periodicity": "period-1",
-              "settled_after_periods": first, "dynamic_load_max_N": 4000.0, "contact_loss": False, "contact_loss_periods": 0,
+              "settled_after_periods": first, "dynamic_load_max_N": 4000.0, "dynamic_load_mean_N": 3900.0, "contact_loss": False, "contact_loss_periods": 0,
               "stability": {"floquet_max": 0.8, "class": "period-1"}}
     summary = {**steady, "mesh_frequency_hz": F_MESH,
                "without_impact": {**steady, "displacement_pp_um": pp_without * 1e6, "settled_after_periods": first}}
