@@ -38,8 +38,8 @@ entering pair would compress more than it overlaps. Model "bounded" integrates t
 against the overlap ramp over [t_D, t_B] instead (ltca.pulse), so F_s <= delta_n / q_s
 (to the small rebound of the others), the impulse stays below m v_s and the pulse ends at
 B, where the LTCA's K_m takes the pair over. ``crossover_speed`` is where Eq. 9 reaches
-delta_n / q_s. The sharp gear tip corner is assumed (no tip round or chamfer); the gear speed is the
-nominal ratio (the TE rate is neglected).
+delta_n / q_s. The gear tip edge is the LTCA's (ltca.edge: a round of the model's edge radius;
+0 = a sharp corner); the gear speed is the nominal ratio (the TE rate is neglected).
 """
 
 from __future__ import annotations
@@ -210,16 +210,19 @@ MODELS = ("bounded", "paper")
 RAMP_SAMPLES = 129
 
 
-def overlap_ramp(r_b1: float, r_b2: float, r_a2: float, centre_distance: float, approach: float, base_helix_angle: float) -> Ramp:
+def overlap_ramp(
+    r_b1: float, r_b2: float, r_a2: float, centre_distance: float, approach: float, base_helix_angle: float, edge_radius: float = 0.0,
+) -> Ramp:
     """The rigid normal overlap of the entering pair (m) against pinion rotation (rad) from D to B.
 
-    0 at D, ``approach cos(beta_b)`` (the normal approach delta_n) at B; its slope at D
-    times the pinion speed is the impact velocity. approach <= 0: an empty ramp (no impact).
+    0 at D, about ``approach cos(beta_b)`` (the normal approach delta_n; less the round's gap
+    at B for a rounded tip edge, ``edge_radius`` m) at B; its slope at D times the pinion
+    speed is the impact velocity. approach <= 0: an empty ramp (no impact).
     """
-    point = mesh_in_point(r_b1, r_b2, r_a2, centre_distance, approach)
+    point = mesh_in_point(r_b1, r_b2, r_a2, centre_distance, approach, edge_radius)
     if point.advance <= 0.0:
         return Ramp(np.zeros(1), np.zeros(1))
-    mesh = _Mesh(r_b1, r_b2, r_a2, centre_distance)
+    mesh = TipEdge(r_b1, r_b2, r_a2, centre_distance, edge_radius)
     s2 = mesh.start - point.advance * (1.0 - np.linspace(0.0, 1.0, RAMP_SAMPLES))
     overlap = np.array([mesh.overlap(float(s), approach) for s in s2]) * math.cos(base_helix_angle)
     overlap[0] = 0.0  # D is the root of the overlap
@@ -363,11 +366,13 @@ def meshing_in_impact(
     inertia: tuple[float, float],
     tau: float,
     model: str = "bounded",
+    edge_radius: float = 0.0,
 ) -> ImpactResult:
     """The whole chain: D, v_s, E_k, the ramp, the pulse of ``model`` (arguments as in the
-    functions above; base_pitch : m, transverse base pitch p_bt)."""
-    point = mesh_in_point(r_b1, r_b2, r_a2, centre_distance, approach)
-    ramp = overlap_ramp(r_b1, r_b2, r_a2, centre_distance, approach, base_helix_angle)
+    functions above; base_pitch : m, transverse base pitch p_bt; edge_radius : m, the gear's
+    tip edge round, 0 = sharp)."""
+    point = mesh_in_point(r_b1, r_b2, r_a2, centre_distance, approach, edge_radius)
+    ramp = overlap_ramp(r_b1, r_b2, r_a2, centre_distance, approach, base_helix_angle, edge_radius)
     v = impact_velocity(point, pinion_speed, r_b1, r_b2, base_helix_angle)
     m = equivalent_mass(inertia, (r_b1, r_b2), base_helix_angle)
     period = base_pitch / (r_b1 * pinion_speed)
@@ -443,7 +448,8 @@ def impact_from_ltca(
 
     pair : the built geometry; model : its LTCA model; ltca : the LTCA of ``model``
     pinion_speed : rad/s; inertia : (I1, I2) kg m^2 for Eq. (5); kind : one of :data:`MODELS`
-    The approach is :func:`others_approach` less the entering pair's :func:`entry_deviation`.
+    The approach is :func:`others_approach` less the entering pair's :func:`entry_deviation`;
+    D is that of the model's rounded tip edge (``model.edge_radius``, as the LTCA's edge contact).
     q_q is the other pairs' at the meshing-in instant; q_s is :func:`entry_compliance`
     (bounded) or the LTCA's first loaded position (paper, Eq. 9 as printed).
     """
@@ -462,4 +468,5 @@ def impact_from_ltca(
         inertia=inertia,
         tau=ltca.tau_mesh_in,
         model=kind,
+        edge_radius=model.edge_radius,
     )

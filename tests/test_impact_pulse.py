@@ -10,6 +10,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from ltca import impact as im
+from ltca.edge import TipEdge
 from ltca.pulse import Ramp, bounded_pulse
 from test_impact import A, BETA_B, INERTIA, PB, RA2, RB1, RB2
 
@@ -67,7 +68,7 @@ def _bounded(speed: float, approach: float = 9e-6) -> im.ImpactResult:
 def _independent_peak(r: im.ImpactResult, steps: int = 4000) -> float:
     """The same impact by fixed-step RK4 on the exact flank overlap of the involute and the
     tip corner (no ramp table, no solve_ivp)."""
-    mesh = im._Mesh(RB1, RB2, RA2, A)
+    mesh = TipEdge(RB1, RB2, RA2, A)
     s_d, cb, w = mesh.start - r.advance, math.cos(BETA_B), r.pinion_speed
     m, k_s, k_q = r.equivalent_mass, 1 / r.q_s, 1 / r.q_q
 
