@@ -109,3 +109,17 @@ def test_bad_input_one_line_exit_2(synthetic: None, tmp_path: Path, capsys: pyte
     assert main(argv + ["--runs", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("asymgear: error:") and needle in err and "\n" not in err
+
+
+def test_contact_model_adds_no_pulse_and_excites_by_the_ltca_te(synthetic: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """[impact] model = "contact": no pulse (the impact stage is not asked), TE excitation on;
+    it needs the LTCA's edge contact."""
+    out = _json(capsys, ["dynamics", CASE, "--periods", "120", "--set", "impact.model=contact", "--json", "--runs", str(tmp_path)])
+    assert not out["impact"] and out["model"]["impact"] is None and out["model"]["transmission_error_excitation"]
+    bare = _json(capsys, ["dynamics", CASE, "--periods", "120", "--no-impact", "--json", "--runs", str(tmp_path)])
+    assert not bare["model"]["transmission_error_excitation"]
+    assert out["displacement_pp_um"] != bare["displacement_pp_um"]  # the TE excitation acts
+    argv = ["dynamics", CASE, "--set", "impact.model=contact", "--set", "ltca.extended_contact=false", "--runs", str(tmp_path)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert "impact.model" in err and "extended_contact" in err and "\n" not in err

@@ -24,6 +24,7 @@ from dynamics.impact import from_result
 from dynamics.model import DOF_NAMES, GearPair, System, model_parameters, modes, reduce
 from dynamics.simulate import Response, simulate
 from dynamics.stability import floquet_max
+from geometry.errors import InputError
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import impact as impact_stage
@@ -37,13 +38,25 @@ HARMONICS = 6
 SPECTRUM_SAMPLES = 64
 
 
+def mesh_contact(case: Case) -> bool:
+    """[impact] model = "contact": the meshing-in is the LTCA's tip-edge contact, part of the
+    mesh (its tangent stiffness and the TE excitation e = delta_static - W / k_t over the
+    period, [tau_D, tau_B] included); no pulse is added."""
+    if case.impact.model != "contact":
+        return False
+    if not case.ltca.extended_contact:
+        raise InputError("impact.model", "'contact' needs [ltca] extended_contact = true (the edge contact is the meshing-in)")
+    return True
+
+
 def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
     """The model inputs of ``case`` (SI). Masses and inertias are those of the gear solids
     (geometry: teeth + body - bore); the Eq. 4 disk is not used."""
     geo = geometry_stage.result(case, ctx)
     fit = stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
-    imp = from_result(impact_stage.result(case, ctx)) if dyn.impact else None
+    contact = mesh_contact(case)
+    imp = from_result(impact_stage.result(case, ctx)) if dyn.impact and not contact else None
     return GearPair(
         pinion_teeth=geo.pinion.teeth,
         mass=(geo.pinion.mass, geo.gear.mass),
@@ -60,7 +73,7 @@ def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
         mesh_damping_ratio=dyn.mesh_damping_ratio,
         torque=case.operating.pinion_torque,
         stiffness=fit.stiffness,
-        transmission_error=fit.transmission_error if dyn.te_excitation else None,
+        transmission_error=fit.transmission_error if dyn.te_excitation or contact else None,
         tangent_stiffness=fit.tangent,
         backlash=dyn.backlash,
         installation_error=(*dyn.pinion_installation_error, *dyn.gear_installation_error),

@@ -50,7 +50,13 @@ def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
     pair = geometry_stage.result(case, ctx)
     chosen = inertias(case, ctx)[case.impact.inertia]
     model, res = ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)
-    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, case.impact.model)
+    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, pulse_model(case))
+
+
+def pulse_model(case: Case) -> str:
+    """The pulse the impact stage computes: [impact] model, the bounded one for "contact"
+    (which adds no pulse in the dynamics; the stage reports the bounded pulse beside it)."""
+    return case.impact.model if case.impact.model in impact.MODELS else "bounded"
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:

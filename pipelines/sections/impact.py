@@ -8,8 +8,8 @@ from pipelines.config import Field
 
 SECTION: dict[str, Field] = {
     "model": Field(
-        str, default="bounded", choices=("bounded", "paper"),
-        doc="pulse model: 'bounded' (1-DOF impact against the overlap ramp from D to B, F_s <= delta_n / q_s) or 'paper' (Eq. 9 half sine from B, as printed)",
+        str, default="bounded", choices=("bounded", "paper", "contact"),
+        doc="pulse model: 'bounded' (1-DOF impact against the overlap ramp from D to B, F_s <= delta_n / q_s), 'paper' (Eq. 9 half sine from B, as printed) or 'contact' (no pulse: the LTCA's tip-edge contact is in the mesh stiffness and TE excitation)",
     ),
     "inertia": Field(
         str, default="solid", choices=("solid", "disk"),
