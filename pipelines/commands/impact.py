@@ -23,7 +23,7 @@ from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
 
 #: Bump when ltca/impact.py computes something different for the same inputs.
-ALGORITHM_VERSION = 3
+ALGORITHM_VERSION = 4
 UM = 1e6
 
 
