@@ -44,13 +44,16 @@ from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
 from fem.sector import FlankGrid, SectorSizes, flank_grid, sector_outline
 
 from fem.static import solve_fixed
+from fem.stress import StressInfluence, fillet_stress
 from geometry import GearGeometry
 from geometry.errors import InputError
 
 
 
 #: Element sizes at refinement 1, in normal modules (see :class:`fem.sector.SectorSizes`).
-SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "body": 3.0}
+SIZES_IN_MODULE = {
+    "loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "body": 3.0, "fillet": 0.15,
+}
 #: Body element size at refinement 1 is at least this fraction of the body depth r_f - r_i.
 BODY_SIZE_IN_DEPTH = 0.3
 #: Axial element length at refinement 1, in normal modules (layers are whole per tile).
@@ -156,12 +159,14 @@ class Compliance:
 class FemRun:
     """A computed compliance and what it took.
 
-    compliance : the result; body : the mesh; grid : the flank grid
+    compliance : the result; stress : the fillet stress per unit load (:mod:`fem.stress`)
+    body : the mesh; grid : the flank grid
     dofs, elements : model size; solver : backend used
-    mesh_s, assemble_s, factor_s, solve_s : wall seconds of each phase
+    mesh_s, assemble_s, factor_s, solve_s, stress_s : wall seconds of each phase
     """
 
     compliance: Compliance
+    stress: StressInfluence
     body: BodyMesh
     grid: FlankGrid
     dofs: int
@@ -171,6 +176,7 @@ class FemRun:
     assemble_s: float
     factor_s: float
     solve_s: float
+    stress_s: float
 
 
 def sector_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, FlankGrid]:
@@ -347,12 +353,15 @@ def compliance(
     matrix = np.stack([np.asarray(m.T @ sol.displacement) for m in measures])
     matrix[offsets == 0] -= _near_field(gear, grid, youngs_modulus, poisson_ratio)
     t4 = time.perf_counter()
+    stress = fillet_stress(gear.name, basis, body, sol.displacement, gear.teeth, gear.twist_rate,
+                           settings.max_offset, youngs_modulus, poisson_ratio)
+    t5 = time.perf_counter()
     result = Compliance(
         gear=gear.name, radii=grid.radii, roll_angles=grid.roll_angles, axial=grid.axial,
         offsets=offsets, matrix=matrix,
     )
     return FemRun(
-        compliance=result, body=body, grid=grid, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]),
+        compliance=result, stress=stress, body=body, grid=grid, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]),
         solver=sol.solver, mesh_s=t1 - t0, assemble_s=t4 - t1 - sol.factor_s - sol.solve_s,
-        factor_s=sol.factor_s, solve_s=sol.solve_s,
+        factor_s=sol.factor_s, solve_s=sol.solve_s, stress_s=t5 - t4,
     )

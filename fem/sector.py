@@ -128,6 +128,7 @@ class SectorSizes:
     measured : drive involutes of the other measured teeth
     other : everything else on the teeth
     body : at the inner radius and on the toothless rim
+    fillet : both fillets of teeth -1..1 (where the root stress is recovered)
     """
 
     loaded_flank: float
@@ -135,6 +136,7 @@ class SectorSizes:
     measured: float
     other: float
     body: float
+    fillet: float
 
 
 def sector_outline(
@@ -195,7 +197,8 @@ def sector_outline(
         if root_tail is not None:
             root_pts = np.vstack([root_tail, root_pts])
         add(root_pts, "arc", "root", sizes.loaded_tooth if near else sizes.other)
-        add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", tooth_size)
+        fillet_size = sizes.fillet if near else tooth_size
+        add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", fillet_size)
         add(rot(pts[np.r_[coast_fillet[-1], coast_inv]]), "spline", f"coast_flank_{k}", tooth_size)
         add(rot(np.vstack([pts[coast_inv[-1]], corner_d])), "arc", "tip", tooth_size)
         if loaded:
@@ -210,7 +213,7 @@ def sector_outline(
         else:
             size = sizes.measured if abs(k) <= measured else sizes.other
             add(rot(np.vstack([corner_d, pts[drive_inv]])), "spline", f"drive_flank_{k}", size)
-        add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", tooth_size)
+        add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", fillet_size)
         root_tail = rot(pts[np.r_[drive_fillet[-1], drive_root]])
     add(root_tail, "arc", "root", sizes.other)
     # the rest of the rim: the root circle, clockwise back to the first tooth, graded

@@ -1,7 +1,8 @@
 """``asymgear fem CASE [--json] [--solver NAME]``: FE tooth compliance of the pinion and the gear.
 
 Stage module: ``result(case, ctx)`` -> (pinion, gear) :class:`fem.compliance.Compliance`
-from the cache (computed on a miss); ``run_stage(case, ctx)`` writes
+from the cache (computed on a miss), ``stress_result(case, ctx)`` -> (pinion, gear)
+:class:`fem.stress.StressInfluence` from the same entry; ``run_stage(case, ctx)`` writes
 ``compliance_pinion.npz`` and ``compliance_gear.npz`` into ``ctx.stage_dir(case, "fem")``.
 """
 
@@ -14,6 +15,7 @@ import numpy as np
 
 from fem.compliance import Compliance, FemRun, FemSettings, compliance
 from fem.options import SOLVER_CHOICES
+from fem.stress import StressInfluence
 from geometry import GearGeometry, build_pair
 from pipelines.cache import fetch
 from pipelines.commands import common
@@ -24,9 +26,11 @@ from pipelines.specs import pair_spec
 GEARS = ("pinion", "gear")
 #: Cache entry kind; bump the version when the FE method changes what it computes.
 KIND = "fem.compliance"
-METHOD_VERSION = 2
+METHOD_VERSION = 3
 #: Run statistics stored beside each compliance in the cache entry.
-_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s")
+_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s", "stress_s")
+#: Prefix of the fillet stress influence arrays in the cache entry.
+STRESS = "stress."
 
 
 def settings(case: Case) -> FemSettings:
@@ -58,6 +62,7 @@ def _compute(case: Case) -> dict[str, np.ndarray]:
     for name in GEARS:
         run = compute_body(case, getattr(pair, name))
         arrays.update({f"{name}.{k}": v for k, v in run.compliance.to_arrays().items()})
+        arrays.update({f"{name}.{STRESS}{k}": v for k, v in run.stress.to_arrays().items()})
         arrays.update({f"{name}.{k}": np.asarray(getattr(run, k)) for k in _STATS})
         arrays[f"{name}.solver"] = np.str_(run.solver)
     return arrays
@@ -78,6 +83,12 @@ def result(case: Case, ctx: common.StageContext) -> tuple[Compliance, Compliance
     return tuple(Compliance.from_arrays(_split(arrays, name)) for name in GEARS)  # type: ignore[return-value]
 
 
+def stress_result(case: Case, ctx: common.StageContext) -> tuple[StressInfluence, StressInfluence]:
+    """(pinion, gear) fillet stress influence of ``case`` (the FE cache entry); raises InputError."""
+    arrays, _ = _fetch(case, ctx)
+    return tuple(StressInfluence.from_arrays(_split(_split(arrays, name), STRESS[:-1])) for name in GEARS)  # type: ignore[return-value]
+
+
 def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: float) -> dict[str, Any]:
     """JSON summary of one body (keys of issue 3)."""
     return {
@@ -88,6 +99,7 @@ def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: floa
         "assemble_s": float(stats["assemble_s"]),
         "factor_s": float(stats["factor_s"]),
         "solve_s": float(stats["solve_s"]),
+        "stress_s": float(stats["stress_s"]),
         "load_points": int(c.matrix.shape[1]),
         "grid": [len(c.radii), len(c.axial)],
         "offsets": c.offsets.tolist(),

@@ -1,0 +1,71 @@
+"""Tooth strength of a pair: FE root stress over the mesh cycle, LTCA contact stress, ISO 6336 beside them.
+
+Inputs are the stage records (geometry, FE compliance grids and fillet stress influence,
+the LTCA); everything is SI. The loaded flank is a parameter: the unit loads of the FE
+influence act on it, its fillet is the tension side and the other fillet the compression
+side. Only the drive flank is computed by the FE stage so far.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from fem.stress import SIDES, StressInfluence
+from geometry import PairGeometry
+from geometry.errors import InputError
+from ltca.compliance import GridCompliance
+from ltca.contactstress import ContactStress, contact_stress
+from ltca.iso6336_strength import IsoStrength, nominal_stresses
+from ltca.plane import PlaneOfAction
+from ltca.result import LTCAResult
+from ltca.rootstress import FilletHistory, fillet_history
+
+BODIES = ("pinion", "gear")
+
+
+@dataclass(frozen=True)
+class Strength:
+    """Root stress histories {body: (tension, compression)}, contact stress and ISO 6336 values.
+
+    flank : the loaded flank; root : body -> (tension-side FilletHistory, compression-side)
+    """
+
+    flank: str
+    root: dict[str, tuple[FilletHistory, FilletHistory]]
+    contact: ContactStress
+    iso: IsoStrength
+
+
+def check_flank(flank: str, influence: StressInfluence) -> None:
+    """InputError unless ``flank`` is a flank name and the FE influence was computed for it."""
+    if flank not in SIDES:
+        raise InputError("strength.flank", f"unknown flank {flank!r}: must be one of {', '.join(SIDES)}")
+    if influence.loaded_flank != flank:
+        raise InputError("strength.flank", f"the FE stress influence is computed for {influence.loaded_flank}-flank loads, not {flank}")
+
+
+def strength(
+    pair: PairGeometry, plane: PlaneOfAction, grids: dict[str, GridCompliance], influences: dict[str, StressInfluence],
+    res: LTCAResult, pinion_torque: float, youngs_modulus: float, poisson_ratio: float, flank: str = "drive",
+) -> Strength:
+    """Root stress (both bodies, both fillets), contact stress and ISO nominal stresses.
+
+    grids, influences : per body, the FE compliance grid (for the load stencil) and the
+        fillet stress influence; pinion_torque : N m; E (Pa), nu
+    """
+    rolls = {"pinion": plane.pinion_roll, "gear": plane.gear_roll}
+    other = SIDES[1 - SIDES.index(flank)] if flank in SIDES else flank
+    root = {}
+    for body in BODIES:
+        inf = influences[body]
+        check_flank(flank, inf)
+        try:
+            tension, compression = inf.aligned(flank), inf.aligned(other)
+        except ValueError as exc:
+            raise InputError("strength.flank", f"{body}: {exc}") from None
+        root[body] = (
+            fillet_history(tension, grids[body], rolls[body], res, body, tension=True),
+            fillet_history(compression, grids[body], rolls[body], res, body, tension=False),
+        )
+    iso = nominal_stresses(pair, pinion_torque, youngs_modulus, poisson_ratio)
+    return Strength(flank, root, contact_stress(res), iso)
