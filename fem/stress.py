@@ -35,6 +35,7 @@ from skfem import Basis, MeshHex1
 
 from fem.elasticity import lame
 from fem.mesh import BodyMesh
+from geometry.errors import InputError
 
 #: Fillet groups of the body mesh and the side code stored per point.
 SIDES = ("drive", "coast")
@@ -111,9 +112,9 @@ def surface_nodes(body: BodyMesh, group: str) -> tuple[np.ndarray, np.ndarray]:
     """Corner nodes of a boundary group and their outward unit normals (area-weighted mean of
     the facets around each node): (nodes (P,) int, normals (P, 3))."""
     mesh = body.mesh
-    facets = body.facets(group)
+    facets = np.asarray(mesh.boundaries.get(group, []), dtype=np.int64)
     if len(facets) == 0:
-        raise ValueError(f"the body has no {group!r} surface")
+        raise InputError("fem.stress", f"the body has no {group} surface: stress recovery needs it (a gear body with fillets)")
     verts = mesh.facets[:, facets]  # (nv, nf)
     p = mesh.p[:, verts]  # (3, nv, nf)
     if verts.shape[0] == 4:
