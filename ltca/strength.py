@@ -36,11 +36,11 @@ class Strength:
     iso: IsoStrength
 
 
-def check_flank(flank: str, influence: StressInfluence) -> None:
-    """InputError unless ``flank`` is a flank name and the FE influence was computed for it."""
+def check_flank(flank: str, influence: StressInfluence | None = None) -> None:
+    """InputError unless ``flank`` is a flank name (and the FE ``influence``, when given, was computed for it)."""
     if flank not in SIDES:
         raise InputError("strength.flank", f"unknown flank {flank!r}: must be one of {', '.join(SIDES)}")
-    if influence.loaded_flank != flank:
+    if influence is not None and influence.loaded_flank != flank:
         raise InputError("strength.flank", f"the FE stress influence is computed for {influence.loaded_flank}-flank loads, not {flank}")
 
 
@@ -54,7 +54,8 @@ def strength(
         fillet stress influence; pinion_torque : N m; E (Pa), nu
     """
     rolls = {"pinion": plane.pinion_roll, "gear": plane.gear_roll}
-    other = SIDES[1 - SIDES.index(flank)] if flank in SIDES else flank
+    check_flank(flank)
+    other = SIDES[1 - SIDES.index(flank)]
     root = {}
     for body in BODIES:
         inf = influences[body]

@@ -79,14 +79,14 @@ STAMP_PREFIX = ".stage-"
 STAGES: tuple[Stage, ...] = (
     Stage("geometry", "pipelines.commands.geometry"),
     Stage("mesh", "pipelines.commands.mesh", "fem"),
-    *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics")),
+    *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics", "strength")),
 )
 
 _ROOT = Path(__file__).resolve().parents[1]
 #: The stage packages in import order: each imports only from those before it.
 PACKAGES = ("geometry", "fem", "ltca", "dynamics")
 #: How many of :data:`PACKAGES` a stage's code draws on (a stage not listed: all).
-STAGE_PACKAGES: dict[str, int] = {"geometry": 1, "mesh": 2, "fem": 2, "ltca": 3, "stiffness": 3, "impact": 3}
+STAGE_PACKAGES: dict[str, int] = {"geometry": 1, "mesh": 2, "fem": 2, "ltca": 3, "stiffness": 3, "impact": 3, "strength": 3}
 #: Modules of ``pipelines`` that no stage imports (orchestration, reports, other commands).
 _NOT_STAGE_SOURCE = frozenset({"orchestrate.py", "report.py", "study.py", "paper.py", "cli.py"})
 
@@ -130,6 +130,7 @@ STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
     "ltca": (*FE_SECTIONS, "operating", "ltca"),
     "stiffness": (*FE_SECTIONS, "operating", "ltca"),
     "impact": (*FE_SECTIONS, "operating", "ltca", "impact"),
+    "strength": (*FE_SECTIONS, "operating", "ltca"),
 }
 
 

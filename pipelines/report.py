@@ -549,6 +549,43 @@ def fig_15(cases: dict[float, Any], ctx: Any) -> str:
     return section("Fig. 15: vibration amplitude with and without the meshing-in impact", fig, table(rows), notes)
 
 
+def strength_section(cases: dict[float, Any], ctx: Any) -> str:
+    """Tooth strength: FE root stress and LTCA contact stress against the drive pressure angle, ISO 6336 beside them."""
+    from pipelines.commands import strength as strength_stage
+
+    angles = sorted(cases)
+    res = {a: strength_stage.result(cases[a], ctx) for a in angles}
+    mpa = 1e-6
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11.0, 4.0))
+    for body, style in (("pinion", "o-"), ("gear", "s-")):
+        a1.plot(angles, [res[a].root[body][0].extreme * mpa for a in angles], style, label=f"FE {body}, drive fillet max")
+        a1.plot(angles, [-res[a].root[body][1].extreme * mpa for a in angles], style, mfc="none", label=f"FE {body}, coast fillet |min|")
+        a1.plot(angles, [res[a].iso.sigma_F0[body] * mpa for a in angles], "k" + style[0] + ":", mfc="none", label=f"ISO sigma_F0 {body}")
+    a1.set(xlabel="drive-side pressure angle alpha_d (deg)", ylabel="root stress (MPa)", title="root stress")
+    a2.plot(angles, [res[a].contact.line_max * mpa for a in angles], "o-", label="LTCA line pressure max")
+    a2.plot(angles, [res[a].contact.edge_max * mpa for a in angles], "s--", label="LTCA edge pieces max")
+    a2.plot(angles, [res[a].iso.sigma_H0 * mpa for a in angles], "kx:", label="ISO sigma_H0")
+    a2.set(xlabel="drive-side pressure angle alpha_d (deg)", ylabel="contact stress (MPa)", title="contact stress")
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    rows = [[f"{a:g}", *(f"{res[a].root[b][0].extreme * mpa:.1f}" for b in ("pinion", "gear")),
+             *(f"{res[a].root[b][1].extreme * mpa:.1f}" for b in ("pinion", "gear")),
+             *(f"{res[a].iso.sigma_F0[b] * mpa:.1f}" for b in ("pinion", "gear")),
+             f"{res[a].contact.line_max * mpa:.0f}", f"{res[a].contact.edge_max * mpa:.0f}", f"{res[a].iso.sigma_H0 * mpa:.0f}"]
+            for a in angles]
+    header = ["alpha_d (deg)", "FE drive max pinion", "FE drive max gear", "FE coast min pinion", "FE coast min gear",
+              "ISO sigma_F0 pinion", "ISO sigma_F0 gear", "line p max", "edge p max", "ISO sigma_H0"]
+    notes = [
+        "MPa. FE: the largest principal stress on the drive fillets and the smallest on the coast fillets over the mesh "
+        "cycle, from the LTCA forces superposed on the FE fillet influence; ISO 6336-3 method B and ISO 6336-2 nominal "
+        "values (no K factors). The paper gives no stresses.",
+        "For asymmetric teeth the ISO values extrapolate the standard (docs/strength.md). The paper cases also change "
+        "the rack tip radius with the angle (0.38 m_n at 20-25 deg to 0.05 m_n at 40 deg), which sharpens the fillet.",
+    ]
+    return section("Tooth strength: root and contact stress against the drive pressure angle", fig, plain_table(header, rows), notes)
+
+
 #: Section builders of the paper report, in the paper's order: (cases by drive angle, ctx) -> HTML.
 #: Each with the stages whose outputs it reads; it is built only when they all ran.
 PAPER_SECTIONS: tuple[tuple[Callable[[dict[float, Any], Any], str], tuple[str, ...]], ...] = (
@@ -560,6 +597,7 @@ PAPER_SECTIONS: tuple[tuple[Callable[[dict[float, Any], Any], str], tuple[str, .
     (fig_10, ("impact", "dynamics")),
     (fig_11_14, ("dynamics",)),
     (fig_15, ("dynamics",)),
+    (strength_section, ("strength",)),
 )
 
 

@@ -14,11 +14,15 @@ A study file (TOML)::
     [set]                                        # optional: fixed overrides of every variant
     "fem.some_key" = 3
 
+    [limits]                                     # optional: upper bounds on metrics (see LIMIT_KEYS)
+    root_stress_max_MPa = 400.0
+
 Each variant is a case (base file plus overrides) run through the pipeline; its metrics
 come from the stages' typed results. Variants along the axis form one series per value of
 the other grid keys. A variant whose geometry check fails is infeasible and marks a
-geometric limit; :func:`optimum` picks the least vibration among the feasible ones and
-says which limit, if any, binds.
+geometric limit; a variant whose metric exceeds a ``[limits]`` bound (root or contact
+stress) is outside that limit; :func:`optimum` picks the least vibration among the feasible
+ones within the limits and says which limit, if any, binds.
 """
 
 from __future__ import annotations
@@ -55,6 +59,7 @@ class Study:
     grid_keys: tuple[str, ...]
     variants: tuple[CaseSpec, ...]
     series: tuple[str, ...]
+    limits: tuple[tuple[str, float], ...] = ()
 
 
 def _literal(value: Any) -> str:
@@ -104,9 +109,17 @@ def load_study(path: str | Path) -> Study:
     file = str(path)
     p = Path(path)
     data = read_toml(p, "study")
-    unknown = set(data) - {"study", "grid", "set"}
+    unknown = set(data) - {"study", "grid", "set", "limits"}
     if unknown:
-        raise CaseError(file, sorted(unknown)[0], "unknown section (known: study, grid, set)")
+        raise CaseError(file, sorted(unknown)[0], "unknown section (known: study, grid, set, limits)")
+    limits = []
+    for key, value in data.get("limits", {}).items():
+        if key not in LIMIT_KEYS:
+            raise CaseError(file, f"limits.{key}", f"unknown limit (known: {', '.join(LIMIT_KEYS)})")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+            raise CaseError(file, f"limits.{key}", "expected a positive number")
+        metric, scale = LIMIT_KEYS[key]
+        limits.append((metric, float(value) * scale))
     head = data.get("study", {})
     extra = set(head) - {"name", "cases", "axis"}
     if extra:
@@ -146,7 +159,7 @@ def load_study(path: str | Path) -> Study:
             variants.append(CaseSpec(case_file, overrides, name))
             label = ", ".join(f"{_leaf(k)}={_shown(chosen[k])}" for k in others)
             series.append(" / ".join(s for s in ((stem if len(base) > 1 and axes else ""), label) if s) or "all")
-    return Study(title, file, axis, tuple(k for k, _ in axes), tuple(variants), tuple(series))
+    return Study(title, file, axis, tuple(k for k, _ in axes), tuple(variants), tuple(series), tuple(limits))
 
 
 def axis_value(case: Case, axis: str) -> Any:
@@ -209,6 +222,21 @@ def limit_of(run: CaseRun) -> str | None:
     return run.failed_field or "input check"
 
 
+#: ``[limits]`` keys of a study file: (metric, scale to SI); a variant above a bound is outside it.
+LIMIT_KEYS: dict[str, tuple[str, float]] = {
+    "root_stress_max_MPa": ("root_stress_max", 1e6),
+    "contact_stress_line_MPa": ("contact_stress_line", 1e6),
+}
+
+
+def over_limit(metrics: dict[str, Any], limits: Sequence[tuple[str, float]]) -> str | None:
+    """The first ``(metric, bound)`` a variant's metrics exceed, as 'metric above X MPa', or None."""
+    for metric, bound in limits:
+        if metric in metrics and metrics[metric] > bound:
+            return f"{metric} above {bound / 1e6:g} MPa"
+    return None
+
+
 def vibration_metric(rows: Sequence[dict[str, Any]]) -> str | None:
     """The vibration measure to minimise: with impact when present, else without, else None."""
     for key in ("pp_displacement_impact", "pp_displacement"):
@@ -224,7 +252,7 @@ def optimum(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     returns : {"metric", "axis", "name", "value", "feasible": [lo, hi], "binds": text}
     """
     metric = vibration_metric(rows)
-    feasible = [r for r in rows if r["ok"]]
+    feasible = [r for r in rows if r["ok"] and not r.get("over")]
     if metric is None or not feasible:
         return {"metric": metric, "axis": None, "name": None, "value": None, "feasible": None,
                 "binds": "no feasible variant" if not feasible else "no vibration result"}
@@ -252,9 +280,10 @@ def rows_of(study: Study, runs: Sequence[CaseRun]) -> list[dict[str, Any]]:
             x = next((float(o.split("=", 1)[1]) for o in spec.overrides if o.startswith(study.axis + "=")), None)
             if x is None:
                 x = _base_axis(spec.path, study.axis)
+        over = over_limit(run.metrics, study.limits) if run.ok else None
         rows.append({
-            "name": run.name, "series": series, "axis": x, "ok": run.ok, "error": run.error,
-            "limit": limit_of(run), "crash": None if run.ok or run.input_error else run.detail,
+            "name": run.name, "series": series, "axis": x, "ok": run.ok, "error": run.error or over, "over": over is not None,
+            "limit": over or limit_of(run), "crash": None if run.ok or run.input_error else run.detail,
             "seconds": run.seconds, "metrics": {k: v for k, v in run.metrics.items() if k != "axis"},
         })
     return rows
@@ -313,4 +342,17 @@ def dynamics_metrics(case: Case, res: Any) -> dict[str, float]:
     return out
 
 
-METRICS.update(geometry=geometry_metrics, stiffness=stiffness_metrics, impact=impact_metrics, dynamics=dynamics_metrics)
+def strength_metrics(case: Case, s: Any) -> dict[str, float]:
+    """Root stress (Pa): largest tension of either body and each body's, largest compression;
+    contact stress (Pa): line and edge maxima, of a :class:`ltca.strength.Strength`."""
+    tension = {body: float(t.extreme) for body, (t, _) in s.root.items()}
+    return {
+        "root_stress_max": max(tension.values()),
+        **{f"root_stress_{body}": v for body, v in tension.items()},
+        "root_compression_min": min(float(c.extreme) for _, c in s.root.values()),
+        "contact_stress_line": float(s.contact.line_max),
+        "contact_stress_edge": float(s.contact.edge_max),
+    }
+
+
+METRICS.update(strength=strength_metrics, geometry=geometry_metrics, stiffness=stiffness_metrics, impact=impact_metrics, dynamics=dynamics_metrics)

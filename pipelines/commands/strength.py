@@ -18,7 +18,7 @@ import numpy as np
 
 from ltca.plane import plane_of_action
 from ltca.rootstress import FilletHistory
-from ltca.strength import BODIES, Strength, strength
+from ltca.strength import BODIES, Strength, check_flank, strength
 from pipelines.commands import common
 from pipelines.commands import fem as fem_stage
 from pipelines.commands import geometry as geometry_stage
@@ -136,6 +136,7 @@ def figures(folder: Path, s: Strength, title: str) -> list[str]:
 
 def run_strength(case: Case, ctx: common.StageContext, flank: str = "drive") -> dict[str, Any]:
     """Strength of ``case``; writes strength.json and the figures (redrawn only when changed)."""
+    check_flank(flank)  # before any FE work
     _, source = ltca_stage.fetch(case, ctx)  # FE and LTCA from the cache, or computed now
     s = result(case, ctx, flank)
     out = summary(s)
