@@ -109,3 +109,21 @@ def test_limit_classification() -> None:
     assert study.limit_of(failed("rack.tip_radius_coefficient_drive", rack)) == "rack tip thickness"
     assert study.limit_of(failed("x", "RuntimeError: boom", bad=False)) is None
     assert study.limit_of(CaseRun("v", "p", ())) is None
+
+
+def test_root_stress_limit_binds_the_optimum(tmp_path: Path) -> None:
+    path = _write(tmp_path, '[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = [20.0, 25.0, 30.0]\n'
+                            '[limits]\nroot_stress_max_MPa = 300.0\n')
+    spec = study.load_study(path)
+    assert spec.limits == (("root_stress_max", 300e6),)
+    # vibration falls with the angle, root stress rises past the limit at 30 deg
+    runs = [CaseRun(v.label, v.path, (), metrics={"axis": a, "pp_displacement": p, "root_stress_max": s})
+            for v, a, p, s in zip(spec.variants, (20.0, 25.0, 30.0), (3.0, 2.0, 1.0), (250e6, 290e6, 320e6))]
+    rows = study.rows_of(spec, runs)
+    assert [r["over"] for r in rows] == [False, False, True] and rows[2]["limit"] == "root_stress_max above 300 MPa"
+    best = study.optimum(rows)
+    assert best["axis"] == 25.0 and best["binds"].startswith("root_stress_max above 300 MPa (first infeasible at 30")
+    for text, needle in (("[limits]\nbogus_MPa = 3.0\n", "limits.bogus_MPa: unknown limit"),
+                         ("[limits]\nroot_stress_max_MPa = -3.0\n", "limits.root_stress_max_MPa: expected a positive")):
+        with pytest.raises(CaseError, match=needle):
+            study.load_study(_write(tmp_path, '[study]\ncases = ["BASE"]\n' + text))

@@ -1,0 +1,146 @@
+"""Strength benchmark: the cost of the fillet stress influence in the FE stage, the warm
+``asymgear strength`` time, and (optional) the fillet-stress convergence table.
+
+    .venv/bin/python benchmarks/bench_strength.py                 # FE overhead (pinion, default mesh) + warm CLI
+    .venv/bin/python benchmarks/bench_strength.py --convergence   # 3 refinement levels + Richardson (slow)
+
+Figures:
+- FE stage of the paper pinion with the stress influence (fillets of teeth -1..1 at
+  0.15 m_n, Gauss-point recovery) beside the baseline in the same run (fillets at the
+  loaded-tooth size 0.3 m_n, stress time left out): DOFs, wall seconds, ratio (goal <= 1.2);
+  peak RSS of the process;
+- warm ``asymgear strength`` (FE and LTCA in the cache), median of 3 (goal <= 2 s);
+- convergence: max principal stress on tooth 0's drive fillet and min on its coast fillet
+  under a line load across the face at the tip row and at mid profile, at refinement
+  1, 1.5, 2 (10 mm face, 12 x 4 grid), the Richardson extrapolation from the two finest
+  levels (observed order from all three, bounded to [1, 4]) and the default's distance to it
+  (goal <= 3 %).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import fem.compliance as fc  # noqa: E402
+from timing import median_time  # noqa: E402
+from fem.compliance import FemSettings, compliance  # noqa: E402
+from fem.stress import principal  # noqa: E402
+from geometry import build_pair  # noqa: E402
+from pipelines.commands.fem import settings as case_settings  # noqa: E402
+from pipelines.config import load_case  # noqa: E402
+from pipelines.specs import pair_spec  # noqa: E402
+
+CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
+SMALL = ["fem.refinement=0.5", "fem.profile_points=6", "fem.axial_points=4", "fem.max_offset=1",
+         "fem.teeth_each_side=2", "pair.face_width_mm=10"]
+
+
+def _fe(gear, settings: FemSettings, fillet: float, e: float, nu: float):
+    """(FemRun, wall seconds) with the fillet element size ``fillet`` (in normal modules)."""
+    old = fc.SIZES_IN_MODULE["fillet"]
+    fc.SIZES_IN_MODULE["fillet"] = fillet
+    try:
+        t0 = time.perf_counter()
+        run = compliance(gear, settings, e, nu)
+        return run, time.perf_counter() - t0
+    finally:
+        fc.SIZES_IN_MODULE["fillet"] = old
+
+
+def overhead(case_path: Path) -> None:
+    case = load_case(case_path)
+    gear = build_pair(pair_spec(case)).pinion
+    s, m = case_settings(case), case.material
+    new, t_new = _fe(gear, s, fc.SIZES_IN_MODULE["fillet"], m.youngs_modulus, m.poisson_ratio)
+    base, t_base = _fe(gear, s, fc.SIZES_IN_MODULE["loaded_tooth"], m.youngs_modulus, m.poisson_ratio)
+    t_base -= base.stress_s
+    print(f"FE stage, {case.name} pinion, default mesh ({new.solver})")
+    print(f"{'':<34} {'DOFs':>8} {'stress s':>9} {'total s':>8}")
+    print(f"{'baseline (fillet 0.3 m_n, no stress)':<34} {base.dofs:>8d} {'-':>9} {t_base:8.1f}")
+    print(f"{'with stress (fillet 0.15 m_n)':<34} {new.dofs:>8d} {new.stress_s:9.2f} {t_new:8.1f}")
+    print(f"ratio {t_new / t_base:.3f} (goal <= 1.2); fillet points {len(new.stress.tooth)}, "
+          f"influence {new.stress.stress.nbytes / 1e6:.1f} MB")
+    print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6:.2f} GB")
+
+
+def warm_cli() -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        argv = [str(ROOT / ".venv" / "bin" / "asymgear"), "strength", str(CASE), "--runs", f"{tmp}/runs",
+                "--cache", f"{tmp}/c.sqlite", "--json"]
+        for o in SMALL:
+            argv += ["--set", o]
+        t0 = time.perf_counter()
+        subprocess.run(argv, check=True, capture_output=True)
+        cold = time.perf_counter() - t0
+        warm, _ = median_time(lambda: subprocess.run(argv, check=True, capture_output=True), 3)
+    print(f"asymgear strength (small FE model): cold {cold:.1f} s, warm median of 3 {warm:.2f} s (goal <= 2 s)")
+
+
+def _fillet_extremes(run) -> list[float]:
+    st = run.stress
+    drive, coast = st.aligned("drive"), st.aligned("coast")
+    k0 = list(drive.offsets).index(0)
+    nr, nz = run.grid.shape
+    out = []
+    for ir in (nr - 1, nr // 2):
+        load = np.zeros(nr * nz)
+        load[ir * nz:(ir + 1) * nz] = 1.0
+        out.append(float(principal(drive.stress[k0] @ load)[0].max()))
+        out.append(float(principal(coast.stress[k0] @ load)[1].min()))
+    return out
+
+
+def convergence(case_path: Path) -> None:
+    case = load_case(case_path, ["pair.face_width_mm=10", "fem.axial_points=4"])
+    gear = build_pair(pair_spec(case)).pinion
+    base, m = case_settings(case), case.material
+    levels = (1.0, 1.5, 2.0)
+    values, dofs = [], []
+    for r in levels:
+        s = FemSettings(**{**base.__dict__, "refinement": r})
+        run, _ = _fe(gear, s, fc.SIZES_IN_MODULE["fillet"], m.youngs_modulus, m.poisson_ratio)
+        values.append(_fillet_extremes(run))
+        dofs.append(run.dofs)
+    v = np.array(values)
+    names = ["drive max, tip row", "coast min, tip row", "drive max, mid row", "coast min, mid row"]
+    print(f"fillet stress (Pa per N of line load) of tooth 0, {case.name} pinion, 10 mm face")
+    print(f"{'quantity':<20} " + " ".join(f"{f'ref {r:g} ({d} DOFs)':>22}" for r, d in zip(levels, dofs))
+          + f" {'extrapolated':>13} {'default vs ext':>15}")
+    for j, name in enumerate(names):
+        f1, f2, f3 = v[:, j]
+        h = 1.0 / np.array(levels)
+        d1, d2 = f2 - f1, f3 - f2
+        order = math.log(abs(d1 / d2)) / math.log(h[1] / h[2]) if d2 != 0 and d1 * d2 > 0 else 2.0
+        order = min(max(order, 1.0), 4.0)
+        ext = f3 + (f3 - f2) / ((h[1] / h[2]) ** order - 1.0)
+        print(f"{name:<20} " + " ".join(f"{x:22.5g}" for x in (f1, f2, f3)) + f" {ext:13.5g} {f1 / ext - 1.0:+15.2%}")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--case", default=str(CASE))
+    ap.add_argument("--convergence", action="store_true", help="fillet-stress refinement table (slow)")
+    args = ap.parse_args()
+    if args.convergence:
+        convergence(Path(args.case))
+        return 0
+    warm_cli()
+    overhead(Path(args.case))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
