@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CASE   ?= cases/paper_asymmetric_25.toml
 CLI    := $(VENV)/bin/asymgear
 
-.PHONY: install test pipeline bench geometry mesh fem ltca stiffness impact dynamics clean
+.PHONY: install test pipeline bench geometry mesh fem ltca stiffness impact dynamics strength clean
 
 install: $(STAMP)
 
@@ -37,6 +37,8 @@ stiffness: $(STAMP)
 	$(CLI) stiffness $(CASE)
 impact: $(STAMP)
 	$(CLI) impact $(CASE)
+strength: $(STAMP)
+	$(CLI) strength $(CASE)
 dynamics: $(STAMP)
 	$(CLI) dynamics $(CASE)
 
