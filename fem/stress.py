@@ -193,21 +193,22 @@ class StressInfluence:
         every tooth); the profile position is the normalized arc length along the fillet
         from the root circle up, and other teeth are interpolated linearly in it onto the
         nodes of tooth 0 (the identical fillets of teeth -1..1 match node for node).
-        Raises ValueError for an unknown side or a body without that fillet.
+        Raises InputError for an unknown side, a body without that fillet, or fillet nodes
+        that are not in layers (the ``tet`` mesh).
         """
         if side not in SIDES:
-            raise ValueError(f"unknown fillet {side!r}: must be one of {', '.join(SIDES)}")
+            raise InputError("strength.flank", f"unknown fillet {side!r}: must be one of {', '.join(SIDES)}")
         on = self.side == SIDES.index(side)
         if not np.any(on & (self.tooth == 0)):
-            raise ValueError(f"the body has no {side} fillet points on tooth 0")
+            raise InputError("fem.stress", f"the {self.gear} has no {side} fillet points on tooth 0")
         offsets = np.unique(self.tooth[on])
         ref = _profile_grid(self.points[on & (self.tooth == 0)])
         field = np.empty((len(offsets), len(ref.arc), len(ref.z)) + self.stress.shape[1:])
         for k, off in enumerate(offsets):
             sel = np.flatnonzero(on & (self.tooth == off))
             grid = _profile_grid(self.points[sel])
-            if not np.allclose(grid.z, ref.z, rtol=0.0, atol=1e-9 * max(1.0, np.abs(ref.z).max())):
-                raise ValueError("fillet layers differ between teeth")
+            if len(grid.z) != len(ref.z) or not np.allclose(grid.z, ref.z, rtol=0.0, atol=1e-12):
+                raise InputError("fem.element", "fillet stress needs the same element layers on every tooth (hex mesh)")
             values = self.stress[sel][grid.order].reshape((len(grid.arc), len(grid.z)) + self.stress.shape[1:])
             j = np.clip(np.searchsorted(grid.arc, ref.arc, side="right") - 1, 0, len(grid.arc) - 2)
             t = ((ref.arc - grid.arc[j]) / (grid.arc[j + 1] - grid.arc[j]))[:, None, None, None]
@@ -228,8 +229,8 @@ def _profile_grid(points: np.ndarray) -> _ProfileGrid:
     z_levels, layer = np.unique(np.round(points[:, 2], 12), return_inverse=True)
     radius = np.hypot(points[:, 0], points[:, 1])
     n_layers = len(z_levels)
-    if len(points) % n_layers or np.any(np.bincount(layer) != len(points) // n_layers):
-        raise ValueError("fillet nodes do not form whole layers")
+    if len(points) % n_layers or np.any(np.bincount(layer) != len(points) // n_layers) or len(points) == n_layers:
+        raise InputError("fem.element", "fillet stress needs fillet nodes in element layers (the hex mesh, fem.element = \"hex\")")
     # layer major, radius minor, then transposed to profile node major
     order = np.lexsort((radius, layer)).reshape(n_layers, -1).T.ravel()
     xy = points[order, :2].reshape(-1, n_layers, 2)[:, 0]

@@ -60,10 +60,7 @@ def strength(
     for body in BODIES:
         inf = influences[body]
         check_flank(flank, inf)
-        try:
-            tension, compression = inf.aligned(flank), inf.aligned(other)
-        except ValueError as exc:
-            raise InputError("strength.flank", f"{body}: {exc}") from None
+        tension, compression = inf.aligned(flank), inf.aligned(other)
         root[body] = (
             fillet_history(tension, grids[body], rolls[body], res, body, tension=True),
             fillet_history(compression, grids[body], rolls[body], res, body, tension=False),

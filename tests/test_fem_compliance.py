@@ -92,7 +92,10 @@ def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
     a, b = small_run.compliance.diagonal(), fine.compliance.diagonal()
     assert fine.dofs > 1.3 * small_run.dofs
     inner = (slice(None, -1), slice(1, -1))  # away from the tip and the face ends
-    assert np.abs(a[inner] / b[inner] - 1).max() < 0.03
+    # with the fillets at 0.15 m_n (for the root stress) the root row converges non-monotonically:
+    # 3.749e-10 / 3.635e-10 / 3.680e-10 m/N at refinement 0.5 / 0.8 / 1.2, both coarse levels
+    # within 2 % of the finest; 1.3 % apart with 0.3 m_n fillets (which under-resolved the root row by 3 %)
+    assert np.abs(a[inner] / b[inner] - 1).max() < 0.035
 
 
 def test_one_more_tooth_each_side_changes_little(pinion, small_run) -> None:

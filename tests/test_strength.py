@@ -163,3 +163,15 @@ def test_spur_fe_root_stress_agrees_with_iso(tmp_path: Path, capsys: pytest.Capt
     out = json.loads(capsys.readouterr().out)
     for body in ("pinion", "gear"):
         assert abs(out["fe_over_iso"][f"root_{body}"] - 1.0) < SCATTER, out["fe_over_iso"]
+
+
+def test_report_strength_section_lists_fe_and_iso(small: tuple[Path, dict]) -> None:
+    from pipelines import report
+    from pipelines.commands import common
+
+    folder, out = small
+    case = load_case(ASYM, SMALL)
+    html = report.strength_section({25.0: case}, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    assert "Tooth strength" in html and "<img" in html
+    assert f"{out['root_stress_MPa']['pinion']['drive_fillet_max']:.1f}" in html
+    assert f"{out['iso6336']['sigma_F0_MPa']['gear']:.1f}" in html
