@@ -175,3 +175,21 @@ def test_report_strength_section_lists_fe_and_iso(small: tuple[Path, dict]) -> N
     assert "Tooth strength" in html and "<img" in html
     assert f"{out['root_stress_MPa']['pinion']['drive_fillet_max']:.1f}" in html
     assert f"{out['iso6336']['sigma_F0_MPa']['gear']:.1f}" in html
+
+
+@pytest.mark.slow
+def test_spur_root_stress_falls_as_the_drive_angle_rises(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    """Fixed torque and rack tip radius (0.05 m_n, the largest that fits 40 deg), spur 26/75: the
+    steeper drive flank thickens the root. Measured on the small model, 20 -> 40 deg: pinion
+    642 -> 553 MPa, gear 709 -> 555 MPa (25, 30, 35 deg lie between, within +-5 % of a monotone
+    fall: the coarse fillet mesh). The helical paper pair does not fall (docs/strength.md)."""
+    tips = ["rack.tip_radius_coefficient_drive=0.05", "rack.tip_radius_coefficient_coast=0.05"]
+    stress = {}
+    for angle in (20.0, 40.0):
+        capsys.readouterr()
+        argv = _argv(tmp_path, ASYM, [*SMALL, *SPUR, *tips, f"rack.pressure_angle_drive_deg={angle}"], "--json")
+        assert cli.main(argv) == 0
+        out = json.loads(capsys.readouterr().out)
+        stress[angle] = {b: out["root_stress_MPa"][b]["drive_fillet_max"] for b in ("pinion", "gear")}
+    for body in ("pinion", "gear"):
+        assert stress[40.0][body] < 0.95 * stress[20.0][body], stress
