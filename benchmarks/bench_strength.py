@@ -11,8 +11,8 @@ Figures:
   peak RSS of the process;
 - warm ``asymgear strength`` (FE and LTCA in the cache), median of 3 (goal <= 2 s);
 - convergence: max principal stress on tooth 0's drive fillet and min on its coast fillet
-  under a line load across the face at the tip row and at mid profile, at refinement
-  1, 1.5, 2 (10 mm face, 12 x 4 grid), the Richardson extrapolation from the two finest
+  under a line load across the face at the tip row and at the second row from the root, at
+  refinement 1, 1.5, 2 (10 mm face, 4 x 4 grid, teeth -2..2), the Richardson extrapolation from the two finest
   levels (observed order from all three, bounded to [1, 4]) and the default's distance to it
   (goal <= 3 %).
 """
@@ -95,7 +95,7 @@ def _fillet_extremes(run) -> list[float]:
     k0 = list(drive.offsets).index(0)
     nr, nz = run.grid.shape
     out = []
-    for ir in (nr - 1, nr // 2):
+    for ir in (nr - 1, 1):
         load = np.zeros(nr * nz)
         load[ir * nz:(ir + 1) * nz] = 1.0
         out.append(float(principal(drive.stress[k0] @ load)[0].max()))
@@ -104,7 +104,8 @@ def _fillet_extremes(run) -> list[float]:
 
 
 def convergence(case_path: Path) -> None:
-    case = load_case(case_path, ["pair.face_width_mm=10", "fem.axial_points=4"])
+    case = load_case(case_path, ["pair.face_width_mm=10", "fem.profile_points=4", "fem.axial_points=4",
+                                 "fem.max_offset=1", "fem.teeth_each_side=2"])
     gear = build_pair(pair_spec(case)).pinion
     base, m = case_settings(case), case.material
     levels = (1.0, 1.5, 2.0)
@@ -115,7 +116,7 @@ def convergence(case_path: Path) -> None:
         values.append(_fillet_extremes(run))
         dofs.append(run.dofs)
     v = np.array(values)
-    names = ["drive max, tip row", "coast min, tip row", "drive max, mid row", "coast min, mid row"]
+    names = ["drive max, tip row", "coast min, tip row", "drive max, row 1", "coast min, row 1"]
     print(f"fillet stress (Pa per N of line load) of tooth 0, {case.name} pinion, 10 mm face")
     print(f"{'quantity':<20} " + " ".join(f"{f'ref {r:g} ({d} DOFs)':>22}" for r, d in zip(levels, dofs))
           + f" {'extrapolated':>13} {'default vs ext':>15}")

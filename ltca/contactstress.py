@@ -55,7 +55,12 @@ def contact_stress(res: LTCAResult) -> ContactStress:
         line_p = p  # lines of two pieces only: no interior
     i, j = np.unravel_index(np.nanargmax(line_p), line_p.shape)
     return ContactStress(
-        line=np.nanmax(line_p, axis=1), edge=np.nanmax(edge_p, axis=1), line_max=float(line_p[i, j]),
+        line=_row_max(line_p), edge=_row_max(edge_p), line_max=float(line_p[i, j]),
         edge_max=float(np.nanmax(edge_p)), line_at_s=float(res.point_s[i, j]), line_at_z=float(res.point_z[i, j]),
         line_at_tau=float(res.tau[i]),
     )
+
+
+def _row_max(values: np.ndarray) -> np.ndarray:
+    """Largest non-NaN value of each row, 0 for a row without any (Pa)."""
+    return np.max(np.where(np.isnan(values), 0.0, values), axis=1)
