@@ -2,6 +2,7 @@
 ``asymgear strength`` time, and (optional) the fillet-stress convergence table.
 
     .venv/bin/python benchmarks/bench_strength.py                 # FE overhead (pinion, default mesh) + warm CLI
+    .venv/bin/python benchmarks/bench_strength.py --set fem.refinement=0.6   # the same on a coarser mesh
     .venv/bin/python benchmarks/bench_strength.py --convergence   # 3 refinement levels + Richardson (slow)
 
 Figures:
@@ -60,14 +61,14 @@ def _fe(gear, settings: FemSettings, fillet: float, e: float, nu: float):
         fc.SIZES_IN_MODULE["fillet"] = old
 
 
-def overhead(case_path: Path) -> None:
-    case = load_case(case_path)
+def overhead(case_path: Path, overrides: list[str]) -> None:
+    case = load_case(case_path, overrides)
     gear = build_pair(pair_spec(case)).pinion
     s, m = case_settings(case), case.material
     new, t_new = _fe(gear, s, fc.SIZES_IN_MODULE["fillet"], m.youngs_modulus, m.poisson_ratio)
     base, t_base = _fe(gear, s, fc.SIZES_IN_MODULE["loaded_tooth"], m.youngs_modulus, m.poisson_ratio)
     t_base -= base.stress_s
-    print(f"FE stage, {case.name} pinion, default mesh ({new.solver})")
+    print(f"FE stage, {case.name} pinion, {' '.join(overrides) or 'default mesh'} ({new.solver})")
     print(f"{'':<34} {'DOFs':>8} {'stress s':>9} {'total s':>8}")
     print(f"{'baseline (fillet 0.3 m_n, no stress)':<34} {base.dofs:>8d} {'-':>9} {t_base:8.1f}")
     print(f"{'with stress (fillet 0.15 m_n)':<34} {new.dofs:>8d} {new.stress_s:9.2f} {t_new:8.1f}")
@@ -134,12 +135,14 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case", default=str(CASE))
     ap.add_argument("--convergence", action="store_true", help="fillet-stress refinement table (slow)")
+    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="case override for the FE overhead run (e.g. fem.refinement=0.6)")
     args = ap.parse_args()
     if args.convergence:
         convergence(Path(args.case))
         return 0
     warm_cli()
-    overhead(Path(args.case))
+    overhead(Path(args.case), args.overrides)
     return 0
 
 
