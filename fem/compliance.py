@@ -37,7 +37,7 @@ import scipy.sparse as sp
 from skfem import Basis
 
 from fem.elasticity import stiffness, vector_basis
-from fem.halfspace import patch_compliance
+from fem.halfspace import shape_pair_compliance
 from fem.loads import SurfaceQuadrature, surface_quadrature
 from fem.mesh import BodyMesh, mesh_solid
 from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
@@ -50,7 +50,7 @@ from geometry.errors import InputError
 
 
 #: Element sizes at refinement 1, in normal modules (see :class:`fem.sector.SectorSizes`).
-SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "body": 3.0}
+SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "fillet": 0.3, "body": 3.0}
 #: Body element size at refinement 1 is at least this fraction of the body depth r_f - r_i.
 BODY_SIZE_IN_DEPTH = 0.3
 #: Axial element length at refinement 1, in normal modules (layers are whole per tile).
@@ -270,19 +270,6 @@ def _stair(gear: GearGeometry, grid: FlankGrid, n: int) -> tuple[np.ndarray, ...
     return tuple(np.array(v) for v in (cen, frac, side_a, side_b, f1, f2))
 
 
-def _pair_sum(stair: tuple[np.ndarray, ...], i: np.ndarray, j: np.ndarray, e: float, nu: float) -> np.ndarray:
-    """Half-space compliance of shape i under shape j for index arrays i, j (in j's frame)."""
-    cen, frac, a, b, e1, e2 = stair
-    d = cen[i][:, :, None, :] - cen[j][:, None, :, :]  # (p, k, l, 3)
-    d1 = np.einsum("pklc,pc->pkl", d, e1[j])
-    d2 = np.einsum("pklc,pc->pkl", d, e2[j])
-    chord = np.linalg.norm(d, axis=-1)
-    planar = np.hypot(d1, d2)
-    scale = np.where(planar > 0, chord / np.where(planar > 0, planar, 1.0), 1.0)
-    w = patch_compliance(d1 * scale, d2 * scale, a[i][:, :, None], b[i][:, :, None], a[j][:, None, :], b[j][:, None, :], e, nu)
-    return np.einsum("pk,pl,pkl->p", frac[i], frac[j], w)
-
-
 def _near_field(gear: GearGeometry, grid: FlankGrid, youngs_modulus: float, poisson_ratio: float) -> np.ndarray:
     """(np, np) half-space compliance of tooth 0's load shapes, m/N (module docstring).
 
@@ -292,15 +279,13 @@ def _near_field(gear: GearGeometry, grid: FlankGrid, youngs_modulus: float, pois
     loaded shape, offsets being chords. Near pairs use NEAR_STEPS steps, far ones FAR_STEPS.
     """
     nr, nz = grid.shape
+    factor = (1.0 - poisson_ratio**2) / (math.pi * youngs_modulus)
     ir, iz = np.divmod(np.arange(nr * nz), nz)
     near = (np.abs(ir[:, None] - ir[None, :]) <= NEAR) & (np.abs(iz[:, None] - iz[None, :]) <= NEAR)
     out = np.empty((nr * nz, nr * nz))
     for steps, mask in ((NEAR_STEPS, near), (FAR_STEPS, ~near)):
-        stair = _stair(gear, grid, steps)
         pi, pj = np.nonzero(mask)
-        for start in range(0, len(pi), 512):
-            sl = slice(start, start + 512)
-            out[pi[sl], pj[sl]] = _pair_sum(stair, pi[sl], pj[sl], youngs_modulus, poisson_ratio)
+        out[pi, pj] = shape_pair_compliance(*_stair(gear, grid, steps), pi, pj, factor)
     return 0.5 * (out + out.T)
 
 
@@ -326,8 +311,8 @@ def compliance(
     t0 = time.perf_counter()
     body, grid = sector_mesh(gear, settings)
     t1 = time.perf_counter()
-    basis = vector_basis(body.mesh)
-    k = stiffness(basis, youngs_modulus, poisson_ratio)
+    basis = vector_basis(body.mesh, intorder=0)  # dof map and facet loads only
+    k = stiffness(body.mesh, youngs_modulus, poisson_ratio)
     t2 = time.perf_counter()
     fixed = support_dofs(basis, body, settings.support)
     pitch = 2.0 * math.pi / gear.teeth

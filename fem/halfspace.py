@@ -13,6 +13,9 @@ parallel sides in one plane).
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 
 
@@ -65,3 +68,62 @@ def patch_compliance(
     """
     factor = (1.0 - poisson_ratio**2) / (np.pi * youngs_modulus)
     return factor * rectangle_integral(dx, dy, ai, bi, aj, bj) / (ai * bi * aj * bj)
+
+
+@numba.njit(cache=True, inline="always")
+def _primitive_scalar(x: float, y: float) -> float:
+    """:func:`_primitive` for one point (asinh(y / x) = log((y + r) / x) for x, y >= 0)."""
+    x, y = abs(x), abs(y)
+    r = math.sqrt(x * x + y * y)
+    out = -r * r * r / 6.0
+    if x > 0.0:
+        out += 0.5 * x * x * y * math.log((y + r) / x)
+    if y > 0.0:
+        out += 0.5 * x * y * y * math.log((x + r) / y)
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def _rectangle_scalar(dx: float, dy: float, ai: float, bi: float, aj: float, bj: float) -> float:
+    """:func:`rectangle_integral` for one pair of rectangles, m^3."""
+    total = 0.0
+    for px, sx in ((dx + 0.5 * ai, 1.0), (dx - 0.5 * ai, -1.0)):
+        for qx, tx in ((0.5 * aj, -1.0), (-0.5 * aj, 1.0)):
+            for py, sy in ((dy + 0.5 * bi, 1.0), (dy - 0.5 * bi, -1.0)):
+                for qy, ty in ((0.5 * bj, -1.0), (-0.5 * bj, 1.0)):
+                    total += sx * tx * sy * ty * _primitive_scalar(px - qx, py - qy)
+    return total
+
+
+@numba.njit(cache=True)
+def shape_pair_compliance(
+    centres: np.ndarray, fractions: np.ndarray, side_a: np.ndarray, side_b: np.ndarray,
+    axis_1: np.ndarray, axis_2: np.ndarray, pi: np.ndarray, pj: np.ndarray, factor: float,
+) -> np.ndarray:
+    """Half-space compliance of load shape pi[p] under shape pj[p], m/N, for each pair p.
+
+    A shape s is a set of rectangles k: centres (ns, m, 3) m, force fractions (ns, m), sides
+    (ns, m) m along its tangent frame axis_1, axis_2 (ns, 3). Rectangles of the pair are
+    compared in the frame of shape j; their in-plane offset is stretched to the chord length
+    (the surface is curved). factor = (1 - nu^2) / (pi E), m^2/N.
+    """
+    out = np.zeros(len(pi))
+    m = centres.shape[1]
+    for p in range(len(pi)):
+        i, j = pi[p], pj[p]
+        total = 0.0
+        for k in range(m):
+            for q in range(m):
+                d0 = centres[i, k, 0] - centres[j, q, 0]
+                d1 = centres[i, k, 1] - centres[j, q, 1]
+                d2 = centres[i, k, 2] - centres[j, q, 2]
+                u = d0 * axis_1[j, 0] + d1 * axis_1[j, 1] + d2 * axis_1[j, 2]
+                v = d0 * axis_2[j, 0] + d1 * axis_2[j, 1] + d2 * axis_2[j, 2]
+                chord = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                planar = math.sqrt(u * u + v * v)
+                scale = chord / planar if planar > 0.0 else 1.0
+                ai, bi, aj, bj = side_a[i, k], side_b[i, k], side_a[j, q], side_b[j, q]
+                w = _rectangle_scalar(u * scale, v * scale, ai, bi, aj, bj) / (ai * bi * aj * bj)
+                total += fractions[i, k] * fractions[j, q] * w
+        out[p] = factor * total
+    return out

@@ -29,11 +29,15 @@ from skfem.io.meshio import from_meshio
 
 from fem.gmsh_session import gmsh_session
 from fem.options import MESH_KINDS
+from fem.quality import quad_corner_quality
 
 CurveKind = Literal["spline", "line", "arc"]
 MeshKind = Literal["hex", "tet"]
 
-
+#: Section quads whose smallest scaled corner Jacobian is below this are smoothed.
+SMOOTH_BELOW = 0.2
+#: Smoothing sweeps at most (each moves the interior nodes of the poor quads).
+SMOOTH_SWEEPS = 50
 
 @dataclass(frozen=True)
 class Outline:
@@ -246,7 +250,58 @@ def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np
     p = points[quads]
     area = 0.5 * np.sum(p[:, :, 0] * np.roll(p[:, :, 1], -1, axis=1) - np.roll(p[:, :, 0], -1, axis=1) * p[:, :, 1], axis=1)
     quads = np.where((area < 0)[:, None], quads[:, ::-1], quads)
-    return points, quads, {k: np.concatenate(v) for k, v in edges.items()}
+    edges_by_group = {k: np.concatenate(v) for k, v in edges.items()}
+    boundary = np.zeros(len(points), dtype=bool)
+    boundary[np.concatenate(list(edges_by_group.values())).ravel()] = True
+    return smooth_poor_quads(points, quads, boundary), quads, edges_by_group
+
+
+def smooth_poor_quads(points: np.ndarray, quads: np.ndarray, fixed: np.ndarray) -> np.ndarray:
+    """Points with the free nodes of poor quads moved to raise their quads' worst corner.
+
+    gmsh's subdivision of a recombined mesh puts edge midpoints on curved boundaries, which
+    can fold a quad next to a concave curve (the fillets): a corner angle above 180 deg.
+    Every free node of a quad below :data:`SMOOTH_BELOW` is moved, one at a time, by a
+    pattern search (the neighbours' mean and steps along x and y, halved when nothing
+    helps) that maximizes the smallest corner quality of the quads around it. Boundary
+    nodes (``fixed``) stay on the true outline.
+
+    points : (n, 2) m; quads : (m, 4) int, counter-clockwise; fixed : (n,) bool
+    returns : (n, 2) m, a new array (``points`` itself when no quad is poor)
+    """
+    quality = quad_corner_quality(points, quads)
+    if quality.min() >= SMOOTH_BELOW:
+        return points
+    p = points.copy()
+    for _ in range(SMOOTH_SWEEPS):
+        poor = np.flatnonzero(quality < SMOOTH_BELOW)
+        nodes = [v for v in np.unique(quads[poor]) if not fixed[v]]
+        if not nodes:
+            break
+        moved = False
+        for v in nodes:
+            around = np.flatnonzero((quads == v).any(axis=1))
+            neighbours = np.unique(quads[around])
+            step = 0.25 * np.linalg.norm(p[neighbours] - p[v], axis=1).max()
+            best = quad_corner_quality(p, quads[around]).min()
+            for _ in range(12):
+                mean = p[neighbours[neighbours != v]].mean(axis=0)
+                trials = [mean] + [p[v] + step * np.array(d) for d in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+                scores = []
+                for t in trials:
+                    old = p[v].copy()
+                    p[v] = t
+                    scores.append(quad_corner_quality(p, quads[around]).min())
+                    p[v] = old
+                k = int(np.argmax(scores))
+                if scores[k] > best + 1e-9:
+                    p[v], best, moved = trials[k], scores[k], True
+                else:
+                    step *= 0.5
+        quality = quad_corner_quality(p, quads)
+        if not moved:
+            break
+    return p
 
 
 def _extrude(

@@ -127,6 +127,7 @@ class SectorSizes:
     loaded_tooth : the rest of tooth 0 (coast side, tip, fillets, adjacent root)
     measured : drive involutes of the other measured teeth
     other : everything else on the teeth
+    fillet : at most this on every tooth's fillets (tight concave curves)
     body : at the inner radius and on the toothless rim
     """
 
@@ -134,6 +135,7 @@ class SectorSizes:
     loaded_tooth: float
     measured: float
     other: float
+    fillet: float
     body: float
 
 
@@ -195,7 +197,9 @@ def sector_outline(
         if root_tail is not None:
             root_pts = np.vstack([root_tail, root_pts])
         add(root_pts, "arc", "root", sizes.loaded_tooth if near else sizes.other)
-        add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", tooth_size)
+        # fillets of every tooth at the loaded tooth's size: a coarse quad on a tight concave
+        # curve has its split's centre outside the curve, and the swept hexahedra fold there
+        add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", min(tooth_size, sizes.fillet))
         add(rot(pts[np.r_[coast_fillet[-1], coast_inv]]), "spline", f"coast_flank_{k}", tooth_size)
         add(rot(np.vstack([pts[coast_inv[-1]], corner_d])), "arc", "tip", tooth_size)
         if loaded:
@@ -210,7 +214,7 @@ def sector_outline(
         else:
             size = sizes.measured if abs(k) <= measured else sizes.other
             add(rot(np.vstack([corner_d, pts[drive_inv]])), "spline", f"drive_flank_{k}", size)
-        add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", tooth_size)
+        add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", min(tooth_size, sizes.fillet))
         root_tail = rot(pts[np.r_[drive_fillet[-1], drive_root]])
     add(root_tail, "arc", "root", sizes.other)
     # the rest of the rim: the root circle, clockwise back to the first tooth, graded

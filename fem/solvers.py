@@ -1,19 +1,19 @@
 """Sparse direct solvers for symmetric positive definite systems, as pluggable backends.
 
-A backend is ``factorize(K) -> Factor``; ``Factor.solve(B)`` takes a dense (n,) or (n, m)
+A backend is ``factorize(upper) -> Factor`` (``upper``: the upper triangle of K with its
+diagonal, CSR); ``Factor.solve(B)`` takes a dense (n,) or (n, m)
 right-hand side and returns the solution of the same shape (factorize once, solve every
 load as block right-hand sides); ``Factor.release()`` frees the factor's memory.
 
 - ``"superlu"``: SciPy's SuperLU (always available), symmetric minimum-degree ordering;
-- ``"pardiso"``: Intel MKL PARDISO through ``pypardiso`` (SPD mode, upper triangle), where
-  it is installed; several times faster on 3D quadratic models.
+- ``"pardiso"``: Intel MKL PARDISO (:mod:`fem.pardiso`, Cholesky), where MKL is
+  installed; several times faster on 3D quadratic models.
 
 ``"auto"`` picks PARDISO when it imports, else SuperLU.
 """
 
 from __future__ import annotations
 
-import importlib.util
 from dataclasses import dataclass
 from typing import Callable
 
@@ -22,6 +22,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from fem.options import SOLVER_CHOICES
+from fem.pardiso import Pardiso, PardisoError, available
 
 
 
@@ -41,43 +42,33 @@ class Factor:
 Backend = Callable[[sp.spmatrix], Factor]
 
 
-def superlu(matrix: sp.spmatrix) -> Factor:
-    """Factorize an SPD ``matrix`` with SuperLU."""
+def superlu(upper: sp.spmatrix) -> Factor:
+    """Factorize the SPD matrix whose upper triangle is ``upper`` with SuperLU."""
+    full = sp.csc_matrix(upper + sp.triu(upper, k=1, format="csr").T)
     try:
-        lu = spla.splu(sp.csc_matrix(matrix), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+        lu = spla.splu(full, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                        options={"SymmetricMode": True})
     except RuntimeError as exc:  # "Factor is exactly singular"
         raise SingularMatrixError(str(exc)) from None
     return Factor(solve=lu.solve, release=lambda: None)
 
 
-def pardiso(matrix: sp.spmatrix) -> Factor:
-    """Factorize an SPD ``matrix`` with MKL PARDISO (mtype 2, METIS ordering)."""
-    import pypardiso
-
-    upper = sp.triu(matrix, format="csr")
-    solver = pypardiso.PyPardisoSolver(mtype=2)
+def pardiso(upper: sp.spmatrix) -> Factor:
+    """Factorize the SPD matrix whose upper triangle is ``upper`` with MKL PARDISO
+    (:mod:`fem.pardiso`: Cholesky, METIS ordering, no iterative refinement)."""
+    solver = Pardiso(sp.csr_matrix(upper))
     try:
-        solver.factorize(upper)
-    except pypardiso.pardiso_wrapper.PyPardisoError as exc:
+        solver.analyse()
+        solver.factorize()
+    except PardisoError as exc:
+        solver.release()
         raise SingularMatrixError(str(exc)) from None
-
-    def solve(rhs: np.ndarray) -> np.ndarray:
-        # column-major right-hand sides: MKL's block solve is about 3x faster on them
-        return solver.solve(upper, np.asfortranarray(rhs, dtype=float))
-
-    return Factor(solve=solve, release=lambda: solver.free_memory(everything=True))
+    return Factor(solve=solver.solve, release=solver.release)
 
 
 def pardiso_available() -> bool:
-    """Whether ``pypardiso`` (and so MKL) imports here."""
-    if importlib.util.find_spec("pypardiso") is None:
-        return False
-    try:
-        import pypardiso  # noqa: F401
-    except (ImportError, OSError):
-        return False
-    return True
+    """Whether MKL PARDISO loads here."""
+    return available()
 
 
 def backend(name: str) -> tuple[str, Backend]:
@@ -90,5 +81,5 @@ def backend(name: str) -> tuple[str, Backend]:
     if name == "auto":
         name = "pardiso" if pardiso_available() else "superlu"
     if name == "pardiso" and not pardiso_available():
-        raise ValueError("pypardiso is not installed here (pip install pypardiso), use superlu")
+        raise ValueError("MKL is not installed here (pip install mkl), use superlu")
     return name, {"pardiso": pardiso, "superlu": superlu}[name]

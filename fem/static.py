@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from fem.elasticity import rigid_body_modes
+from fem.elasticity import rigid_body_modes, upper_free
 from fem.solvers import SingularMatrixError, backend
 from geometry.errors import InputError
 
@@ -59,7 +59,7 @@ def solve_fixed(
 ) -> BlockSolution:
     """Solve K U = F with U = 0 on ``fixed``, for every column of ``loads`` at once.
 
-    stiffness : (N, N) sparse SPD once constrained, N/m
+    stiffness : (N, N) sparse SPD once constrained, N/m, N = 3 n (read in 3 x 3 blocks)
     loads : (N, m) float, N (the entries at fixed dofs are reactions and are ignored)
     fixed : (k,) int, fixed dofs
     points : (N / 3, 3) float, m, node of each dof triple (for the support check)
@@ -67,14 +67,17 @@ def solve_fixed(
     """
     check_support(points, fixed)
     name, factorize = backend(solver)
-    free = np.setdiff1d(np.arange(stiffness.shape[0]), fixed)
-    k = sp.csr_matrix(stiffness)[free][:, free]
+    is_free = np.ones(stiffness.shape[0], dtype=bool)
+    is_free[fixed] = False
+    free = np.flatnonzero(is_free)
     t0 = time.perf_counter()
+    k = upper_free(stiffness, is_free)
     try:
         factor = factorize(k)
     except SingularMatrixError as exc:
         raise InputError("fem.support", f"the stiffness matrix is singular ({exc}); check the support") from None
     t1 = time.perf_counter()
+    del k
     u_free = factor.solve(np.asarray(loads, dtype=float)[free])
     t2 = time.perf_counter()
     factor.release()

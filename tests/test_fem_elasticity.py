@@ -37,7 +37,7 @@ def _tip_deflection(n: int, solver: str = "auto") -> float:
     """
     mesh = MeshHex.init_tensor(np.linspace(0, W, n + 1), np.linspace(0, H, n + 1), np.linspace(0, L, 10 * n + 1))
     basis = vector_basis(mesh)
-    k = stiffness(basis, E, NU)
+    k = stiffness(mesh, E, NU)
     end = surface_quadrature(basis, mesh.facets_satisfying(lambda x: np.isclose(x[2], L)), 4, direction=np.array([0.0, 1.0, 0.0]))
     area = end.weights.sum()
     load = end.operator @ np.full(len(end.weights), P / area)
@@ -58,7 +58,7 @@ def _timoshenko() -> float:
 def test_fast_stiffness_equals_skfem_linear_elasticity(kind: str) -> None:
     body = _box(H / 2, 4, twist=0.4, kind=kind)
     basis = vector_basis(body.mesh)
-    ours = stiffness(basis, E, NU)
+    ours = stiffness(body.mesh, E, NU)
     ref = asm(linear_elasticity(*lame(E, NU)), basis)
     assert abs(ours - ref).max() <= 1e-12 * abs(ref).max()
 
@@ -81,7 +81,7 @@ def test_timoshenko_cantilever_and_convergence_rate() -> None:
 def test_body_without_support_is_an_input_error() -> None:
     body = _box(H, 4)
     basis = vector_basis(body.mesh)
-    k = stiffness(basis, E, NU)
+    k = stiffness(body.mesh, E, NU)
     points = basis.doflocs[:, ::3].T
     load = np.ones((basis.N, 1))
     with pytest.raises(InputError, match="not supported"):
@@ -93,7 +93,7 @@ def test_body_without_support_is_an_input_error() -> None:
         solve_fixed(k, load, fixed, points)
 
 
-@pytest.mark.skipif(not pardiso_available(), reason="pypardiso not installed")
+@pytest.mark.skipif(not pardiso_available(), reason="MKL not installed")
 def test_pardiso_and_superlu_agree() -> None:
     assert _tip_deflection(2, "pardiso") == pytest.approx(_tip_deflection(2, "superlu"), rel=1e-9)
 

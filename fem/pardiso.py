@@ -1,0 +1,130 @@
+"""Intel MKL PARDISO through ctypes, for symmetric positive definite matrices.
+
+Direct control of ``iparm`` is what a wrapper such as pypardiso does not give: its default
+table asks for up to two steps of iterative refinement per solve, each a residual and one
+more block solve, which made the 144-load block solve cost as much as the factorization.
+A Cholesky factorization of an SPD matrix has no perturbed pivots, so refinement adds
+nothing here: it is off (``iparm[7] = 0``). The matrix is passed once, zero-based
+(``iparm[34] = 1``), and never copied or hashed again.
+
+The library is the ``mkl_rt`` that the ``mkl`` wheel installs into the environment.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import glob
+import sys
+from ctypes.util import find_library
+from functools import lru_cache
+
+import numpy as np
+import scipy.sparse as sp
+
+#: Matrix type: real symmetric positive definite.
+MTYPE_SPD = 2
+#: iparm (0-based index: value) that differ from MKL's defaults for mtype 2.
+IPARM = {
+    0: 1,  # use the values below, not the defaults
+    1: 2,  # METIS nested-dissection ordering
+    7: 0,  # no iterative refinement (exact Cholesky, no perturbed pivots)
+    9: 8,  # pivot perturbation 1e-8 (not used by a Cholesky of an SPD matrix)
+    17: -1,  # report the factor's non-zeros in iparm[17]
+    34: 1,  # zero-based ia, ja
+}
+
+
+class PardisoError(RuntimeError):
+    """PARDISO returned an error code (e.g. -4: zero pivot, the matrix is not positive definite)."""
+
+
+@lru_cache(maxsize=1)
+def library() -> ctypes.CDLL:
+    """The loaded ``mkl_rt`` (raises OSError when it is not installed)."""
+    names = [find_library("mkl_rt")] + sorted(glob.glob(f"{sys.prefix}/lib/libmkl_rt.so*"), key=len)
+    for name in filter(None, names):
+        try:
+            lib = ctypes.CDLL(name)
+        except OSError:
+            continue
+        lib.pardiso.restype = None
+        return lib
+    raise OSError("MKL (libmkl_rt) not found: pip install mkl")
+
+
+def available() -> bool:
+    """Whether MKL PARDISO loads here."""
+    try:
+        library()
+    except OSError:
+        return False
+    return True
+
+
+class Pardiso:
+    """The Cholesky factor of an SPD matrix given by its upper triangle.
+
+    upper : (n, n) CSR, upper triangle with the diagonal, sorted column indices
+    Phases: :meth:`analyse` (ordering, symbolic), :meth:`factorize` (numeric),
+    :meth:`solve` (any number of right-hand sides), :meth:`release`.
+    """
+
+    def __init__(self, upper: sp.csr_matrix) -> None:
+        self._lib = library()
+        self.n = upper.shape[0]
+        self._data = np.ascontiguousarray(upper.data, dtype=np.float64)
+        self._ia = np.ascontiguousarray(upper.indptr, dtype=np.int32)
+        self._ja = np.ascontiguousarray(upper.indices, dtype=np.int32)
+        self._pt = np.zeros(64, dtype=np.int64)
+        self.iparm = np.zeros(64, dtype=np.int32)
+        for k, v in IPARM.items():
+            self.iparm[k] = v
+        self._live = False
+
+    def _call(self, phase: int, rhs: np.ndarray | None = None, out: np.ndarray | None = None) -> None:
+        nrhs = 1 if rhs is None else (1 if rhs.ndim == 1 else rhs.shape[1])
+        dummy = np.zeros(1)
+        b = dummy if rhs is None else rhs
+        x = dummy if out is None else out
+        error = ctypes.c_int32(0)
+        i32 = ctypes.POINTER(ctypes.c_int32)
+        f64 = ctypes.POINTER(ctypes.c_double)
+        self._lib.pardiso(
+            self._pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)),
+            ctypes.byref(ctypes.c_int32(1)), ctypes.byref(ctypes.c_int32(1)),
+            ctypes.byref(ctypes.c_int32(MTYPE_SPD)), ctypes.byref(ctypes.c_int32(phase)),
+            ctypes.byref(ctypes.c_int32(self.n)), self._data.ctypes.data_as(f64),
+            self._ia.ctypes.data_as(i32), self._ja.ctypes.data_as(i32), None,
+            ctypes.byref(ctypes.c_int32(nrhs)), self.iparm.ctypes.data_as(i32),
+            ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(f64), x.ctypes.data_as(f64),
+            ctypes.byref(error),
+        )
+        if error.value != 0:
+            raise PardisoError(f"PARDISO phase {phase} failed with error {error.value}")
+
+    def analyse(self) -> None:
+        """Ordering and symbolic factorization (phase 11)."""
+        self._live = True
+        self._call(11)
+
+    def factorize(self) -> None:
+        """Numeric Cholesky factorization (phase 22)."""
+        self._call(22)
+
+    @property
+    def factor_nonzeros(self) -> int:
+        """Non-zeros of the factor (after :meth:`analyse`)."""
+        return int(self.iparm[17])
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """K^-1 rhs for rhs (n,) or (n, m) (phase 33; column-major blocks)."""
+        b = np.asfortranarray(rhs, dtype=np.float64)
+        x = np.zeros_like(b, order="F")
+        self._call(33, b, x)
+        return x
+
+    def release(self) -> None:
+        """Free the factor (phase -1); the object cannot solve afterwards."""
+        if self._live:
+            self._call(-1)
+            self._live = False
