@@ -23,7 +23,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from fem.compliance import FemSettings, compliance, sector_mesh, support_dofs  # noqa: E402
+from fem.compliance import FemSettings, compliance, ring_mesh, support_dofs  # noqa: E402
 from fem.elasticity import stiffness, vector_basis  # noqa: E402
 from fem.solvers import pardiso_available  # noqa: E402
 from fem.static import solve_fixed  # noqa: E402
@@ -71,7 +71,7 @@ def main() -> int:
 
     if args.superlu:
         gear = pair.pinion
-        body, _ = sector_mesh(gear, base)
+        body, _ = ring_mesh(gear, base)
         basis = vector_basis(body.mesh)
         k = stiffness(basis, e, nu)
         fixed = support_dofs(basis, body, base.support)

@@ -4,13 +4,13 @@ Method (the split of Andersson & Vedmar, J. Sound Vib. 260 (2003), in the spirit
 Vijayakar's FE far field + analytic near field):
 
 1. The body is meshed as the full ring from its inner radius to the root circle carrying
-   teeth -m..m (:mod:`fem.sector`, :mod:`fem.mesh`) and clamped at the bore
+   teeth -m..m (:mod:`fem.ring`, :mod:`fem.mesh`) and clamped at the bore
    (``support = "bore"``; ``"bore_shoulder"`` frees the axial motion of the bore except at
    one face end). No cut faces: a 5-tooth sector with free cuts made the paper's gear
    16 times too compliant.
 2. Load j is an inward pressure of total force 1 N on tooth 0's drive flank around grid
    point j: uniform across its profile tile, a hat in z from the previous to the next grid
-   point (:class:`fem.sector.FlankGrid`). Mesh nodes lie on the tile edges and layer
+   point (:class:`fem.ring.FlankGrid`). Mesh nodes lie on the tile edges and layer
    boundaries at every grid z, so the loads integrate exactly. The displacement is measured
    with the same weights (mean inward normal displacement under load shape i of tooth k),
    hence ``G_FE[k] = W_k^T K^-1 W_0``, and ``G_FE[0]`` is symmetric (Maxwell-Betti) to
@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, replace
+from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
@@ -39,9 +40,11 @@ from skfem import Basis
 from fem.elasticity import stiffness, vector_basis
 from fem.halfspace import shape_pair_compliance
 from fem.loads import SurfaceQuadrature, surface_quadrature
+from fem.memory import peak_rss_mb, reset_peak
 from fem.mesh import BodyMesh, mesh_solid
 from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
-from fem.sector import FlankGrid, SectorSizes, flank_grid, sector_outline
+from fem.quality import folded_elements
+from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
 from fem.static import solve_fixed
 from geometry import GearGeometry
@@ -49,7 +52,7 @@ from geometry.errors import InputError
 
 
 
-#: Element sizes at refinement 1, in normal modules (see :class:`fem.sector.SectorSizes`).
+#: Element sizes at refinement 1, in normal modules (see :class:`fem.ring.RingSizes`).
 SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "fillet": 0.3, "body": 3.0}
 #: Body element size at refinement 1 is at least this fraction of the body depth r_f - r_i.
 BODY_SIZE_IN_DEPTH = 0.3
@@ -158,7 +161,10 @@ class FemRun:
 
     compliance : the result; body : the mesh; grid : the flank grid
     dofs, elements : model size; solver : backend used
-    mesh_s, assemble_s, factor_s, solve_s : wall seconds of each phase
+    mesh_s, assemble_s, factor_s, solve_s, near_field_s : wall seconds of each phase
+        (assembly: stiffness and load operators; factor: includes the ordering)
+    min_scaled_jacobian : smallest scaled Jacobian over all elements, corners and Gauss points
+    peak_rss_MB : peak resident memory of the process during this body, MiB
     """
 
     compliance: Compliance
@@ -171,22 +177,64 @@ class FemRun:
     assemble_s: float
     factor_s: float
     solve_s: float
+    near_field_s: float
+    min_scaled_jacobian: float
+    peak_rss_MB: float
 
 
-def sector_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, FlankGrid]:
+@dataclass(frozen=True)
+class SolvedLoads:
+    """The solved block of unit loads of one body, handed to ``compliance(on_solved=...)``
+    before it is freed (for post-processing such as stress recovery).
+
+    gear, body, grid : the model; basis : its vector dof map (:func:`fem.elasticity.vector_basis`
+    with a one-point quadrature: build a basis with the quadrature you need on ``body.mesh``)
+    fixed : (k,) int, the supported dofs (zero displacement)
+    displacement : (N, np) m per N, column j = the load shape of grid point j on tooth 0's
+        drive flank (1 N total), dof 3 s + i
+    youngs_modulus : Pa; poisson_ratio : -
+    """
+
+    gear: GearGeometry
+    body: BodyMesh
+    grid: FlankGrid
+    basis: Basis
+    fixed: np.ndarray
+    displacement: np.ndarray
+    youngs_modulus: float
+    poisson_ratio: float
+
+
+def ring_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, FlankGrid]:
     """The meshed body of ``gear`` (teeth -m..m on the full ring) and its drive-flank grid."""
     settings.check(gear.teeth)
     grid = flank_grid(gear, settings.profile_points, settings.axial_points)
     h = gear.normal_module / settings.refinement
-    sizes = SectorSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
+    sizes = RingSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
     depth = gear.root_radius - gear.inner_radius
     sizes = replace(sizes, body=max(sizes.body, BODY_SIZE_IN_DEPTH * depth / settings.refinement))
-    outline = sector_outline(
+    outline = ring_outline(
         gear, gear.profile(*PROFILE_POINTS), grid, settings.teeth_each_side, settings.max_offset, sizes
     )
     body = mesh_solid(outline, gear.face_width, gear.twist_rate * gear.face_width,
                       layer_levels(grid, AXIAL_SIZE_IN_MODULE * h), settings.element)  # type: ignore[arg-type]
+    check_folds(gear, body)
     return body, grid
+
+
+def check_folds(gear: GearGeometry, body: BodyMesh) -> None:
+    """Raise InputError (naming the body and where) if an element of ``body`` folds: its
+    scaled Jacobian is <= 0 at a corner or a Gauss point (:mod:`fem.quality`)."""
+    folded = folded_elements(body.scaled_jacobian)
+    if len(folded) == 0:
+        return
+    worst = folded[np.argmin(body.scaled_jacobian[folded])]
+    centre = body.mesh.p[:, body.mesh.t[:, worst]].mean(axis=1)
+    raise InputError(
+        "fem.refinement",
+        f"the {gear.name} mesh folds: {len(folded)} element(s) with a non-positive Jacobian, worst "
+        f"{body.scaled_jacobian[worst]:.2f} in the {region(gear, centre)}; try another fem.refinement",
+    )
 
 
 def layer_levels(grid: FlankGrid, size: float) -> np.ndarray:
@@ -201,7 +249,7 @@ def _tile_weights(quad: SurfaceQuadrature, grid: FlankGrid, turn: float) -> sp.c
     """(Q, np) sparse load shapes p_j(q), 1/m^2, of the tooth turned by ``turn``.
 
     Point j = ir nz + iz: hat in roll angle (row ir) times hat in z (column iz), normalized
-    to a total of 1 over the flank (:class:`fem.sector.FlankGrid`).
+    to a total of 1 over the flank (:class:`fem.ring.FlankGrid`).
     """
     c, s = math.cos(-turn), math.sin(-turn)
     x, y, z = quad.points.T
@@ -300,36 +348,53 @@ def support_dofs(basis: Basis, body: BodyMesh, support: str) -> np.ndarray:
     return dofs[keep]
 
 
+def flank_measures(
+    gear: GearGeometry, settings: FemSettings, basis: Basis, body: BodyMesh, grid: FlankGrid, side: str = "drive"
+) -> tuple[np.ndarray, list[sp.csc_matrix]]:
+    """Tooth offsets and, per offset k, the (N, np) operator of the ``grid`` load shapes on
+    the ``side`` flank of tooth k (group ``<side>_flank_<k>``): column j is the nodal load of
+    shape j (1 N) and, transposed, the weighted mean normal displacement under it."""
+    pitch = 2.0 * math.pi / gear.teeth
+    offsets = np.arange(-settings.max_offset, settings.max_offset + 1)
+    # the other teeth's flank facets span several tiles: enough Gauss points for each tile
+    coarse = SIZES_IN_MODULE["measured"] * gear.normal_module / settings.refinement
+    coarse_order = max(FLANK_INTORDER, math.ceil(6.0 * coarse / grid.profile_lengths.min()))
+    measures = []
+    for off in offsets:
+        order = FLANK_INTORDER if off == 0 else coarse_order
+        quad = surface_quadrature(basis, body.facets(f"{side}_flank_{off}"), order)
+        measures.append(sp.csc_matrix(quad.operator @ _tile_weights(quad, grid, off * pitch)))
+    return offsets, measures
+
+
 def compliance(
-    gear: GearGeometry, settings: FemSettings, youngs_modulus: float, poisson_ratio: float
+    gear: GearGeometry, settings: FemSettings, youngs_modulus: float, poisson_ratio: float,
+    on_solved: Callable[[SolvedLoads], None] | None = None,
 ) -> FemRun:
     """Mesh, assemble, factorize once and solve every load shape of ``gear`` (module doc).
 
     youngs_modulus : E, Pa; poisson_ratio : nu
-    Timing: ``assemble_s`` covers the stiffness, the load operators and the near field.
+    on_solved : called once with the solved block of unit loads (:class:`SolvedLoads`)
+        before the displacements are freed; the factor is already released then
     """
+    reset_peak()
     t0 = time.perf_counter()
-    body, grid = sector_mesh(gear, settings)
+    body, grid = ring_mesh(gear, settings)
     t1 = time.perf_counter()
     basis = vector_basis(body.mesh, intorder=0)  # dof map and facet loads only
     k = stiffness(body.mesh, youngs_modulus, poisson_ratio)
-    t2 = time.perf_counter()
     fixed = support_dofs(basis, body, settings.support)
-    pitch = 2.0 * math.pi / gear.teeth
-    offsets = np.arange(-settings.max_offset, settings.max_offset + 1)
-    measures = []
-    # the other teeth's flank facets span several tiles: enough Gauss points for each tile
-    coarse = SIZES_IN_MODULE["measured"] * gear.normal_module / settings.refinement
-    coarse_order = max(FLANK_INTORDER, math.ceil(6.0 * coarse / grid.profile_lengths.min()))
-    for off in offsets:
-        order = FLANK_INTORDER if off == 0 else coarse_order
-        quad = surface_quadrature(basis, body.facets(f"drive_flank_{off}"), order)
-        weights = _tile_weights(quad, grid, off * pitch)
-        measures.append(sp.csc_matrix(quad.operator @ weights))
+    offsets, measures = flank_measures(gear, settings, basis, body, grid)
     loads = measures[int(np.flatnonzero(offsets == 0)[0])].toarray()
+    t2 = time.perf_counter()
     sol = solve_fixed(k, loads, fixed, basis.doflocs[:, ::3].T, settings.solver)
+    solver, factor_s, solve_s, u = sol.solver, sol.factor_s, sol.solve_s, sol.displacement
+    del k, loads, sol
+    matrix = np.stack([np.asarray(m.T @ u) for m in measures])
+    if on_solved is not None:
+        on_solved(SolvedLoads(gear, body, grid, basis, fixed, u, youngs_modulus, poisson_ratio))
+    del u
     t3 = time.perf_counter()
-    matrix = np.stack([np.asarray(m.T @ sol.displacement) for m in measures])
     matrix[offsets == 0] -= _near_field(gear, grid, youngs_modulus, poisson_ratio)
     t4 = time.perf_counter()
     result = Compliance(
@@ -338,6 +403,6 @@ def compliance(
     )
     return FemRun(
         compliance=result, body=body, grid=grid, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]),
-        solver=sol.solver, mesh_s=t1 - t0, assemble_s=t4 - t1 - sol.factor_s - sol.solve_s,
-        factor_s=sol.factor_s, solve_s=sol.solve_s,
+        solver=solver, mesh_s=t1 - t0, assemble_s=t2 - t1, factor_s=factor_s, solve_s=solve_s,
+        near_field_s=t4 - t3, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),
     )

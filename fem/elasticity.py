@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, ElementHexS2, ElementTetP2, ElementVector, MeshHex1, MeshTet1
+from skfem.quadrature import get_quadrature
 
 #: Quadrature order per mesh kind (see the module docstring).
 INTORDER: dict[str, int] = {"hex": 4, "tet": 2}
@@ -61,22 +62,29 @@ def stiffness(mesh: MeshHex1 | MeshTet1, youngs_modulus: float, poisson_ratio: f
     """
     lam, mu = lame(youngs_modulus, poisson_ratio)
     kind = "hex" if isinstance(mesh, MeshHex1) else "tet"
-    sb = Basis(mesh, ElementHexS2() if kind == "hex" else ElementTetP2(),
-               intorder=INTORDER[kind] if intorder is None else intorder)
-    grads = np.stack([phi[0].grad for phi in sb.basis])  # (nloc, 3, nel, nq)
-    nloc = grads.shape[0]
-    sdofs = sb.element_dofs  # (nloc, nel)
-    ns = sb.N
+    elem = ElementHexS2() if kind == "hex" else ElementTetP2()
+    points, weights = get_quadrature(mesh.refdom, INTORDER[kind] if intorder is None else intorder)
+    mapping = mesh._mapping()
+    # skfem's gbasis per shape function recomputes the inverse Jacobian each time: once here
+    inv_jac = mapping.invDF(points)  # (3, 3, nel, nq)
+    dx = np.abs(mapping.detDF(points)) * weights[None, :]  # (nel, nq), m^3
+    nloc = len(elem.doflocs)
+    ref_grads = np.stack([elem.lbasis(points, a)[1] for a in range(nloc)])  # (nloc, 3, nq)
+    grads = np.einsum("ijeq,aiq->ajeq", inv_jac, ref_grads)  # (nloc, 3, nel, nq), 1/m
+    del inv_jac
+    dofs = Basis(mesh, elem, intorder=0)
+    sdofs = dofs.element_dofs  # (nloc, nel)
+    ns = dofs.N
     keys = (sdofs[:, None, :].astype(np.int64) * ns + sdofs[None, :, :]).transpose(2, 0, 1).ravel()  # (nel nloc^2,)
     pattern, slot = np.unique(keys, return_inverse=True)
     del keys
     blocks = np.zeros((9, len(pattern)))
     eye = np.eye(3)
     per = nloc * nloc
-    for start in range(0, sb.nelems, _CHUNK):
+    for start in range(0, mesh.t.shape[1], _CHUNK):
         sl = slice(start, start + _CHUNK)
         g = np.ascontiguousarray(grads[:, :, sl, :].transpose(2, 3, 0, 1))  # (ne, nq, nloc, 3)
-        w = sb.dx[sl]  # (ne, nq)
+        w = dx[sl]  # (ne, nq)
         ne, nq = w.shape
         gf = g.reshape(ne, nq, 3 * nloc)
         t = np.matmul(gf.transpose(0, 2, 1) * w[:, None, :], gf)  # (ne, 3nloc, 3nloc): G_ai G_bj
@@ -97,34 +105,19 @@ def upper_free(matrix: sp.spmatrix, free: np.ndarray) -> sp.csr_matrix:
     """Upper triangle (diagonal included) of ``matrix[free][:, free]`` as CSR with sorted
     columns and int32 indices (the input of a symmetric PARDISO factorization).
 
-    matrix : (N, N) sparse, N = 3 n; read in its 3 x 3 block form
-    free : (N,) bool, the dofs kept (in their order)
+    matrix : (N, N) sparse; free : (N,) bool, the dofs kept (in their order)
     """
-    b = sp.bsr_matrix(matrix, blocksize=(3, 3))
-    b.sort_indices()
-    n_rows = b.shape[0] // 3
-    counts = np.diff(b.indptr)
-    brow = np.repeat(np.arange(n_rows), counts)
-    bcol = b.indices.astype(np.int64)
-    first = b.indptr[brow]  # first block of each block's row
-    within = np.arange(len(bcol)) - first
-    i = np.arange(3)[None, :, None]
-    j = np.arange(3)[None, None, :]
-    # position in row-major dof order: row block A, dof i, then its blocks in column order, j
-    pos = 9 * first[:, None, None] + 3 * counts[brow][:, None, None] * i + 3 * within[:, None, None] + j
-    r = np.empty(9 * len(bcol), dtype=np.int64)
-    c = np.empty_like(r)
-    v = np.empty(9 * len(bcol))
-    r[pos.ravel()] = (3 * brow[:, None, None] + i + 0 * j).ravel()
-    c[pos.ravel()] = (3 * bcol[:, None, None] + j + 0 * i).ravel()
-    v[pos.ravel()] = b.data.ravel()
-    keep = (r <= c) & free[r] & free[c]
-    renumber = np.cumsum(free) - 1
-    r, c, v = renumber[r[keep]], renumber[c[keep]], v[keep]
+    k = sp.csr_matrix(matrix)
+    k.sort_indices()
+    n_all = k.shape[0]
+    rows = np.repeat(np.arange(n_all, dtype=np.int32), np.diff(k.indptr))
+    keep = (k.indices >= rows) & free[rows] & free[k.indices]
+    renumber = (np.cumsum(free) - 1).astype(np.int32)
+    cols = renumber[k.indices[keep]]
     n = int(free.sum())
     indptr = np.zeros(n + 1, dtype=np.int32)
-    np.cumsum(np.bincount(r, minlength=n), out=indptr[1:])
-    return sp.csr_matrix((v, c.astype(np.int32), indptr), shape=(n, n))
+    np.cumsum(np.bincount(renumber[rows[keep]], minlength=n), out=indptr[1:])
+    return sp.csr_matrix((k.data[keep], cols, indptr), shape=(n, n))
 
 
 def rigid_body_modes(points: np.ndarray) -> np.ndarray:

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import Basis, FacetBasis
+from skfem import Basis, ElementVector, FacetBasis
 from skfem.mapping import MappingIsoparametric
 from skfem.quadrature import get_quadrature
 
@@ -64,6 +64,20 @@ def surface_quadrature(
     return SurfaceQuadrature(
         points=x.reshape(3, -1).T, normals=n.reshape(3, -1).T, weights=dx.ravel(), operator=op
     )
+
+
+def _vector_values(elem: ElementVector, ref: np.ndarray) -> list[np.ndarray]:
+    """Values (3, nf, nq) of every local dof 3 a + i of a vector H1 element at reference
+    points ``ref`` (3, nf, nq): component i of scalar shape function a. The values of an H1
+    element need no inverse Jacobian (which skfem's ``gbasis`` computes once per dof)."""
+    out = []
+    for a in range(len(elem.elem.doflocs)):
+        phi = elem.elem.lbasis(ref, a)[0]
+        for i in range(elem.dim):
+            v = np.zeros((elem.dim,) + phi.shape)
+            v[i] = phi
+            out.append(v)
+    return out
 
 
 def _facet_fields(
@@ -117,6 +131,8 @@ def _facet_fields(
     if not err <= 1e-10 * scale:
         raise RuntimeError(f"facet Gauss points off their element faces by {err:.3g} m")
     normals = mapping.normals(Y, tind, find, mesh.t2f)
-    phis = [basis.elem.gbasis(mapping, Y, j, tind=tind)[0].value for j in range(basis.Nbfun)]
+    phis = _vector_values(basis.elem, Y) if isinstance(basis.elem, ElementVector) else [
+        basis.elem.gbasis(mapping, Y, j, tind=tind)[0].value for j in range(basis.Nbfun)
+    ]
     dx = np.abs(mapping.detDG(X, find=find)) * np.broadcast_to(W, (len(find), W.shape[-1]))
     return x, normals, dx, phis, basis.element_dofs[:, tind]

@@ -29,7 +29,7 @@ from skfem.io.meshio import from_meshio
 
 from fem.gmsh_session import gmsh_session
 from fem.options import MESH_KINDS
-from fem.quality import quad_corner_quality
+from fem.quality import quad_corner_quality, scaled_jacobians
 
 CurveKind = Literal["spline", "line", "arc"]
 MeshKind = Literal["hex", "tet"]
@@ -75,10 +75,13 @@ class BodyMesh:
     mesh : skfem MeshHex1 or MeshTet1 (linear geometry), points in m,
         ``mesh.boundaries`` maps each physical group name to its boundary facets
     kind : "hex" or "tet"
+    scaled_jacobian : (nel,) smallest scaled Jacobian of each element over its corners and
+        Gauss points (:func:`fem.quality.scaled_jacobians`; <= 0: the element folds)
     """
 
     mesh: MeshHex1 | MeshTet1
     kind: str
+    scaled_jacobian: np.ndarray
 
     def facets(self, group: str) -> np.ndarray:
         """Boundary facet indices of physical group ``group``."""
@@ -341,7 +344,8 @@ def _to_skfem(nodes: np.ndarray, kind: str, volume: np.ndarray, blocks: dict[str
         name: [np.array([], dtype=np.int64), np.arange(offsets[i], offsets[i + 1])] for i, name in enumerate(names)
     }
     m = meshio.Mesh(nodes[used], cells, cell_sets=cell_sets)
-    return BodyMesh(mesh=from_meshio(m, ignore_orientation=True), kind=kind)
+    mesh = from_meshio(m, ignore_orientation=True)
+    return BodyMesh(mesh=mesh, kind=kind, scaled_jacobian=scaled_jacobians(mesh))
 
 
 def mesh_solid(

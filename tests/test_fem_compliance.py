@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import fem.compliance as fc
-from fem.compliance import Compliance, FemSettings, compliance, sector_mesh
+from fem.compliance import Compliance, FemSettings, compliance, ring_mesh
 from fem.solvers import pardiso_available
 from geometry import build_pair
 from geometry.errors import InputError
@@ -38,8 +38,8 @@ def small_run(pinion):
     return compliance(pinion, SMALL, E, NU)
 
 
-def test_sector_mesh_groups(pinion, tmp_path: Path) -> None:
-    body, grid = sector_mesh(pinion, SMALL)
+def test_ring_mesh_groups(pinion, tmp_path: Path) -> None:
+    body, grid = ring_mesh(pinion, SMALL)
     names = set(body.mesh.boundaries)
     for k in range(-2, 3):
         assert {f"drive_flank_{k}", f"coast_flank_{k}"} <= names
@@ -97,22 +97,32 @@ def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
 
 def test_one_more_tooth_each_side_changes_little(pinion, small_run) -> None:
     more = compliance(pinion, FemSettings(**{**SMALL.__dict__, "teeth_each_side": 3}), E, NU)
+    # the option took effect: two more teeth on the ring (each at least a few elements)
+    groups = set(more.body.mesh.boundaries)
+    assert {"drive_flank_3", "drive_flank_-3"} <= groups and "drive_flank_3" not in small_run.body.mesh.boundaries
+    assert more.elements > small_run.elements + 20
     a, b = small_run.compliance.matrix, more.compliance.matrix
     k0 = int(np.flatnonzero(small_run.compliance.offsets == 0)[0])
-    assert np.abs(a[k0] - b[k0]).max() < 0.01 * np.abs(b[k0]).max()
+    change = np.abs(a[k0] - b[k0]).max() / np.abs(b[k0]).max()
+    # ... and changed the loaded tooth's compliance, by far less than 1 %
+    assert 1e-6 < change < 0.01
 
 
 def test_bore_shoulder_support_is_softer(pinion, small_run) -> None:
     sliding = compliance(pinion, FemSettings(**{**SMALL.__dict__, "support": "bore_shoulder"}), E, NU)
     d0, d1 = small_run.compliance.diagonal(), sliding.compliance.diagonal()
+    # the same mesh with constraints removed: no point is stiffer (energy argument) ...
+    assert sliding.dofs == small_run.dofs
     assert np.all(d1 >= d0 * (1 - 1e-9))
+    # ... and the freed axial bore motion makes the tooth measurably softer (not round-off)
+    assert np.mean(d1 / d0 - 1.0) > 1e-4
 
 
 def test_unsupported_settings_are_input_errors(pinion) -> None:
     with pytest.raises(InputError, match="fem.max_offset"):
-        sector_mesh(pinion, FemSettings(max_offset=3, teeth_each_side=2))
+        ring_mesh(pinion, FemSettings(max_offset=3, teeth_each_side=2))
     with pytest.raises(InputError, match="fem.teeth_each_side"):
-        sector_mesh(pinion, FemSettings(teeth_each_side=7))
+        ring_mesh(pinion, FemSettings(teeth_each_side=7))
 
 
 def test_cli_fem_json_and_cache(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -125,8 +135,9 @@ def test_cli_fem_json_and_cache(tmp_path: Path, capsys: pytest.CaptureFixture[st
     first = json.loads(capsys.readouterr().out)
     for name in ("pinion", "gear"):
         s = first[name]
-        assert {"dofs", "elements", "solver", "assemble_s", "factor_s", "solve_s", "load_points",
-                "pitch_point_compliance_m_per_N"} <= set(s)
+        assert {"dofs", "elements", "solver", "assemble_s", "factor_s", "solve_s", "near_field_s", "load_points",
+                "pitch_point_compliance_m_per_N", "min_scaled_jacobian", "peak_rss_MB"} <= set(s)
+        assert 0.0 < s["min_scaled_jacobian"] <= 1.0 and 10.0 < s["peak_rss_MB"] < 24e3
         assert s["solver"] == solver and s["load_points"] == 16
         assert 1e-11 < s["pitch_point_compliance_m_per_N"] < 1e-8
     assert first["source"] == "computed"
@@ -155,7 +166,7 @@ def test_cli_mesh_writes_msh_and_vtu(tmp_path: Path, capsys: pytest.CaptureFixtu
     for name in ("pinion", "gear"):
         assert out[name]["groups"]["drive_flank_0"] > 0 and out[name]["dofs"] > 0
         for ext in ("msh", "vtu"):
-            back = meshio.read(folder / f"sector_{name}.{ext}")
+            back = meshio.read(folder / f"body_{name}.{ext}")
             assert "hexahedron" in back.cells_dict
 
 
@@ -170,7 +181,7 @@ def test_flank_quadrature_on_thin_elements() -> None:
     from fem.loads import surface_quadrature
 
     gear = build_pair(pair_spec(load_case(CASE.parent / "paper_symmetric_20.toml"))).pinion
-    body, _ = sector_mesh(gear, FemSettings())
+    body, _ = ring_mesh(gear, FemSettings())
     basis = vector_basis(body.mesh)
     p = body.mesh.p
     for group in ("drive_flank_0", "drive_flank_1"):

@@ -24,9 +24,10 @@ from pipelines.specs import pair_spec
 GEARS = ("pinion", "gear")
 #: Cache entry kind; bump the version when the FE method changes what it computes.
 KIND = "fem.compliance"
-METHOD_VERSION = 2
+METHOD_VERSION = 3
 #: Run statistics stored beside each compliance in the cache entry.
-_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s")
+_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s", "near_field_s",
+          "min_scaled_jacobian", "peak_rss_MB")
 
 
 def settings(case: Case) -> FemSettings:
@@ -88,6 +89,9 @@ def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: floa
         "assemble_s": float(stats["assemble_s"]),
         "factor_s": float(stats["factor_s"]),
         "solve_s": float(stats["solve_s"]),
+        "near_field_s": float(stats["near_field_s"]),
+        "min_scaled_jacobian": float(stats["min_scaled_jacobian"]),
+        "peak_rss_MB": float(stats["peak_rss_MB"]),
         "load_points": int(c.matrix.shape[1]),
         "grid": [len(c.radii), len(c.axial)],
         "offsets": c.offsets.tolist(),
@@ -118,8 +122,9 @@ def load_with_solver(args: argparse.Namespace) -> Case:
 def _run(args: argparse.Namespace) -> int:
     case = load_with_solver(args)
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda summary: "\n".join(
-        f"{name}: {s['dofs']} dofs, {s['elements']} elements, {s['solver']}: assemble {s['assemble_s']:.1f} s, "
-        f"factor {s['factor_s']:.1f} s, solve {s['solve_s']:.1f} s ({s['load_points']} loads); "
+        f"{name}: {s['dofs']} dofs, {s['elements']} elements (min scaled Jacobian {s['min_scaled_jacobian']:.2f}), "
+        f"{s['solver']}: assemble {s['assemble_s']:.1f} s, factor {s['factor_s']:.1f} s, solve {s['solve_s']:.1f} s "
+        f"({s['load_points']} loads), near field {s['near_field_s']:.1f} s, peak {s['peak_rss_MB']:.0f} MB; "
         f"pitch-point compliance {s['pitch_point_compliance_m_per_N']:.4g} m/N"
         for name, s in ((n, summary[n]) for n in GEARS)
     ))

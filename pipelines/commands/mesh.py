@@ -1,6 +1,6 @@
-"""``asymgear mesh CASE [--json]``: the FE sector meshes of both bodies as ``.msh`` and ``.vtu``.
+"""``asymgear mesh CASE [--json]``: the FE ring meshes of both bodies as ``.msh`` and ``.vtu``.
 
-Writes ``sector_<gear>.msh`` (gmsh 2.2, physical groups named) and ``sector_<gear>.vtu``
+Writes ``body_<gear>.msh`` (gmsh 2.2, physical groups named) and ``body_<gear>.vtu``
 (ParaView; cell data ``gmsh:physical`` tags the groups) into ``<runs>/<case>/fem/``.
 """
 
@@ -15,7 +15,7 @@ from typing import Any
 
 import meshio
 
-from fem.compliance import sector_mesh
+from fem.compliance import ring_mesh
 from fem.elasticity import vector_basis
 from geometry import build_pair
 from pipelines.commands import common
@@ -45,12 +45,12 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     summary: dict[str, Any] = {}
     for name in GEARS:
         t0 = time.perf_counter()
-        body, grid = sector_mesh(getattr(pair, name), settings(case))
+        body, grid = ring_mesh(getattr(pair, name), settings(case))
         mesh_s = time.perf_counter() - t0
         m = body.to_meshio()
         files = []
         for ext, fmt in FORMATS.items():
-            path = out / f"sector_{name}.{ext}"
+            path = out / f"body_{name}.{ext}"
             _atomic_meshio(m, path, fmt)
             files.append(path.name)
         summary[name] = {
@@ -75,6 +75,6 @@ def _run(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """``asymgear mesh``."""
-    p = subparsers.add_parser("mesh", help="FE sector meshes of both bodies (.msh, .vtu)", description=__doc__)
+    p = subparsers.add_parser("mesh", help="FE ring meshes of both bodies (.msh, .vtu)", description=__doc__)
     common.add_case_arguments(p)
     p.set_defaults(func=_run)

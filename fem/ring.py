@@ -120,7 +120,7 @@ def _rotate(xy: np.ndarray, angle: float) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class SectorSizes:
+class RingSizes:
     """Target element sizes, m.
 
     loaded_flank : drive involute of tooth 0
@@ -139,13 +139,13 @@ class SectorSizes:
     body: float
 
 
-def sector_outline(
+def ring_outline(
     gear: GearGeometry,
     profile: Profile,
     grid: FlankGrid,
     teeth_each_side: int,
     measured: int,
-    sizes: SectorSizes,
+    sizes: RingSizes,
 ) -> Outline:
     """Outline of the whole body with teeth -m..m (m = ``teeth_each_side``) on its rim.
 
@@ -238,3 +238,22 @@ def sector_outline(
         tuple(circle[i : i + 2] for i in range(4)), ("arc",) * 4, ("bore",) * 4, (sizes.body,) * 4
     )
     return Outline(tuple(curves), tuple(kinds), tuple(groups), tuple(csizes), holes=(bore,))  # type: ignore[arg-type]
+
+
+def region(gear: GearGeometry, point: np.ndarray) -> str:
+    """Name of the part of the ring body at ``point`` (3,) m, for messages: e.g.
+    ``"drive fillet of tooth +1"``, ``"rim under tooth -2"``, ``"coast flank of tooth 0"``.
+
+    Tooth k is tooth 0 (axis +y, drive flank towards +x) turned by k 2 pi / z about +z;
+    every section is turned by ``gear.twist_rate * z``.
+    """
+    x, y = _rotate(np.asarray(point[:2], dtype=float)[None, :], -gear.twist_rate * float(point[2]))[0]
+    pitch = 2.0 * math.pi / gear.teeth
+    phi = math.atan2(x, y)  # from the tooth-0 axis, positive towards its drive side
+    k = round(-phi / pitch)
+    side = "drive" if phi + k * pitch > 0.0 else "coast"
+    r = math.hypot(x, y)
+    if r < gear.root_radius:
+        return f"rim under tooth {k:+d}"
+    part = "fillet" if r < gear.form_radius(side) else "flank"
+    return f"{side} {part} of tooth {k:+d}"
