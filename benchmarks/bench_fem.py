@@ -1,117 +1,146 @@
-"""FE compliance benchmark: model size and phase times of the paper pinion and gear, PARDISO
-against SuperLU on the same model, and (optional) the mesh-convergence and body-size tables.
+"""FE compliance benchmark: today's path (a baseline git ref, PARDISO through pypardiso, and
+optionally SuperLU) against this tree, per body and phase, with peak RSS, side by side.
 
-    .venv/bin/python benchmarks/bench_fem.py                 # default mesh, both bodies, PARDISO
-    .venv/bin/python benchmarks/bench_fem.py --superlu       # + SuperLU on the pinion model
-    .venv/bin/python benchmarks/bench_fem.py --convergence   # refinement ladder (slow)
-    .venv/bin/python benchmarks/bench_fem.py --teeth         # teeth_each_side m vs m + 1
+    .venv/bin/python benchmarks/bench_fem.py                        # paper 25/20, baseline main
+    .venv/bin/python benchmarks/bench_fem.py --baseline-ref HEAD~5 --repeats 3
+    .venv/bin/python benchmarks/bench_fem.py --superlu              # + the baseline on SuperLU (slow)
+    .venv/bin/python benchmarks/bench_fem.py --convergence          # this tree: refinement table
 
-Figures: DOFs, elements, wall seconds of mesh / assembly / factorization / block solve and
-the total per body (goal: <= 60 s per body with PARDISO on the 2-core machine); the far-field
-compliance at the pitch point, mid face, and its change against the finest mesh tested.
+Each body of each path runs in its own fresh process (so its peak RSS is its own), the
+paths alternating; the baseline is ``git archive <ref>`` of this repository, run with this
+interpreter. Printed per body and path: DOFs, elements, wall and CPU seconds of mesh,
+assembly (stiffness + load operators), factorization, block solve of the 144 loads, near
+field and total, the peak RSS, and the smallest scaled Jacobian (new path). Then the
+compliance matrices of the two paths compared: max |G_new - G_old| / max |G_old| per
+offset (the max-norm relative to the largest entry), and the pitch-point far field.
+Medians over ``--repeats``; the load average is printed, since the machine is shared.
+Goals: <= 30 s per case for both bodies, <= 3 GB peak RSS per case.
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
+import json
+import os
+import statistics
+import subprocess
 import sys
-import time
+import tarfile
+import tempfile
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+ROOT = Path(__file__).resolve().parents[1]
+CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
+GOAL_CASE_S, GOAL_RSS_MB = 30.0, 3072.0
 
-from fem.compliance import FemSettings, compliance, ring_mesh, support_dofs  # noqa: E402
-from fem.elasticity import stiffness, vector_basis  # noqa: E402
-from fem.solvers import pardiso_available  # noqa: E402
-from fem.static import solve_fixed  # noqa: E402
-from geometry import build_pair  # noqa: E402
-from pipelines.commands.fem import settings as case_settings  # noqa: E402
-from pipelines.config import load_case  # noqa: E402
-from pipelines.specs import pair_spec  # noqa: E402
+#: Child process: one FE body of a case on the tree at argv[1]; JSON on the last stdout line.
+_CHILD = r"""
+import json, resource, sys, time
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+from fem.compliance import compliance
+from geometry import build_pair
+from pipelines.commands.fem import settings
+from pipelines.config import load_case
+from pipelines.specs import pair_spec
+case = load_case(sys.argv[2], json.loads(sys.argv[5]))
+gear = getattr(build_pair(pair_spec(case)), sys.argv[3])
+c0 = time.process_time()
+t0 = time.perf_counter()
+run = compliance(gear, settings(case), case.material.youngs_modulus, case.material.poisson_ratio)
+wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+np.save(sys.argv[4], run.compliance.matrix)
+out = {k: getattr(run, k, None) for k in ("dofs", "elements", "solver", "mesh_s", "assemble_s", "factor_s",
+                                         "solve_s", "near_field_s", "min_scaled_jacobian")}
+out.update(total_s=wall, cpu_s=cpu, peak_rss_MB=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+           pitch=run.compliance.point_compliance(gear.pitch_radius, 0.0))
+print(json.dumps(out))
+"""
 
-CASE = Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml"
-GOAL_S = 60.0
+
+def export(ref: str, into: Path) -> Path:
+    """``git archive ref`` of this repository unpacked into ``into``."""
+    tar = into / "baseline.tar"
+    subprocess.run(["git", "archive", "-o", str(tar), ref], cwd=ROOT, check=True)
+    with tarfile.open(tar) as t:
+        t.extractall(into / "tree", filter="data")
+    return into / "tree"
 
 
-def _row(name: str, run, total: float, pitch: float) -> str:
-    return (
-        f"{name:<7} {run.solver:<8} {run.dofs:>8d} {run.elements:>7d} {run.mesh_s:6.1f} {run.assemble_s:6.1f} "
-        f"{run.factor_s:6.1f} {run.solve_s:6.1f} {total:7.1f}  {pitch:.4e}"
-    )
+def body_run(tree: Path, case: Path, body: str, overrides: list[str], out: Path) -> dict:
+    """One body on ``tree`` in a fresh process (MKL/OpenBLAS on one thread, as the CLI)."""
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    done = subprocess.run([sys.executable, "-c", _CHILD, str(tree), str(case), body, str(out), json.dumps(overrides)],
+                          capture_output=True, text=True, env=env, cwd=tree)
+    if done.returncode != 0:
+        raise SystemExit(f"{tree} {body} failed:\n{done.stderr[-3000:]}")
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def _timed(gear, s: FemSettings, e: float, nu: float):
-    """(FemRun, wall seconds, far-field compliance at the pitch point mid face m/N)."""
-    t0 = time.perf_counter()
-    run = compliance(gear, s, e, nu)
-    return run, time.perf_counter() - t0, run.compliance.point_compliance(gear.pitch_radius, 0.0)
+def _median(runs: list[dict]) -> dict:
+    return {k: (statistics.median(r[k] for r in runs) if isinstance(runs[0][k], float) else runs[0][k]) for k in runs[0]}
+
+
+PHASES = ("mesh_s", "assemble_s", "factor_s", "solve_s", "near_field_s", "total_s", "cpu_s")
+
+
+def _row(label: str, r: dict) -> str:
+    cells = " ".join(f"{r[k]:7.1f}" if r.get(k) is not None else "      -" for k in PHASES)
+    jac = f"{r['min_scaled_jacobian']:6.3f}" if r.get("min_scaled_jacobian") is not None else "     -"
+    return f"{label:<17} {r['dofs']:>7d} {r['elements']:>6d} {cells} {r['peak_rss_MB']:8.0f} {jac}  {r['pitch']:.5e}"
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case", default=str(CASE))
-    ap.add_argument("--superlu", action="store_true", help="also factorize the pinion model with SuperLU")
-    ap.add_argument("--convergence", action="store_true", help="pinion refinement ladder")
-    ap.add_argument("--teeth", action="store_true", help="teeth_each_side m against m + 1, both bodies")
-    ap.add_argument("--refinements", default="0.75,1,1.25,1.5")
+    ap.add_argument("--baseline-ref", default="main", help="git ref of today's path (default main)")
+    ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--superlu", action="store_true", help="also run the baseline with fem.solver=superlu")
+    ap.add_argument("--convergence", action="store_true", help="this tree only: refinement table of the pinion")
+    ap.add_argument("--refinements", default="1,1.25,1.5", help="for --convergence")
     args = ap.parse_args()
-
-    case = load_case(args.case)
-    pair = build_pair(pair_spec(case))
-    e, nu = case.material.youngs_modulus, case.material.poisson_ratio
-    base = case_settings(case)
-    print(f"case {Path(args.case).name}; pardiso available: {pardiso_available()}")
-    print("body    solver       dofs  elems   mesh    asm factor  solve   total  pitch compliance m/N")
-    for name in ("pinion", "gear"):
-        run, total, pitch = _timed(getattr(pair, name), base, e, nu)
-        print(_row(name, run, total, pitch) + ("" if total <= GOAL_S else f"   (goal {GOAL_S:.0f} s missed)"))
-
-    if args.superlu:
-        gear = pair.pinion
-        body, _ = ring_mesh(gear, base)
-        basis = vector_basis(body.mesh)
-        k = stiffness(basis, e, nu)
-        fixed = support_dofs(basis, body, base.support)
-        rhs = np.random.default_rng(0).standard_normal((basis.N, base.profile_points * base.axial_points))
-        print("\nsame pinion model, 144 random right-hand sides:")
-        sols = {}
-        for solver in ("pardiso", "superlu"):
-            sol = solve_fixed(k, rhs, fixed, basis.doflocs[:, ::3].T, solver)
-            sols[solver] = sol.displacement
-            print(f"  {solver:<8} dofs {basis.N}  factor {sol.factor_s:7.1f} s  solve {sol.solve_s:7.1f} s")
-        diff = np.abs(sols["pardiso"] - sols["superlu"]).max() / np.abs(sols["superlu"]).max()
-        print(f"  max relative difference of the solutions: {diff:.1e}")
-
-    if args.convergence:
-        levels = [float(x) for x in args.refinements.split(",")]
-        gear = pair.pinion
-        rows = []
-        for r in levels:
-            rows.append((r, *_timed(gear, dataclasses.replace(base, refinement=r), e, nu)))
-        finest, finest_pitch = rows[-1][1].compliance, rows[-1][3]
-        print("\npinion mesh convergence (far field; change against the finest mesh tested):")
-        print("refinement     dofs  total s  pitch m/N    pitch %   max |diag| %   rms diag %")
-        for r, run, total, pitch in rows:
-            rel = run.compliance.diagonal() / finest.diagonal() - 1.0
-            print(f"{r:10.2f} {run.dofs:8d} {total:8.1f}  {pitch:.4e} {100 * (pitch / finest_pitch - 1):8.2f}"
-                  f" {100 * np.abs(rel).max():12.2f} {100 * np.sqrt(np.mean(rel**2)):12.2f}")
-
-    if args.teeth:
-        print("\nbody size: teeth_each_side m -> m + 1 (centre tooth, far field, default mesh):")
-        for name in ("pinion", "gear"):
-            gear = getattr(pair, name)
-            a, _, pa = _timed(gear, base, e, nu)
-            b, _, pb = _timed(gear, dataclasses.replace(base, teeth_each_side=base.teeth_each_side + 1), e, nu)
-            ca, cb = a.compliance, b.compliance
-            k0 = int(np.flatnonzero(ca.offsets == 0)[0])
-            rel = np.abs(ca.matrix[k0] - cb.matrix[k0]).max() / np.abs(cb.matrix[k0]).max()
-            pitch = pa / pb - 1.0
-            nb = [np.abs(ca.matrix[k] - cb.matrix[k]).max() / np.abs(cb.matrix[k0]).max() for k in range(len(ca.offsets))]
-            print(f"  {name}: pitch {100 * pitch:+.3f} %, max |dG0| / max G0 {100 * rel:.3f} %, "
-                  f"per offset {', '.join(f'{100 * x:.3f}' for x in nb)} %")
+    case = Path(args.case).resolve()
+    print(f"case {case.name}; load average at start {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
+    print(f"{'body / path':<17} {'dofs':>7} {'elems':>6}    mesh     asm  factor   solve  nearf   total     cpu  peakMB  minSJ  pitch m/N")
+    with tempfile.TemporaryDirectory(prefix="bench_fem_") as tmp:
+        work = Path(tmp)
+        if args.convergence:
+            for r in args.refinements.split(","):
+                res = body_run(ROOT, case, "pinion", [f"fem.refinement={r}"], work / "m.npy")
+                print(_row(f"pinion r={r}", res))
+            return 0
+        paths = {"old pardiso": (export(args.baseline_ref, work), ["fem.solver=\"pardiso\""]),
+                 "new": (ROOT, [])}
+        if args.superlu:
+            paths["old superlu"] = (paths["old pardiso"][0], ["fem.solver=\"superlu\""])
+        per_case = {name: 0.0 for name in paths}
+        peak = {name: 0.0 for name in paths}
+        for body in ("pinion", "gear"):
+            results: dict[str, list[dict]] = {name: [] for name in paths}
+            for _ in range(max(1, args.repeats)):
+                for name, (tree, extra) in paths.items():  # alternate the paths
+                    results[name].append(body_run(tree, case, body, extra, work / f"{name.split()[0]}_{body}.npy"))
+            for name in paths:
+                med = _median(results[name])
+                per_case[name] += med["total_s"]
+                peak[name] = max(peak[name], med["peak_rss_MB"])
+                print(_row(f"{body} {name}", med))
+            old, new = np.load(work / f"old_{body}.npy"), np.load(work / f"new_{body}.npy")
+            if old.shape == new.shape:
+                scale = np.abs(old).max()
+                per_offset = [np.abs(new[k] - old[k]).max() / scale for k in range(len(old))]
+                print(f"  {body}: max |G_new - G_old| / max |G_old| per offset: "
+                      + ", ".join(f"{100 * x:.3f} %" for x in per_offset))
+        print("\nper case (both bodies, medians):")
+        for name in paths:
+            ok = "OK" if per_case[name] <= GOAL_CASE_S else "over"
+            print(f"  {name:<12} {per_case[name]:7.1f} s (goal {GOAL_CASE_S:.0f} s: {ok}), "
+                  f"peak RSS {peak[name]:.0f} MB (goal {GOAL_RSS_MB:.0f}: {'OK' if peak[name] <= GOAL_RSS_MB else 'over'})")
+        base = per_case["old pardiso"]
+        print(f"  new / old pardiso = {per_case['new'] / base:.2f} (wall; same run, alternating)")
+    print(f"load average at end {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
     return 0
 
 

@@ -9,17 +9,15 @@ from __future__ import annotations
 import argparse
 import glob
 import os
-import sys
 import time
 from pathlib import Path
-
-from tqdm import tqdm
 
 from pipelines import orchestrate, report
 from pipelines.commands import common
 from pipelines.commands.run import add_run_options, report_failure, stages_until
 from pipelines.config import CaseError
 from pipelines.io import atomic_write_json, atomic_write_text
+from pipelines.progress import CaseProgress
 
 PAPER_CASES = "cases/paper_*.toml"
 
@@ -36,22 +34,19 @@ def case_files(patterns: list[str]) -> list[str]:
 
 
 def run_specs(specs: list[orchestrate.CaseSpec], args: argparse.Namespace, collect=None) -> list[orchestrate.CaseRun]:
-    """Run the specs serially or on ``args.dask``, with a tqdm bar on stderr."""
+    """Run the specs serially or on ``args.dask``, with progress on stderr
+    (:class:`pipelines.progress.CaseProgress`: a bar on a terminal, else a line per case)."""
     stages = stages_until(args.until)
     if collect is not None:  # measure mode leaves out the stages that only write files
         stages = tuple(s for s in stages if s.has_result)
     client = orchestrate.client_for(args.dask)
-    per_case = 1 if client is not None else len(stages)
+    progress = CaseProgress(len(specs), [s.name for s in stages])
     try:
-        with tqdm(total=len(specs) * per_case, unit="case" if client else "stage", file=sys.stderr, disable=True if args.json else None) as bar:
-            def progress(case: str, stage: str) -> None:
-                bar.set_postfix_str(f"{case} {stage}".strip())
-                bar.update()
-
-            return orchestrate.run_cases(
-                specs, args.out, args.cache, stages, client=client, collect=collect, force=args.force, progress=progress
-            )
+        return orchestrate.run_cases(
+            specs, args.out, args.cache, stages, client=client, collect=collect, force=args.force, progress=progress
+        )
     finally:
+        progress.close()
         orchestrate.close_client(client)
 
 
