@@ -46,7 +46,7 @@ from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
 from fem.quality import folded_elements
 from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
-from fem.static import solve_fixed
+from fem.static import FixedFactor
 from geometry import GearGeometry
 from geometry.errors import InputError
 
@@ -60,6 +60,9 @@ BODY_SIZE_IN_DEPTH = 0.3
 AXIAL_SIZE_IN_MODULE = 1.25
 #: Gauss order on the loaded flank's facets (tile-aligned: load and measurement exact).
 FLANK_INTORDER = 4
+#: Right-hand sides per block solve: each block reads the whole factor once, and three
+#: blocks of 48 hold a third of the dense (N, 144) arrays that one block of 144 would.
+SOLVE_BLOCK = 48
 #: Profile resolution taken from the geometry for the outline splines (involute, fillet).
 PROFILE_POINTS = (60, 20)
 
@@ -184,14 +187,16 @@ class FemRun:
 
 @dataclass(frozen=True)
 class SolvedLoads:
-    """The solved block of unit loads of one body, handed to ``compliance(on_solved=...)``
-    before it is freed (for post-processing such as stress recovery).
+    """A solved block of unit loads of one body, handed to ``compliance(on_solved=...)``
+    before it is freed (for post-processing such as stress recovery). The loads are solved
+    :data:`SOLVE_BLOCK` columns at a time, so the hook sees every grid point once, in blocks.
 
     gear, body, grid : the model; basis : its vector dof map (:func:`fem.elasticity.vector_basis`
     with a one-point quadrature: build a basis with the quadrature you need on ``body.mesh``)
     fixed : (k,) int, the supported dofs (zero displacement)
-    displacement : (N, np) m per N, column j = the load shape of grid point j on tooth 0's
-        drive flank (1 N total), dof 3 s + i
+    columns : (c,) int, the grid points j of this block (point j = ir nz + iz)
+    displacement : (N, c) m per N, column i = the load shape of grid point columns[i] on
+        tooth 0's drive flank (1 N total), dof 3 s + i
     youngs_modulus : Pa; poisson_ratio : -
     """
 
@@ -200,6 +205,7 @@ class SolvedLoads:
     grid: FlankGrid
     basis: Basis
     fixed: np.ndarray
+    columns: np.ndarray
     displacement: np.ndarray
     youngs_modulus: float
     poisson_ratio: float
@@ -374,8 +380,8 @@ def compliance(
     """Mesh, assemble, factorize once and solve every load shape of ``gear`` (module doc).
 
     youngs_modulus : E, Pa; poisson_ratio : nu
-    on_solved : called once with the solved block of unit loads (:class:`SolvedLoads`)
-        before the displacements are freed; the factor is already released then
+    on_solved : called with each solved block of unit loads (:class:`SolvedLoads`), in
+        order, before its displacements are freed
     """
     reset_peak()
     t0 = time.perf_counter()
@@ -385,24 +391,33 @@ def compliance(
     k = stiffness(body.mesh, youngs_modulus, poisson_ratio)
     fixed = support_dofs(basis, body, settings.support)
     offsets, measures = flank_measures(gear, settings, basis, body, grid)
-    loads = measures[int(np.flatnonzero(offsets == 0)[0])].toarray()
+    loads = measures[int(np.flatnonzero(offsets == 0)[0])]
     t2 = time.perf_counter()
-    sol = solve_fixed(k, loads, fixed, basis.doflocs[:, ::3].T, settings.solver)
-    solver, factor_s, solve_s, u = sol.solver, sol.factor_s, sol.solve_s, sol.displacement
-    del k, loads, sol
-    matrix = np.stack([np.asarray(m.T @ u) for m in measures])
-    if on_solved is not None:
-        on_solved(SolvedLoads(gear, body, grid, basis, fixed, u, youngs_modulus, poisson_ratio))
-    del u
+    factor = FixedFactor(k, fixed, basis.doflocs[:, ::3].T, settings.solver)
+    del k  # only the factor is held while solving
     t3 = time.perf_counter()
-    matrix[offsets == 0] -= _near_field(gear, grid, youngs_modulus, poisson_ratio)
+    n_loads = loads.shape[1]
+    matrix = np.empty((len(offsets), n_loads, n_loads))
+    try:
+        for start in range(0, n_loads, SOLVE_BLOCK):
+            columns = np.arange(start, min(start + SOLVE_BLOCK, n_loads))
+            u = factor.solve(loads[:, columns])
+            for i, m in enumerate(measures):
+                matrix[i][:, columns] = np.asarray(m.T @ u)
+            if on_solved is not None:
+                on_solved(SolvedLoads(gear, body, grid, basis, fixed, columns, u, youngs_modulus, poisson_ratio))
+            del u
+    finally:
+        factor.release()
     t4 = time.perf_counter()
+    matrix[offsets == 0] -= _near_field(gear, grid, youngs_modulus, poisson_ratio)
+    t5 = time.perf_counter()
     result = Compliance(
         gear=gear.name, radii=grid.radii, roll_angles=grid.roll_angles, axial=grid.axial,
         offsets=offsets, matrix=matrix,
     )
     return FemRun(
         compliance=result, body=body, grid=grid, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]),
-        solver=solver, mesh_s=t1 - t0, assemble_s=t2 - t1, factor_s=factor_s, solve_s=solve_s,
-        near_field_s=t4 - t3, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),
+        solver=factor.solver, mesh_s=t1 - t0, assemble_s=t2 - t1, factor_s=t3 - t2, solve_s=t4 - t3,
+        near_field_s=t5 - t4, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),
     )

@@ -1,4 +1,4 @@
-"""Static solution with fixed dofs: condense, check the support, factorize once, block-solve."""
+"""Static solution with fixed dofs: check the support, condense, factorize once, solve blocks."""
 
 from __future__ import annotations
 
@@ -50,6 +50,47 @@ def check_support(points: np.ndarray, fixed: np.ndarray, field: str = "fem.suppo
         raise InputError(field, f"the body is not supported: {free} rigid-body motion(s) left free by the fixed dofs")
 
 
+class FixedFactor:
+    """The factorized stiffness of the free dofs (U = 0 on the fixed ones).
+
+    solver : backend name; factor_s : wall seconds of condensing, ordering and factorizing
+    :meth:`solve` takes loads on all N dofs and returns displacements on all N dofs;
+    :meth:`release` frees the factor.
+    """
+
+    def __init__(self, stiffness: sp.spmatrix, fixed: np.ndarray, points: np.ndarray, solver: str = "auto") -> None:
+        check_support(points, fixed)
+        self.solver, factorize = backend(solver)
+        self.n = stiffness.shape[0]
+        is_free = np.ones(self.n, dtype=bool)
+        is_free[fixed] = False
+        self.free = np.flatnonzero(is_free)
+        t0 = time.perf_counter()
+        upper = upper_free(stiffness, is_free)
+        try:
+            self._factor = factorize(upper)
+        except SingularMatrixError as exc:
+            raise InputError("fem.support", f"the stiffness matrix is singular ({exc}); check the support") from None
+        self.factor_s = time.perf_counter() - t0
+
+    def solve(self, loads: np.ndarray | sp.spmatrix) -> np.ndarray:
+        """(N, m) m: displacements under the loads (N, m) N (dense or sparse; entries at fixed
+        dofs are reactions and are ignored)."""
+        rhs = loads[self.free]
+        rhs = rhs.toarray() if sp.issparse(rhs) else np.asarray(rhs, dtype=float)
+        u_free = self._factor.solve(rhs)
+        del rhs
+        if not np.all(np.isfinite(u_free)):
+            raise InputError("fem.support", "the solution is not finite; the body is not supported")
+        u = np.zeros((self.n,) + u_free.shape[1:])
+        u[self.free] = u_free
+        return u
+
+    def release(self) -> None:
+        """Free the factor's memory."""
+        self._factor.release()
+
+
 def solve_fixed(
     stiffness: sp.spmatrix,
     loads: np.ndarray,
@@ -57,32 +98,19 @@ def solve_fixed(
     points: np.ndarray,
     solver: str = "auto",
 ) -> BlockSolution:
-    """Solve K U = F with U = 0 on ``fixed``, for every column of ``loads`` at once.
+    """Solve K U = F with U = 0 on ``fixed``, for every column of ``loads`` at once
+    (:class:`FixedFactor`, then one block solve, then the factor is released).
 
-    stiffness : (N, N) sparse SPD once constrained, N/m, N = 3 n (read in 3 x 3 blocks)
+    stiffness : (N, N) sparse SPD once constrained, N/m
     loads : (N, m) float, N (the entries at fixed dofs are reactions and are ignored)
     fixed : (k,) int, fixed dofs
     points : (N / 3, 3) float, m, node of each dof triple (for the support check)
     solver : "auto", "pardiso" or "superlu"
     """
-    check_support(points, fixed)
-    name, factorize = backend(solver)
-    is_free = np.ones(stiffness.shape[0], dtype=bool)
-    is_free[fixed] = False
-    free = np.flatnonzero(is_free)
-    t0 = time.perf_counter()
-    k = upper_free(stiffness, is_free)
-    try:
-        factor = factorize(k)
-    except SingularMatrixError as exc:
-        raise InputError("fem.support", f"the stiffness matrix is singular ({exc}); check the support") from None
+    factor = FixedFactor(stiffness, fixed, points, solver)
     t1 = time.perf_counter()
-    del k
-    u_free = factor.solve(np.asarray(loads, dtype=float)[free])
-    t2 = time.perf_counter()
-    factor.release()
-    if not np.all(np.isfinite(u_free)):
-        raise InputError("fem.support", "the solution is not finite; the body is not supported")
-    u = np.zeros((stiffness.shape[0],) + np.shape(loads)[1:])
-    u[free] = u_free
-    return BlockSolution(displacement=u, solver=name, factor_s=t1 - t0, solve_s=t2 - t1)
+    try:
+        u = factor.solve(loads)
+    finally:
+        factor.release()
+    return BlockSolution(displacement=u, solver=factor.solver, factor_s=factor.factor_s, solve_s=time.perf_counter() - t1)
