@@ -1,6 +1,9 @@
-"""Benchmark: the paper case study cold (empty cache and run folder) and warm (everything there).
+"""Benchmark: the paper case study and the pressure-angle study, cold (empty cache and run
+folder) and warm (everything there).
 
     .venv/bin/python benchmarks/bench_pipeline.py [--dask local:2] [--warm-repeats 3] [--set KEY=VALUE ...]
+    .venv/bin/python benchmarks/bench_pipeline.py --study studies/pressure_angle.toml   # + the study
+    .venv/bin/python benchmarks/bench_pipeline.py --skip-pipeline --study studies/pressure_angle.toml
 
 Each run is a fresh ``asymgear pipeline`` process (imports and numba loading included).
 Prints wall times beside the goals (cold <= 600 s, warm <= 30 s) and the per-stage table of
@@ -22,13 +25,16 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-GOAL_COLD_S = 600.0
+GOAL_COLD_S = 180.0
 GOAL_WARM_S = 30.0
+GOAL_STUDY_COLD_S = 1200.0
+GOAL_STUDY_WARM_S = 10.0
 
 
-def pipeline(out: Path, extra: list[str]) -> tuple[float, dict]:
-    """Wall time (s) of one ``asymgear pipeline`` process and its JSON summary."""
-    cmd = [sys.executable, "-m", "pipelines.cli", "pipeline", "--out", str(out / "runs"),
+def pipeline(out: Path, extra: list[str], study: str | None = None) -> tuple[float, dict]:
+    """Wall time (s) of one ``asymgear pipeline`` (or ``study``) process and its JSON summary."""
+    command = ["study", study] if study else ["pipeline"]
+    cmd = [sys.executable, "-m", "pipelines.cli", *command, "--out", str(out / "runs"),
            "--cache", str(out / "cache.sqlite"), "--json", *extra]
     start = time.perf_counter()
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
@@ -53,8 +59,22 @@ def main() -> None:
     parser.add_argument("--dask", default=None, help="pass --dask to the pipeline (e.g. local:2)")
     parser.add_argument("--warm-repeats", type=int, default=3)
     parser.add_argument("--set", dest="overrides", action="append", default=[], help="override for every case")
+    parser.add_argument("--study", default=None, help="also time this study file cold and warm")
+    parser.add_argument("--skip-pipeline", action="store_true", help="only the study")
     args = parser.parse_args()
     extra = [x for o in args.overrides for x in ("--set", o)] + (["--dask", args.dask] if args.dask else [])
+    if args.study:
+        with tempfile.TemporaryDirectory(prefix="bench_study_") as tmp:
+            cold, summary = pipeline(Path(tmp), extra, args.study)
+            warm = [pipeline(Path(tmp), extra, args.study)[0] for _ in range(args.warm_repeats)]
+        median = statistics.median(warm)
+        print(f"study {args.study}: {len(summary['rows'])} variants")
+        print(f"  cold: {cold:8.1f} s   (goal <= {GOAL_STUDY_COLD_S:.0f} s) {'OK' if cold <= GOAL_STUDY_COLD_S else 'OVER'}")
+        print(f"  warm: {median:8.1f} s   (goal <= {GOAL_STUDY_WARM_S:.0f} s) {'OK' if median <= GOAL_STUDY_WARM_S else 'OVER'}"
+              f"  median of {len(warm)}: {', '.join(f'{w:.1f}' for w in warm)}")
+        print(f"  load average at the end: {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
+        if args.skip_pipeline:
+            return
     with tempfile.TemporaryDirectory(prefix="bench_pipeline_") as tmp:
         out = Path(tmp)
         cold, summary = pipeline(out, extra)
