@@ -33,9 +33,24 @@ def pinion():
     return build_pair(pair_spec(load_case(CASE))).pinion
 
 
+SOLVED: list = []
+
+
 @pytest.fixture(scope="module")
 def small_run(pinion):
-    return compliance(pinion, SMALL, E, NU)
+    return compliance(pinion, SMALL, E, NU, on_solved=SOLVED.append)
+
+
+def test_solved_blocks_reach_the_hook_and_give_the_matrix(small_run) -> None:
+    """The hook sees every unit load once, and its displacements are the ones measured."""
+    columns = np.concatenate([b.columns for b in SOLVED])
+    assert np.array_equal(np.sort(columns), np.arange(small_run.compliance.matrix.shape[1]))
+    b = SOLVED[0]
+    assert b.displacement.shape == (b.basis.N, len(b.columns)) and np.all(b.displacement[b.fixed] == 0.0)
+    offsets, measures = fc.flank_measures(b.gear, SMALL, b.basis, b.body, b.grid)
+    k = list(offsets).index(1)
+    measured = measures[k].T @ b.displacement  # tooth +1 has no near field subtracted
+    np.testing.assert_allclose(measured, small_run.compliance.matrix[k][:, b.columns], rtol=1e-12, atol=0)
 
 
 def test_ring_mesh_groups(pinion, tmp_path: Path) -> None:
