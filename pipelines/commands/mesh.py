@@ -1,5 +1,7 @@
 """``asymgear mesh CASE [--json]``: the FE ring meshes of both bodies as ``.msh`` and ``.vtu``.
 
+A mesh with a folded element stops with one line naming the body and where (:mod:`fem.quality`).
+
 Writes ``body_<gear>.msh`` (gmsh 2.2, physical groups named) and ``body_<gear>.vtu``
 (ParaView; cell data ``gmsh:physical`` tags the groups) into ``<runs>/<case>/fem/``.
 """
@@ -59,6 +61,7 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
             "elements": int(body.mesh.t.shape[1]),
             "dofs": int(vector_basis(body.mesh).N),
             "mesh_s": mesh_s,
+            "min_scaled_jacobian": float(body.scaled_jacobian.min()),
             "groups": {g: int(len(body.facets(g))) for g in sorted(body.mesh.boundaries)},
             "files": files,
         }
