@@ -75,7 +75,8 @@ def body_run(tree: Path, case: Path, body: str, overrides: list[str], out: Path)
     done = subprocess.run([sys.executable, "-c", _CHILD, str(tree), str(case), body, str(out), json.dumps(overrides)],
                           capture_output=True, text=True, env=env, cwd=tree)
     if done.returncode != 0:
-        raise SystemExit(f"{tree} {body} failed:\n{done.stderr[-3000:]}")
+        raise SystemExit(f"{tree} {body} failed with exit code {done.returncode} (-9: killed, e.g. out of memory):\n"
+                         f"{done.stderr[-3000:]}")
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
@@ -97,12 +98,14 @@ def main() -> int:
     ap.add_argument("--case", default=str(CASE))
     ap.add_argument("--baseline-ref", default="main", help="git ref of today's path (default main)")
     ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--set", dest="overrides", action="append", default=[],
+                    help="case override for both paths, e.g. fem.refinement=0.7 (a smaller model)")
     ap.add_argument("--superlu", action="store_true", help="also run the baseline with fem.solver=superlu")
     ap.add_argument("--convergence", action="store_true", help="this tree only: refinement table of the pinion")
     ap.add_argument("--refinements", default="1,1.25,1.5", help="for --convergence")
     args = ap.parse_args()
     case = Path(args.case).resolve()
-    print(f"case {case.name}; load average at start {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
+    print(f"case {case.name} {' '.join(args.overrides)}; load average at start {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
     print(f"{'body / path':<17} {'dofs':>7} {'elems':>6}    mesh     asm  factor   solve  nearf   total     cpu  peakMB  minSJ  pitch m/N")
     with tempfile.TemporaryDirectory(prefix="bench_fem_") as tmp:
         work = Path(tmp)
@@ -111,10 +114,10 @@ def main() -> int:
                 res = body_run(ROOT, case, "pinion", [f"fem.refinement={r}"], work / "m.npy")
                 print(_row(f"pinion r={r}", res))
             return 0
-        paths = {"old pardiso": (export(args.baseline_ref, work), ["fem.solver=\"pardiso\""]),
-                 "new": (ROOT, [])}
+        paths = {"old pardiso": (export(args.baseline_ref, work), [*args.overrides, "fem.solver=\"pardiso\""]),
+                 "new": (ROOT, list(args.overrides))}
         if args.superlu:
-            paths["old superlu"] = (paths["old pardiso"][0], ["fem.solver=\"superlu\""])
+            paths["old superlu"] = (paths["old pardiso"][0], [*args.overrides, "fem.solver=\"superlu\""])
         per_case = {name: 0.0 for name in paths}
         peak = {name: 0.0 for name in paths}
         for body in ("pinion", "gear"):
