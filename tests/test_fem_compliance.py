@@ -218,3 +218,13 @@ def test_flank_quadrature_on_thin_elements() -> None:
             continue
         assert np.allclose(q.points, fb.global_coordinates().value.reshape(3, -1).T, rtol=0.0, atol=1e-15)
         assert np.allclose(q.normals, fb.normals.value.reshape(3, -1).T, rtol=0.0, atol=1e-10)
+
+
+def test_torque_never_triggers_a_new_fe() -> None:
+    """The FE cache key holds what shapes the bodies, not the load: one FE serves every torque."""
+    from pipelines.commands.fem import cache_inputs
+
+    base = cache_inputs(load_case(CASE))
+    assert cache_inputs(load_case(CASE, ["operating.pinion_torque_Nm=200.0"])) == base
+    assert cache_inputs(load_case(CASE, ["operating.pinion_speed_rpm=3000.0"])) == base
+    assert cache_inputs(load_case(CASE, ["rack.pressure_angle_drive_deg=26.0"])) != base
