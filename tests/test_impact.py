@@ -10,6 +10,7 @@ from scipy.integrate import solve_ivp
 
 from geometry.errors import InputError
 from ltca import impact as im
+from ltca.edge import TipEdge
 
 # The paper's 25/20 pair, transverse drive-side data from the standard formulas.
 MN, BETA, ALPHA_N = 2e-3, math.radians(21.5), math.radians(25.0)
@@ -20,6 +21,7 @@ BETA_B = math.atan(math.tan(BETA) * math.cos(ALPHA_T))
 OMEGA = 10000 * 2 * math.pi / 60
 INERTIA = (7.0e-4, 4.4e-2)  # kg m^2, the order of the paper's bodies
 Q_S, Q_Q = 1 / 2.0e8, 1 / 6.0e8  # m/N, normal
+PB = 2 * math.pi * RB1 / 26  # m, transverse base pitch
 
 
 def _point(approach: float) -> im.MeshInPoint:
@@ -66,7 +68,7 @@ def test_theta_agrees_with_the_papers_eq7(approach: float) -> None:
 @pytest.mark.parametrize("approach", [1e-6, 1e-5])
 def test_impact_velocity_is_the_rate_of_interpenetration(approach: float) -> None:
     """v_s from the lever formula equals the time derivative of the flank overlap at D (finite difference)."""
-    mesh = im._Mesh(RB1, RB2, RA2, A)
+    mesh = TipEdge(RB1, RB2, RA2, A)
     s2 = mesh.start - _point(approach).advance
     h = 1e-8
     rate = (mesh.overlap(s2 + h, approach) - mesh.overlap(s2 - h, approach)) / (2 * h) * OMEGA * RB1
@@ -87,10 +89,11 @@ def test_impact_velocity_vanishes_with_the_load() -> None:
     assert np.polyfit(np.log(loads[small]), np.log(v[small]), 1)[0] == pytest.approx(0.5, abs=2e-3)
 
 
-def _impact(approach: float = 8e-6, speed: float = OMEGA, q_s: float = Q_S, q_q: float = Q_Q) -> im.ImpactResult:
+def _impact(approach: float = 8e-6, speed: float = OMEGA, q_s: float = Q_S, q_q: float = Q_Q, model: str = "paper") -> im.ImpactResult:
+    """Eq. 9 as printed by default (the tests below check the paper's chain); test_impact_pulse.py the bounded one."""
     return im.meshing_in_impact(
-        r_b1=RB1, r_b2=RB2, r_a2=RA2, centre_distance=A, base_helix_angle=BETA_B, approach=approach,
-        pinion_speed=speed, q_s=q_s, q_q=q_q, inertia=INERTIA, tau=0.0,
+        r_b1=RB1, r_b2=RB2, r_a2=RA2, centre_distance=A, base_helix_angle=BETA_B, base_pitch=PB, approach=approach,
+        pinion_speed=speed, q_s=q_s, q_q=q_q, inertia=INERTIA, tau=0.0, model=model,
     )
 
 
@@ -175,11 +178,13 @@ def test_compliances_from_ltca_positions() -> None:
         im.mesh_in_compliances(tau, others, np.zeros(8), 0.0)
 
 
-def test_record_round_trips_through_arrays() -> None:
-    r = _impact()
+@pytest.mark.parametrize("model", im.MODELS)
+def test_record_round_trips_through_arrays(model: str) -> None:
+    r = _impact(model=model)
     back = im.ImpactResult.from_arrays(r.to_arrays())
-    assert back.impact_force == r.impact_force and isinstance(back.tau, float)
+    assert back.impact_force == r.impact_force and isinstance(back.tau, float) and back.model == model
     np.testing.assert_array_equal(back.inertia, r.inertia)
+    np.testing.assert_array_equal(back.pulse_force, r.pulse_force)
 
 
 def test_bad_geometry_is_an_input_error() -> None:
