@@ -38,7 +38,7 @@ def _cantilever_top_stress(n: int) -> np.ndarray:
     """sigma_ll / beam theory at the top-face nodes at mid-length (n x n x 10 n hexahedra)."""
     mesh = MeshHex.init_tensor(np.linspace(0, W, n + 1), np.linspace(0, H, n + 1), np.linspace(0, L, 10 * n + 1))
     basis = vector_basis(mesh)
-    k = stiffness(basis, E, NU)
+    k = stiffness(basis.mesh, E, NU)
     end = surface_quadrature(basis, mesh.facets_satisfying(lambda x: np.isclose(x[2], L)), 4, direction=np.array([0.0, 1.0, 0.0]))
     load = end.operator @ np.full(len(end.weights), P / end.weights.sum())
     fixed = basis.get_dofs(mesh.facets_satisfying(lambda x: np.isclose(x[2], 0.0))).all()
@@ -79,7 +79,7 @@ def _plate(h: float) -> tuple[float, float]:
     outline = Outline(curves, ("line",) * 4, ("bottom", "right", "top", "left"), (h,) * 4, holes=(hole,))
     body = mesh_solid(outline, THICK, 0.0, np.array([-THICK / 2, THICK / 2]), "hex")
     basis = vector_basis(body.mesh)
-    k = stiffness(basis, E, NU)
+    k = stiffness(basis.mesh, E, NU)
     load = np.zeros(basis.N)
     for group, sign in (("right", 1.0), ("left", -1.0)):
         q = surface_quadrature(basis, body.facets(group), 4, direction=np.array([sign, 0.0, 0.0]))
@@ -154,7 +154,7 @@ def _direct(run, pinion, loads: dict[int, np.ndarray]) -> StressInfluence:
     """Fillet stress of one FE solve with grid loads ``loads[tooth]`` (N) on those teeth together."""
     body = run.body
     basis = vector_basis(body.mesh)
-    k = stiffness(basis, E, NU)
+    k = stiffness(basis.mesh, E, NU)
     fixed = support_dofs(basis, body, SMALL.support)
     pitch = 2.0 * math.pi / pinion.teeth
     total = np.zeros(basis.N)

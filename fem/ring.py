@@ -120,32 +120,34 @@ def _rotate(xy: np.ndarray, angle: float) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class SectorSizes:
+class RingSizes:
     """Target element sizes, m.
 
     loaded_flank : drive involute of tooth 0
     loaded_tooth : the rest of tooth 0 (coast side, tip, fillets, adjacent root)
     measured : drive involutes of the other measured teeth
     other : everything else on the teeth
+    fillet : at most this on every tooth's fillets (tight concave curves)
+    stress_fillet : both fillets of teeth -1..1 (where the root stress is recovered)
     body : at the inner radius and on the toothless rim
-    fillet : both fillets of teeth -1..1 (where the root stress is recovered)
     """
 
     loaded_flank: float
     loaded_tooth: float
     measured: float
     other: float
-    body: float
     fillet: float
+    stress_fillet: float
+    body: float
 
 
-def sector_outline(
+def ring_outline(
     gear: GearGeometry,
     profile: Profile,
     grid: FlankGrid,
     teeth_each_side: int,
     measured: int,
-    sizes: SectorSizes,
+    sizes: RingSizes,
 ) -> Outline:
     """Outline of the whole body with teeth -m..m (m = ``teeth_each_side``) on its rim.
 
@@ -197,7 +199,10 @@ def sector_outline(
         if root_tail is not None:
             root_pts = np.vstack([root_tail, root_pts])
         add(root_pts, "arc", "root", sizes.loaded_tooth if near else sizes.other)
-        fillet_size = sizes.fillet if near else tooth_size
+        # fillets of every tooth at most at the loaded tooth's size: a coarse quad on a tight
+        # concave curve has its split's centre outside the curve, and the swept hexahedra fold
+        # there; finer still where the root stress is recovered
+        fillet_size = sizes.stress_fillet if near else min(tooth_size, sizes.fillet)
         add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", fillet_size)
         add(rot(pts[np.r_[coast_fillet[-1], coast_inv]]), "spline", f"coast_flank_{k}", tooth_size)
         add(rot(np.vstack([pts[coast_inv[-1]], corner_d])), "arc", "tip", tooth_size)
@@ -237,3 +242,22 @@ def sector_outline(
         tuple(circle[i : i + 2] for i in range(4)), ("arc",) * 4, ("bore",) * 4, (sizes.body,) * 4
     )
     return Outline(tuple(curves), tuple(kinds), tuple(groups), tuple(csizes), holes=(bore,))  # type: ignore[arg-type]
+
+
+def region(gear: GearGeometry, point: np.ndarray) -> str:
+    """Name of the part of the ring body at ``point`` (3,) m, for messages: e.g.
+    ``"drive fillet of tooth +1"``, ``"rim under tooth -2"``, ``"coast flank of tooth 0"``.
+
+    Tooth k is tooth 0 (axis +y, drive flank towards +x) turned by k 2 pi / z about +z;
+    every section is turned by ``gear.twist_rate * z``.
+    """
+    x, y = _rotate(np.asarray(point[:2], dtype=float)[None, :], -gear.twist_rate * float(point[2]))[0]
+    pitch = 2.0 * math.pi / gear.teeth
+    phi = math.atan2(x, y)  # from the tooth-0 axis, positive towards its drive side
+    k = round(-phi / pitch)
+    side = "drive" if phi + k * pitch > 0.0 else "coast"
+    r = math.hypot(x, y)
+    if r < gear.root_radius:
+        return f"rim under tooth {k:+d}"
+    part = "fillet" if r < gear.form_radius(side) else "flank"
+    return f"{side} {part} of tooth {k:+d}"
