@@ -38,6 +38,7 @@ from typing import Protocol
 import numpy as np
 
 from geometry.errors import InputError
+from ltca.plane import normal_force
 
 DOF_NAMES: tuple[str, ...] = ("x1", "y1", "z1", "x2", "y2", "z2", "p")
 
@@ -237,7 +238,7 @@ def reduce(pair: GearPair) -> System:
         c_mesh=2.0 * pair.mesh_damping_ratio * math.sqrt(k_mean * m_e),
         m_e=m_e,
         w_n=math.sqrt(k_mean / m_e),
-        static_load=pair.torque / (r1 * cb),
+        static_load=normal_force(pair.torque, r1, pair.base_helix_angle),
     )
 
 

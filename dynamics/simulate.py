@@ -15,7 +15,7 @@ from scipy.integrate import solve_ivp
 from dynamics import integrate
 from dynamics.discretize import Discrete, Numerics, discretize, excitation_at
 from dynamics.model import System, static_state
-from geometry.errors import InputError
+from geometry.errors import ConvergenceError, InputError
 
 
 @dataclass(frozen=True)
@@ -151,7 +151,7 @@ def reference(
             sol = solve_ivp(rhs, ((p + a) * period, (p + b) * period), u, method=method, rtol=rtol,
                             atol=rtol if atol is None else atol, t_eval=(p + inside) * period)
             if sol.status != 0:
-                raise InputError("dynamics", f"solve_ivp failed: {sol.message}")
+                raise ConvergenceError("dynamics", f"solve_ivp failed: {sol.message}")
             states.append(sol.y.T)
             u = sol.y[:, -1]
     u_all = np.vstack(states)

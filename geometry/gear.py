@@ -18,7 +18,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from geometry import rack
-from geometry.errors import InputError
+from geometry.errors import GeometricLimitError, InputError
 from geometry.involute import inv, mirror, right_flank, roll, rotate
 from geometry.spec import GearSpec
 
@@ -367,16 +367,18 @@ def _check_rack_land(spec: GearSpec) -> None:
     use_c = (1 - math.sin(ac)) / math.cos(ac)
     need = _tip_round_radius(spec, "drive") * use_d + _tip_round_radius(spec, "coast") * use_c
     if land < 0:
-        raise InputError(
+        raise GeometricLimitError(
             "rack.dedendum_coefficient",
             f"the rack tooth is pointed: tip land {land * 1e3:.3f} mm (normal section) at h_f* = {spec.dedendum_coefficient:g}",
+            "rack_tip",
         )
     if need > land * (1 + 1e-12):
         c_max = land / (mn * (use_d + use_c))
-        raise InputError(
+        raise GeometricLimitError(
             "rack.tip_radius_coefficient_drive",
             f"rack tip rounds overlap: they need {need * 1e3:.3f} mm of the rack tip land {land * 1e3:.3f} mm "
             f"(normal section); equal coefficients must be <= {c_max:.4f}",
+            "rack_tip",
         )
 
 
@@ -401,14 +403,17 @@ def gear_geometry(spec: GearSpec, min_tip_thickness: float) -> GearGeometry:
         if length < 0:
             alpha_n = spec.pressure_angle_drive if s == "drive" else spec.pressure_angle_coast
             x_min = x - length * math.sin(alpha[s]) / mn
-            raise InputError(
+            raise GeometricLimitError(
                 _field(spec, "rack.{name}_profile_shift_coefficient"),
                 f"{spec.name} undercut on the {s} flank ({math.degrees(alpha_n):g} deg): the rack flank ends "
                 f"{-length * 1e3:.3f} mm past the interference point; needs x >= {x_min:.3f}",
+                "undercut",
             )
         form[s] = math.hypot(rb[s], length)
     if rf <= 0:
-        raise InputError(_field(spec, "rack.{name}_profile_shift_coefficient"), f"root radius {rf * 1e3:.3f} mm is not positive")
+        raise GeometricLimitError(
+            _field(spec, "rack.{name}_profile_shift_coefficient"), f"root radius {rf * 1e3:.3f} mm is not positive", "root_radius"
+        )
     if spec.hub_radius >= rf:
         raise InputError(
             _field(spec, "bodies.{name}_hub_radius_mm"),
@@ -423,9 +428,10 @@ def gear_geometry(spec: GearSpec, min_tip_thickness: float) -> GearGeometry:
         )
     for s in SIDES:
         if form[s] >= ra:
-            raise InputError(
+            raise GeometricLimitError(
                 "rack.addendum_coefficient",
                 f"{spec.name} {s} flank has no involute: form radius {form[s] * 1e3:.3f} mm >= tip radius {ra * 1e3:.3f} mm",
+                "no_involute",
             )
     geo = GearGeometry(
         spec=spec, name=spec.name, teeth=z, normal_module=mn, transverse_module=mt, helix_angle=beta,
@@ -441,10 +447,11 @@ def gear_geometry(spec: GearSpec, min_tip_thickness: float) -> GearGeometry:
     pointed = _pointed_radius(geo)
     s_at = float(geo.thickness(ra))
     if s_at < min_tip_thickness:
-        raise InputError(
+        raise GeometricLimitError(
             "geometry.min_tip_thickness_coefficient",
             f"{spec.name} tip land {s_at * 1e3:.3f} mm (transverse) is below the minimum {min_tip_thickness * 1e3:.3f} mm; "
             f"the flanks meet (pointed tip) at r = {pointed * 1e3:.3f} mm, tip radius {ra * 1e3:.3f} mm",
+            "pointed_tip" if s_at <= 0.0 else "tip_thickness",
         )
     beta_a = math.atan(math.tan(beta) * ra / r)
     return replace(geo, tip_thickness=s_at, tip_thickness_normal=s_at * math.cos(beta_a), pointed_tip_radius=pointed)

@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import brentq
 
-from geometry.errors import InputError
+from geometry.errors import GeometricLimitError, InputError
 from geometry.gear import SIDES, GearGeometry, Side, check_spec, gear_geometry
 from geometry.involute import inv, rotate
 from geometry.spec import GearSpec, PairSpec
@@ -107,7 +107,9 @@ def centre_distance(pinion: GearGeometry, gear: GearGeometry) -> float:
 
     lo = a0 * max(math.cos(at["drive"]), math.cos(at["coast"]))
     if f(lo) >= 0:
-        raise InputError("rack.pinion_profile_shift_coefficient", f"x1 + x2 = {xs:g} is too negative for a zero-backlash mesh")
+        raise GeometricLimitError(
+            "rack.pinion_profile_shift_coefficient", f"x1 + x2 = {xs:g} is too negative for a zero-backlash mesh", "centre_distance"
+        )
     hi = a0
     while f(hi) < 0:
         hi *= 1.1
@@ -116,17 +118,19 @@ def centre_distance(pinion: GearGeometry, gear: GearGeometry) -> float:
 
 def _active_start(length: float, rb: float, name: str, side: str, form: float, mate: str) -> float:
     if length <= 0:
-        raise InputError(
+        raise GeometricLimitError(
             "rack.addendum_coefficient",
             f"the {mate} tip cuts the {name} {side} flank inside its base circle (interference: contact would start "
             f"{-length * 1e3:.3f} mm before the base tangent point)",
+            "interference",
         )
     sap = math.hypot(rb, length)
     if sap < form * (1 - 1e-12):
-        raise InputError(
+        raise GeometricLimitError(
             "rack.addendum_coefficient",
             f"the {mate} tip meets the {name} {side} fillet (interference): start of active profile {sap * 1e3:.4f} mm "
             f"< form radius {form * 1e3:.4f} mm",
+            "interference",
         )
     return sap
 
@@ -147,7 +151,9 @@ def build_pair(spec: PairSpec) -> PairGeometry:
     a = centre_distance(p, g)
     clearance = min(a - p.tip_radius - g.root_radius, a - g.tip_radius - p.root_radius)
     if clearance <= 0:
-        raise InputError("rack.dedendum_coefficient", f"no tip clearance at a = {a * 1e3:.4f} mm ({clearance * 1e3:.4f} mm)")
+        raise GeometricLimitError(
+            "rack.dedendum_coefficient", f"no tip clearance at a = {a * 1e3:.4f} mm ({clearance * 1e3:.4f} mm)", "tip_clearance"
+        )
     a0 = p.pitch_radius + g.pitch_radius
     out: dict[str, dict[str, float]] = {k: {} for k in ("alpha_w", "start", "end", "length", "path", "eps_a", "pb")}
     sap: dict[str, dict[str, float]] = {"pinion": {}, "gear": {}}
@@ -167,10 +173,11 @@ def build_pair(spec: PairSpec) -> PairGeometry:
     total = {side: out["eps_a"][side] + eps_b for side in SIDES}
     for side in SIDES:
         if total[side] < 1:
-            raise InputError(
+            raise GeometricLimitError(
                 f"rack.pressure_angle_{side}_deg",
                 f"no continuous mesh on the {side} flanks: total contact ratio {total[side]:.4f} < 1 "
                 f"(transverse {out['eps_a'][side]:.4f}, overlap {eps_b:.4f})",
+                "contact_ratio",
             )
     p = replace(p, start_active_radius_drive=sap["pinion"]["drive"], start_active_radius_coast=sap["pinion"]["coast"])
     g = replace(g, start_active_radius_drive=sap["gear"]["drive"], start_active_radius_coast=sap["gear"]["coast"])

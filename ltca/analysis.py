@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geometry.errors import InputError
+from geometry.errors import GeometricLimitError, InputError
 from ltca import hertz, nearfield
 from ltca.compliance import TOOTH_DIRECTION, GridCompliance, body_matrix
 from ltca.modifications import Modifications, gaps
@@ -64,7 +64,7 @@ class LTCAModel:
 
     def __post_init__(self) -> None:
         if self.plane.transverse_contact_ratio + self.plane.overlap_ratio < 1.0:
-            raise InputError("ltca.plane", "total contact ratio below 1: the pair cannot transmit motion continuously")
+            raise GeometricLimitError("ltca.plane", "total contact ratio below 1: the pair cannot transmit motion continuously", "contact_ratio")
         if self.normal_force <= 0.0:
             raise InputError("operating.pinion_torque_Nm", "the normal force must be > 0")
 

@@ -75,3 +75,16 @@ def fit_periodic(tau: np.ndarray, values: np.ndarray, harmonics: int) -> Periodi
     shift = np.exp(-2j * np.pi * np.arange(coeffs.size) * tau[0])  # grid starts at tau[0]
     coeffs = coeffs * shift
     return PeriodicFit(float(coeffs[0].real), 2.0 * coeffs[1 : h + 1].real, -2.0 * coeffs[1 : h + 1].imag)
+
+
+def fit_error(fit: PeriodicFit, tau: np.ndarray, values: np.ndarray) -> dict[str, float]:
+    """Error of ``fit`` against samples ``values`` at phases ``tau`` (e.g. a denser LTCA),
+    relative to the samples' mean: {"max_rel", "rms_rel", "mean_rel"} (dimensionless)."""
+    values = np.asarray(values, dtype=float)
+    diff = fit(np.asarray(tau, dtype=float)) - values
+    mean = float(values.mean())
+    return {
+        "max_rel": float(np.abs(diff).max() / mean),
+        "rms_rel": float(np.sqrt(np.mean(diff**2)) / mean),
+        "mean_rel": float((fit.mean - mean) / mean),
+    }

@@ -1,7 +1,9 @@
 """Tooth stiffness by ISO 6336-1, method B (clause on tooth stiffness), for comparison with the LTCA.
 
 ISO gives stiffness per unit face width in N/(mm um); the functions here return SI
-(N/m per m of face width, i.e. Pa) and whole-face values (N/m).
+(N/m per m of face width, i.e. Pa) and whole-face values (N/m). ISO's c' and c_gamma_alpha
+are transverse-plane stiffnesses; the LTCA's K_m = F_n / delta_n is normal to the flanks,
+so :func:`compare` sets K_m cos^2(beta_b) beside c_gamma_alpha b (:func:`transverse`).
 
 Method B is written for symmetric teeth of steel pairs with a basic rack of 20 deg; the
 pressure-angle correction of C_B covers other rack angles. For an asymmetric pair the
@@ -12,6 +14,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+from geometry.pair import PairGeometry
 
 #: Coefficients C1..C9 of the minimum flexibility q' (mm um / N) of ISO 6336-1 method B.
 Q_COEFFS = (0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182)
@@ -69,3 +73,45 @@ def method_b(
     single = c_th * C_M * 1.0 * c_b * math.cos(helix_angle) * load_factor * N_PER_MM_UM
     mesh = single * (0.75 * transverse_contact_ratio + 0.25) * (1.0 if transverse_contact_ratio >= 1.2 else 0.9)
     return IsoStiffness(single, mesh, 0.85 * mesh, single * face_width, mesh * face_width)
+
+
+def line_load(torque: float, pitch_radius: float, face_width: float) -> float:
+    """ISO line load F_t / b, N/m: the tangential force at the reference circle, T / r, per
+    face width (N m, m, m)."""
+    return torque / pitch_radius / face_width
+
+
+def transverse(normal_stiffness: float, base_helix_angle: float) -> float:
+    """A stiffness normal to the flanks (force and approach along the normal) in the
+    transverse plane: the transverse force is F_n cos(beta_b) and the transverse approach
+    delta_n / cos(beta_b), so K_t = K_n cos^2(beta_b) (N/m)."""
+    return normal_stiffness * math.cos(base_helix_angle) ** 2
+
+
+def compare(pair: PairGeometry, torque: float, mean_mesh_stiffness: float, max_pair_stiffness: float) -> dict[str, float]:
+    """ISO 6336-1 method B beside an LTCA, like for like in the transverse plane.
+
+    pair : the geometry (drive flank loaded); torque : pinion torque, N m
+    mean_mesh_stiffness, max_pair_stiffness : mean K_m and max K_s of the LTCA, N/m, normal
+        (F_n / delta_n)
+    returns : c' and c_gamma_alpha (N/(mm um)), c' b and c_gamma_alpha b (N/m), the LTCA's
+        transverse K_m cos^2(beta_b) and K_s cos^2(beta_b) (N/m) and their ratios to ISO
+    """
+    p, g = pair.pinion, pair.gear
+    beta_b = p.base_helix_angle_drive
+    iso = method_b(
+        p.teeth, g.teeth, p.spec.profile_shift_coefficient, g.spec.profile_shift_coefficient, p.helix_angle, beta_b,
+        p.spec.pressure_angle_drive, p.spec.dedendum_coefficient, pair.transverse_contact_ratio["drive"], p.face_width,
+        line_load(torque, p.pitch_radius, p.face_width),
+    )
+    mesh, single = transverse(mean_mesh_stiffness, beta_b), transverse(max_pair_stiffness, beta_b)
+    return {
+        "c_prime_N_per_mm_um": iso.single / N_PER_MM_UM,
+        "c_gamma_alpha_N_per_mm_um": iso.mesh / N_PER_MM_UM,
+        "single_N_per_m": iso.single_total,
+        "mesh_N_per_m": iso.mesh_total,
+        "K_m_transverse_N_per_m": mesh,
+        "K_s_transverse_N_per_m": single,
+        "ratio_K_m_transverse_to_c_gamma_alpha": mesh / iso.mesh_total,
+        "ratio_K_s_transverse_to_c_prime": single / iso.single_total,
+    }

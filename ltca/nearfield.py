@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fem.halfspace import patch_compliance
-from geometry.errors import InputError
+from geometry.errors import ConvergenceError
 from ltca import hertz
 from ltca.solver import ContactSolution, solve_contact
 
@@ -125,4 +125,4 @@ def solve(fe: np.ndarray, gap: np.ndarray, total: float, strips: LineStrips | No
         if residual <= RTOL:
             return NonlinearSolution(sol, residual, iteration, width)
         active = force > 0.0
-    raise InputError("ltca.solver", f"near-field iteration did not converge (residual {residual:.1e})")
+    raise ConvergenceError("ltca.solver", f"near-field iteration did not converge (residual {residual:.1e})")

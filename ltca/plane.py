@@ -105,6 +105,12 @@ class PlaneOfAction:
         return s * (self.length - s) / (self.length * math.cos(self.base_helix_angle))
 
 
+def normal_force(torque: float, base_radius: float, base_helix_angle: float) -> float:
+    """Total normal tooth force F_n = T / (r_b1 cos beta_b), N, of pinion torque ``torque``
+    (N m) on base radius ``base_radius`` (m) at base helix angle ``base_helix_angle`` (rad)."""
+    return torque / (base_radius * math.cos(base_helix_angle))
+
+
 def plane_of_action(pair: PairGeometry) -> PlaneOfAction:
     """The drive-side plane of action of a built pair (geometry.build_pair)."""
     p = pair.pinion

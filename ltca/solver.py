@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geometry.errors import InputError
+from geometry.errors import ConvergenceError, InputError
 
 #: Allowed penetration of inactive points, relative to the elastic approach.
 RTOL = 1e-10
@@ -84,4 +84,4 @@ def solve_contact(A: np.ndarray, gap: np.ndarray, total: float, active: np.ndarr
         else:
             wrong[: np.flatnonzero(wrong)[-1]] = False
         in_set ^= wrong  # a point with F > 0 is never wrong: the set never empties (sum F = P > 0)
-    raise InputError("ltca.solver", f"block pivoting did not converge in {limit} steps")
+    raise ConvergenceError("ltca.solver", f"block pivoting did not converge in {limit} steps")

@@ -3,16 +3,23 @@
 An entry is an uncompressed ``.npz`` blob (read back with ``allow_pickle=False``, so a
 cache file from elsewhere cannot run code) plus JSON metadata, keyed by
 :func:`make_key`: the SHA-256 of the canonical JSON of ``{schema, kind, inputs}``.
-Callers put every input that affects an entry into ``inputs`` (and an algorithm version
-of their own when their code changes what it computes).
+Callers put every input that affects an entry into ``inputs``, and name the module that
+computes it (``code``): the digest of that module's source and of every module it imports
+(:func:`pipelines.sources.code_digest`) joins the inputs, so an edit of the code that
+computes an entry makes a new key and the entry is recomputed.
 
 Safety:
 - the file is marked with an ``application_id`` and its ``user_version`` is
   :data:`SCHEMA_VERSION`; any other file is refused with :class:`CacheError`;
 - WAL journal, every write in one ``BEGIN IMMEDIATE`` transaction, a busy timeout, so
   concurrent writers in several processes wait for each other instead of failing;
-- each blob carries its SHA-256, verified on every read: a damaged entry is never
-  served, it is recomputed and replaced;
+- each entry carries a SHA-256 over its key, kind, inputs, metadata and blob, verified on
+  every read, and its inputs must hash to its key: a damaged entry, or a blob moved under
+  another entry's key, is never served; it is recomputed and replaced;
+- the arrays read back must match the metadata (names, shapes, dtypes) and pass the
+  caller's ``validate``; an entry that does not is refused the same way;
+- an existing file is opened read-only (SQLite ``mode=ro``) to read, so a cache in a
+  read-only folder serves its entries; a result computed then is returned, not stored;
 - two processes that miss the same key both compute it; the first stored entry is kept.
 """
 
@@ -20,18 +27,22 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import sqlite3
 import time
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Callable, Literal, Mapping
+from urllib.parse import quote
 
 import numpy as np
 
 from pipelines.io import npz_bytes, read_npz
+from pipelines.sources import PLUMBING, code_digest
 
-SCHEMA_VERSION = 1
+#: 2: the checksum covers key, kind, inputs and metadata beside the blob.
+SCHEMA_VERSION = 2
 #: ``PRAGMA application_id`` of an asymgear cache: the bytes "AsGr".
 APPLICATION_ID = 0x41734772
 #: Seconds a writer waits for another one's lock before giving up.
@@ -162,7 +173,7 @@ def _enable_wal(conn: sqlite3.Connection) -> None:
 class _Database:
     """An open, checked cache file (context manager; SQLite errors become CacheError).
 
-    A missing or empty file becomes a new cache; callers that only read check existence first.
+    For writing: a missing or empty file becomes a new cache (readers use :func:`_query`).
     """
 
     def __init__(self, path: str | Path) -> None:
@@ -197,14 +208,73 @@ class _Database:
             raise _db_error(exc) from None
 
 
-def _decode(key: str, blob: bytes, sha256: str) -> Arrays | None:
-    """The arrays of a blob, or None when its checksum fails."""
-    if hashlib.sha256(blob).hexdigest() != sha256:
+def checksum(key: str, kind: str, inputs_json: str, meta_json: str, blob: bytes) -> str:
+    """SHA-256 hex binding an entry's blob to its key, kind, inputs and metadata."""
+    h = hashlib.sha256(f"{key}\0{kind}\0{inputs_json}\0{meta_json}\0".encode())
+    h.update(blob)
+    return h.hexdigest()
+
+
+Validate = Callable[[Arrays], Any]
+_ROW = "key, kind, inputs, meta, sha256, blob"
+
+
+def _decode(row: tuple, validate: Validate | None = None) -> Arrays | None:
+    """The arrays of an entry row (``_ROW``), or None when it is not the record of its key:
+    checksum, key against kind and inputs, arrays against the metadata, then ``validate``."""
+    key, kind, inputs_json, meta_json, sha256, blob = row
+    blob = bytes(blob)
+    if checksum(key, kind, inputs_json, meta_json, blob) != sha256:
         return None
     try:
-        return read_npz(blob)
+        if make_key(kind, json.loads(inputs_json)) != key:
+            return None
+        listed = json.loads(meta_json)["arrays"]
+    except (ValueError, TypeError, KeyError):
+        return None
+    try:
+        arrays = read_npz(blob)
     except Exception as exc:  # an intact blob that is no plain .npz (pickled objects, another format)
         raise CacheError(f"entry {key[:12]} is not a plain .npz of arrays; refused ({exc})") from None
+    if {n: {"shape": list(a.shape), "dtype": a.dtype.str} for n, a in arrays.items()} != listed:
+        return None
+    if validate is not None:
+        try:
+            validate(arrays)
+        except (ValueError, TypeError, KeyError, IndexError):
+            return None
+    return arrays
+
+
+_DTYPES = {"f": "f", "i": "iu", "b": "b", "U": "U"}
+
+
+def check_record(arrays: Mapping[str, np.ndarray], spec: Mapping[str, str]) -> None:
+    """Raise ValueError unless ``arrays`` has exactly the names of ``spec`` with their dtype,
+    shape and finiteness.
+
+    spec : name -> "<dtype>[?] [dim ...]": dtype ``f`` float, ``i`` integer, ``b`` bool,
+        ``U`` text; ``?`` lets a float hold NaN (padding), else every value must be finite;
+        each dim is a letter (the same letter means the same length across arrays) or a
+        number; no dims: a scalar. ``{"tau": "f n", "load_share": "f n K", "mean": "f"}``
+    """
+    if set(arrays) != set(spec):
+        missing, extra = sorted(set(spec) - set(arrays)), sorted(set(arrays) - set(spec))
+        raise ValueError(f"arrays do not match the record (missing {missing}, unexpected {extra})")
+    sizes: dict[str, int] = {}
+    for name, text in spec.items():
+        code, *dims = text.split()
+        a = np.asarray(arrays[name])
+        if a.dtype.kind not in _DTYPES[code.rstrip("?")]:
+            raise ValueError(f"array {name!r}: dtype {a.dtype} is not {code}")
+        if a.ndim != len(dims):
+            raise ValueError(f"array {name!r}: {a.ndim} dimensions, expected {len(dims)}")
+        for dim, n in zip(dims, a.shape):
+            want = int(dim) if dim.isdigit() else sizes.setdefault(dim, n)
+            if n != want:
+                raise ValueError(f"array {name!r}: length {n} along {dim}, expected {want}")
+        if a.dtype.kind == "f" and not code.endswith("?") and not np.all(np.isfinite(a)):
+            raise ValueError(f"array {name!r}: NaN or infinity")
 
 
 def _check_arrays(kind: str, arrays: Mapping[str, Any]) -> Arrays:
@@ -225,13 +295,13 @@ def _insert(conn: sqlite3.Connection, row: tuple, replace: bool) -> None:
 def _store(conn: sqlite3.Connection, key: str, kind: str, inputs_json: str, arrays: Arrays, replace: bool) -> None:
     blob = npz_bytes(arrays)
     now = time.time()
-    meta = {
+    meta = canonical_json({
         "created_utc": datetime.fromtimestamp(now, timezone.utc).isoformat(timespec="seconds"),
         "kind": kind,
         "schema": SCHEMA_VERSION,
         "arrays": {n: {"shape": list(a.shape), "dtype": a.dtype.str} for n, a in arrays.items()},
-    }
-    row = (key, kind, now, inputs_json, canonical_json(meta), len(blob), hashlib.sha256(blob).hexdigest(), blob)
+    })
+    row = (key, kind, now, inputs_json, meta, len(blob), checksum(key, kind, inputs_json, meta, blob), blob)
     conn.execute("BEGIN IMMEDIATE")
     try:
         _insert(conn, row, replace)
@@ -242,29 +312,78 @@ def _store(conn: sqlite3.Connection, key: str, kind: str, inputs_json: str, arra
         raise
 
 
-def fetch(path: str | Path, kind: str, inputs: Mapping[str, Any], compute: Callable[[], Mapping[str, Any]]) -> tuple[Arrays, Source]:
-    """Arrays for ``(kind, inputs)`` from the database at ``path``, or ``compute()`` them and store.
+def _connect_read_only(path: Path) -> sqlite3.Connection:
+    """A read-only connection (URI ``mode=ro``); ``immutable=1`` when the folder is read-only
+    and SQLite cannot make the WAL index beside the file."""
+    uri = f"file:{quote(str(path.resolve()))}?mode=ro"
+    conn = sqlite3.connect(uri, uri=True, timeout=BUSY_TIMEOUT_S, isolation_level=None)
+    try:
+        conn.execute(_HEADER).fetchone()
+        return conn
+    except sqlite3.OperationalError:
+        conn.close()
+        if os.access(path.parent, os.W_OK):
+            raise
+    return sqlite3.connect(uri + "&immutable=1", uri=True, isolation_level=None)
 
-    path : the SQLite file, created (with its folder) when missing
+
+def _query(path: str | Path, sql: str, args: tuple = ()) -> list[tuple]:
+    """Rows of a read-only query on the ``entries`` table; [] for a missing or empty file."""
+    path = Path(path)
+    if path.is_dir():
+        raise CacheError("is a folder, not a cache file")
+    if not path.exists():
+        return []
+    try:
+        conn = _connect_read_only(path)
+        try:
+            return conn.execute(sql, args).fetchall() if _check_header(conn) else []
+        finally:
+            conn.close()
+    except sqlite3.Error as exc:
+        raise _db_error(exc) from None
+
+
+def _writable(path: Path) -> bool:
+    """False for an existing cache file that this process may read but not write."""
+    return not path.exists() or (os.access(path, os.W_OK) and os.access(path.parent, os.W_OK))
+
+
+def fetch(
+    path: str | Path, kind: str, inputs: Mapping[str, Any], compute: Callable[[], Mapping[str, Any]],
+    *, code: str | None = None, validate: Validate | None = None,
+) -> tuple[Arrays, Source]:
+    """Arrays for ``(kind, inputs, code)`` from the database at ``path``, or ``compute()`` them and store.
+
+    path : the SQLite file, created (with its folder) when missing; read-only when it cannot be written
     kind : what the entry holds, e.g. "fem.compliance"
     inputs : JSON-serializable mapping of every input that affects the result
     compute : returns a mapping of name -> array (numeric or str dtypes, no objects)
+    code : dotted module that computes the entry; the digest of its source and of the
+        modules it imports (:func:`pipelines.sources.code_digest`, plumbing skipped) joins
+        the key as ``inputs["code"]``
+    validate : raises ValueError/KeyError/TypeError/IndexError for arrays that are not a
+        valid ``kind`` record (names, shapes, dtypes, finite values); run on what the cache
+        serves (an invalid entry is recomputed and replaced) and on what ``compute`` returns
     returns : (arrays, "cache" | "computed")
     raises : CacheError for a corrupt, foreign or other-schema file
     """
-    inputs_json = canonical_json(dict(inputs))
-    key = make_key(kind, inputs)
-    with _Database(path) as conn:
-        row = conn.execute("SELECT blob, sha256 FROM entries WHERE key=?", (key,)).fetchone()
-    damaged = False
-    if row is not None:
-        arrays = _decode(key, bytes(row[0]), row[1])
+    full = dict(inputs)
+    if code is not None:
+        full["code"] = {"module": code, "sha256": code_digest(code, PLUMBING)}
+    inputs_json = canonical_json(full)
+    key = make_key(kind, full)
+    rows = _query(path, f"SELECT {_ROW} FROM entries WHERE key=?", (key,))
+    if rows:
+        arrays = _decode(rows[0], validate)
         if arrays is not None:
             return arrays, "cache"
-        damaged = True
     arrays = _check_arrays(kind, compute())
-    with _Database(path) as conn:
-        _store(conn, key, kind, inputs_json, arrays, replace=damaged)
+    if validate is not None:
+        validate(arrays)
+    if _writable(Path(path)):
+        with _Database(path) as conn:
+            _store(conn, key, kind, inputs_json, arrays, replace=bool(rows))
     return arrays, "computed"
 
 
@@ -278,10 +397,7 @@ _COLUMNS = "key, kind, created, inputs, meta, nbytes"
 
 def entries(path: str | Path) -> list[Entry]:
     """Every entry, oldest first; [] when the file does not exist."""
-    if not Path(path).exists():
-        return []
-    with _Database(path) as conn:
-        return [_entry(r) for r in conn.execute(f"SELECT {_COLUMNS} FROM entries ORDER BY created, key")]
+    return [_entry(r) for r in _query(path, f"SELECT {_COLUMNS} FROM entries ORDER BY created, key")]
 
 
 def find(path: str | Path, prefix: str) -> Entry:
@@ -291,8 +407,7 @@ def find(path: str | Path, prefix: str) -> Entry:
         raise CacheError(f"key {prefix!r}: expected hex digits")
     if not Path(path).exists():
         raise CacheError(f"key {prefix}: no cache file")
-    with _Database(path) as conn:
-        rows = conn.execute(f"SELECT {_COLUMNS} FROM entries WHERE key >= ? AND key < ? LIMIT 2", (text, text + "g")).fetchall()
+    rows = _query(path, f"SELECT {_COLUMNS} FROM entries WHERE key >= ? AND key < ? LIMIT 2", (text, text + "g"))
     if not rows:
         raise CacheError(f"key {prefix}: no such entry")
     if len(rows) > 1:
@@ -301,16 +416,15 @@ def find(path: str | Path, prefix: str) -> Entry:
 
 
 def load(path: str | Path, key: str) -> Arrays:
-    """The arrays of the entry ``key`` (full key), checksum verified."""
+    """The arrays of the entry ``key`` (full key), verified like :func:`fetch` does."""
     if not Path(path).exists():
         raise CacheError(f"key {key[:12]}: no cache file")
-    with _Database(path) as conn:
-        row = conn.execute("SELECT blob, sha256 FROM entries WHERE key=?", (key,)).fetchone()
-    if row is None:
+    rows = _query(path, f"SELECT {_ROW} FROM entries WHERE key=?", (key,))
+    if not rows:
         raise CacheError(f"key {key[:12]}: no such entry")
-    arrays = _decode(key, bytes(row[0]), row[1])
+    arrays = _decode(rows[0])
     if arrays is None:
-        raise CacheError(f"entry {key[:12]} is damaged (checksum mismatch); it will be recomputed on next use")
+        raise CacheError(f"entry {key[:12]} is damaged (checksum, key or metadata mismatch); it will be recomputed on next use")
     return arrays
 
 

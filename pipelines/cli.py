@@ -1,7 +1,9 @@
 """``asymgear`` command line: one subcommand per stage, discovered in ``pipelines.commands``.
 
 ``main(argv)`` runs in-process (tests call it directly) and returns the exit code:
-0 success, 2 bad input (one line on stderr, no traceback).
+0 success, 2 bad input, an infeasible design (a geometric limit) or a non-converged
+iteration: one line on stderr ("asymgear: error|infeasible design|did not converge: ..."),
+no traceback.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import pkgutil  # noqa: E402
 import sys  # noqa: E402
 from typing import Sequence  # noqa: E402
 
-from geometry.errors import InputError  # noqa: E402
+from geometry.errors import GearError  # noqa: E402
 from pipelines import commands  # noqa: E402
 from pipelines.cache import CacheError  # noqa: E402
 from pipelines.config import CaseError  # noqa: E402
@@ -56,9 +58,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"asymgear: error: {exc}", file=sys.stderr)
     except CacheError as exc:
         print(f"asymgear: error: {getattr(args, 'cache', 'cache')}: {exc}", file=sys.stderr)
-    except InputError as exc:
+    except GearError as exc:
         where = getattr(args, "case", None) or args.command
-        print(f"asymgear: error: {where}: {exc}", file=sys.stderr)
+        print(f"asymgear: {exc.kind}: {where}: {exc}", file=sys.stderr)
     return 2
 
 

@@ -26,14 +26,14 @@ import logging
 import time
 import traceback
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from geometry.errors import InputError
+from geometry.errors import GearError, GeometricLimitError, InputError
 from pipelines.commands.common import StageContext, to_jsonable
 from pipelines.config import Case, CaseError, load_case
 from pipelines.io import atomic_write_json
+from pipelines.sources import code_digest
 
 
 @dataclass(frozen=True)
@@ -82,41 +82,10 @@ STAGES: tuple[Stage, ...] = (
     *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics")),
 )
 
-_ROOT = Path(__file__).resolve().parents[1]
-#: The stage packages in import order: each imports only from those before it.
-PACKAGES = ("geometry", "fem", "ltca", "dynamics")
-#: How many of :data:`PACKAGES` a stage's code draws on (a stage not listed: all).
-STAGE_PACKAGES: dict[str, int] = {"geometry": 1, "mesh": 2, "fem": 2, "ltca": 3, "stiffness": 3, "impact": 3}
-#: Modules of ``pipelines`` that no stage imports (orchestration, reports, other commands).
-_NOT_STAGE_SOURCE = frozenset({"orchestrate.py", "report.py", "study.py", "paper.py", "cli.py"})
-
-
-@lru_cache(maxsize=None)
-def _digest(paths: tuple[str, ...]) -> str:
-    digest = hashlib.sha256()
-    for rel in paths:
-        digest.update(rel.encode())
-        digest.update((_ROOT / rel).read_bytes())
-    return digest.hexdigest()
-
-
-def stage_sources(stage: Stage) -> tuple[str, ...]:
-    """Source files (relative to the repository) whose change can change what ``stage`` writes:
-    its packages and those to their left, the case loader and helpers of ``pipelines``, and
-    the command modules of the stages up to it."""
-    names = [s.name for s in STAGES]
-    upto = names[: names.index(stage.name) + 1] if stage.name in names else names
-    packages = PACKAGES[: STAGE_PACKAGES.get(stage.name, len(PACKAGES))]
-    files = [p for pkg in packages for p in sorted((_ROOT / pkg).rglob("*.py"))]
-    files += [p for p in sorted((_ROOT / "pipelines").glob("*.py")) if p.name not in _NOT_STAGE_SOURCE]
-    files += sorted((_ROOT / "pipelines" / "sections").glob("*.py"))
-    files += [_ROOT / "pipelines" / "commands" / f"{n}.py" for n in ("common", *upto)]
-    return tuple(str(p.relative_to(_ROOT)) for p in files if p.is_file())
-
-
 def source_fingerprint(stage: Stage) -> str:
-    """SHA-256 of :func:`stage_sources` (read once per process)."""
-    return _digest(stage_sources(stage))
+    """Digest of the source ``stage`` runs (:func:`pipelines.sources.code_digest` of its
+    module, plumbing included: the files it writes depend on it too)."""
+    return code_digest(stage.module)
 
 
 #: Sections that the FE compliance depends on; cases equal on these share its cache entry.
@@ -135,7 +104,7 @@ STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
 
 def stage_fingerprint(case: Case, stage: Stage) -> str:
     """SHA-256 of what a stage's output depends on: its name, the case sections it reads
-    (:data:`STAGE_SECTIONS`), its source (:func:`stage_sources`)."""
+    (:data:`STAGE_SECTIONS`), its source (:func:`source_fingerprint`)."""
     sections = STAGE_SECTIONS.get(stage.name, tuple(case.raw))
     text = json.dumps({"stage": stage.name, "case": case.fingerprint(*sections), "source": source_fingerprint(stage)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
@@ -212,8 +181,10 @@ class CaseRun:
     """One case through the stages.
 
     error : None when every stage ran; else "<stage>: <reason>" of the first failure
-    input_error : True when the failure is bad input (InputError/CaseError: an infeasible
-        design or a wrong case file), False for a crash (traceback in ``detail``)
+    input_error : True when the failure is expected (a GearError or CaseError: bad input, an
+        infeasible design, a non-converged iteration), False for a crash (traceback in ``detail``)
+    limit : the geometric limit's name (:data:`geometry.errors.LIMITS`) when the failure is a
+        :class:`~geometry.errors.GeometricLimitError`, else None
     metrics : what :func:`measure_case`'s ``collect`` returned (empty otherwise)
     """
 
@@ -225,6 +196,7 @@ class CaseRun:
     failed_field: str | None = None
     detail: str | None = None
     metrics: dict[str, Any] = field(default_factory=dict)
+    limit: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -245,6 +217,7 @@ class CaseRun:
                 "error": self.error,
                 "input_error": self.input_error,
                 "failed_field": self.failed_field,
+                "limit": self.limit,
                 "seconds": self.seconds,
                 "stages": {s.stage: {"status": s.status, "seconds": s.seconds, "summary": s.summary, "error": s.error} for s in self.stages},
                 "metrics": self.metrics,
@@ -256,22 +229,33 @@ Collect = Callable[[Case, StageContext, dict[str, Any]], dict[str, Any]]
 Progress = Callable[[str, str], None]
 
 
-def _failure(exc: BaseException) -> tuple[str, bool, str | None, str | None]:
-    """(one line, is-bad-input, failed field, traceback or None)."""
-    if isinstance(exc, InputError):
-        return str(exc), True, getattr(exc, "field", None), None
+def _line(exc: BaseException) -> str:
+    """The one line that says why a case failed."""
+    if isinstance(exc, GearError) and not isinstance(exc, InputError):
+        return f"{exc.kind}: {exc}"
+    if isinstance(exc, (GearError, CaseError)):
+        return str(exc)
+    return f"{type(exc).__name__}: {exc}"
+
+
+def _failed(name: str, path: str, stages: tuple[StageRun, ...], where: str, exc: BaseException) -> CaseRun:
+    """The failed CaseRun for ``exc`` raised at ``where``: expected failures (GearError,
+    CaseError) carry their key and limit, anything else its traceback."""
+    error = f"{where}: {_line(exc)}"
+    if isinstance(exc, GearError):
+        limit = exc.limit if isinstance(exc, GeometricLimitError) else None
+        return CaseRun(name, path, stages, error, True, exc.field, limit=limit)
     if isinstance(exc, CaseError):
-        return str(exc), True, exc.key, None
-    return f"{type(exc).__name__}: {exc}", False, None, traceback.format_exc()
+        return CaseRun(name, path, stages, error, True, exc.key)
+    return CaseRun(name, path, stages, error, False, detail=traceback.format_exc())
 
 
 def _load(spec: CaseSpec) -> Case | CaseRun:
     """The case, or a failed CaseRun when it does not load."""
     try:
         return spec.load()
-    except (CaseError, InputError) as exc:
-        line, bad, key, detail = _failure(exc)
-        return CaseRun(spec.label, spec.path, (), f"load: {line}", bad, key, detail)
+    except (CaseError, GearError) as exc:
+        return _failed(spec.label, spec.path, (), "load", exc)
 
 
 Step = Callable[[Stage], tuple[str, dict[str, Any]]]
@@ -285,11 +269,10 @@ def _through(case: Case, stages: Sequence[Stage], step: Step, progress: Progress
         try:
             status, summary = step(stage)
         except Exception as exc:  # noqa: BLE001 - one case's failure must not stop the others
-            line, bad, key, detail = _failure(exc)
-            done.append(StageRun(stage.name, "failed", time.perf_counter() - start, {}, line))
+            done.append(StageRun(stage.name, "failed", time.perf_counter() - start, {}, _line(exc)))
             if progress:
                 progress(case.name, stage.name)
-            return CaseRun(case.name, case.path, tuple(done), f"{stage.name}: {line}", bad, key, detail)
+            return _failed(case.name, case.path, tuple(done), stage.name, exc)
         done.append(StageRun(stage.name, status, time.perf_counter() - start, summary))
         if progress:
             progress(case.name, stage.name)
@@ -362,7 +345,7 @@ def measure_case(
     stages = [s for s in stages if s.has_result]
     stamp = ctx.runs / case.name / METRICS_STAMP
     fingerprint = hashlib.sha256(
-        json.dumps({"stages": [s.name for s in stages], "case": case.raw, "study": _digest(("pipelines/study.py",)),
+        json.dumps({"stages": [s.name for s in stages], "case": case.raw, "study": code_digest("pipelines.study"),
                     "source": [source_fingerprint(s) for s in stages]}, sort_keys=True).encode()
     ).hexdigest()
     if not force:
@@ -387,8 +370,7 @@ def measure_case(
     try:
         metrics = to_jsonable(collect(case, ctx, records))
     except Exception as exc:  # noqa: BLE001
-        line, bad, key, detail = _failure(exc)
-        return replace(run, error=f"collect: {line}", input_error=bad, failed_field=key, detail=detail)
+        return _failed(run.name, run.path, run.stages, "collect", exc)
     atomic_write_json(stamp, {"fingerprint": fingerprint, "metrics": metrics})
     return replace(run, metrics=metrics)
 
@@ -400,7 +382,7 @@ def _leaders(specs: Sequence[CaseSpec]) -> list[int | None]:
     for i, spec in enumerate(specs):
         try:
             key = spec.load().fingerprint(*FE_SECTIONS)
-        except (CaseError, InputError):
+        except (CaseError, GearError):
             out.append(None)
             continue
         out.append(first.get(key))
@@ -455,8 +437,7 @@ def run_cases(
         try:
             run = future.result()
         except Exception as exc:  # noqa: BLE001 - a lost worker loses this case only
-            line, bad, key, detail = _failure(exc)
-            run = CaseRun(specs[i].label, specs[i].path, (), f"cluster: {line}", bad, key, detail)
+            run = _failed(specs[i].label, specs[i].path, (), "cluster", exc)
         results[i] = run
         if progress:
             progress(run.name, "")

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+from geometry.errors import LIMITS
 from pipelines.commands.common import StageContext
 from pipelines.config import Case, CaseError, read_toml
 from pipelines.orchestrate import CaseRun, CaseSpec
@@ -182,31 +183,14 @@ class Collector:
 
 # --- limits and the optimum ----------------------------------------------------------------
 
-#: (words in a failed check's field or reason, the limit it marks), first match wins.
-LIMITS: tuple[tuple[str, str], ...] = (
-    ("rack tip", "rack tip thickness"),
-    ("rack tooth is pointed", "rack tip thickness"),
-    ("contact ratio", "contact ratio"),
-    ("contact_ratio", "contact ratio"),
-    ("tip", "tip thickness"),
-    ("pointed", "tip thickness"),
-    ("undercut", "undercut"),
-)
-
-
 def limit_of(run: CaseRun) -> str | None:
-    """The geometric limit a failed variant hit ('tip thickness', 'contact ratio', ...) or None.
+    """The geometric limit a failed variant hit, as reports show it ('tip thickness',
+    'contact ratio', ...; :data:`geometry.errors.LIMITS`), or None.
 
-    Only bad-input failures (the geometry check) count; a crash is not a limit. The rack's
-    tip land (its tip rounds overlapping, a pointed rack tooth) is the cutter's tip thickness.
+    Only a :class:`~geometry.errors.GeometricLimitError` is a limit: bad input, a
+    non-converged iteration or a crash is not.
     """
-    if run.ok or not run.input_error:
-        return None
-    text = f"{run.failed_field or ''} {run.error or ''}".lower()
-    for needle, name in LIMITS:
-        if needle in text:
-            return name
-    return run.failed_field or "input check"
+    return None if run.ok or run.limit is None else LIMITS[run.limit]
 
 
 def vibration_metric(rows: Sequence[dict[str, Any]]) -> str | None:

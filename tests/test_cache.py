@@ -201,7 +201,7 @@ def _truncated(path: Path) -> None:
     [
         (lambda p: p.write_bytes(b"this is not a database at all" * 100), "not a readable SQLite database"),
         (_foreign, "another application"),
-        (_other_schema, "schema version 2"),
+        (_other_schema, f"schema version {cache.SCHEMA_VERSION + 1}"),
         (_trigger, "triggers or views"),
         (_truncated, "SQLite database"),
     ],
@@ -259,7 +259,6 @@ def test_key_prefix_lookup(tmp_path: Path) -> None:
 
 
 def test_pickled_entry_with_valid_checksum_is_refused(tmp_path: Path) -> None:
-    import hashlib
     import io
 
     db = tmp_path / "c.sqlite"
@@ -267,8 +266,9 @@ def test_pickled_entry_with_valid_checksum_is_refused(tmp_path: Path) -> None:
     buf = io.BytesIO()
     np.savez(buf, a=np.array([{"run": "code"}], dtype=object))  # pickles the dict
     blob = buf.getvalue()
-    with sqlite3.connect(db) as conn:
-        conn.execute("UPDATE entries SET blob=?, sha256=?", (blob, hashlib.sha256(blob).hexdigest()))
+    with sqlite3.connect(db) as conn:  # a forger who knows how the checksum binds the row
+        key, kind, inputs, meta = conn.execute("SELECT key, kind, inputs, meta FROM entries").fetchone()
+        conn.execute("UPDATE entries SET blob=?, sha256=?", (blob, cache.checksum(key, kind, inputs, meta, blob)))
     with pytest.raises(CacheError, match="not a plain .npz"):
         fetch(db, "k", INPUTS, Counter())
 

@@ -7,7 +7,10 @@ from pathlib import Path
 
 import pytest
 
+from geometry.errors import GeometricLimitError, InputError
 from pipelines.cli import main
+from pipelines.commands import geometry as geometry_stage
+from pipelines.config import load_case
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 CASE = str(CASES / "paper_asymmetric_25.toml")
@@ -67,39 +70,43 @@ def test_geometry_writes_files(tmp_path: Path, capsys) -> None:
     assert (out / "pair_transverse.png").read_bytes()[:4] == b"\x89PNG"
 
 
-def _one_line_error(capsys, argv, needle):
+def _one_line_error(capsys, argv, needle, kind="error"):
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith(f"asymgear: error: {argv[1]}: ")
+    assert err.count("\n") == 1 and err.startswith(f"asymgear: {kind}: {argv[1]}: ")
     assert needle in err
     return err
 
 
 @pytest.mark.parametrize(
-    "overrides, needle",
+    "overrides, needle, limit",
     [
-        (["geometry.min_tip_thickness_coefficient=0.8"], "geometry.min_tip_thickness_coefficient: pinion tip land"),
+        (["geometry.min_tip_thickness_coefficient=0.8"], "geometry.min_tip_thickness_coefficient: pinion tip land", "tip_thickness"),
         (["geometry.min_tip_thickness_coefficient=0", "rack.pressure_angle_drive_deg=40", "rack.pinion_profile_shift_coefficient=1.0",
-          "rack.tip_radius_coefficient_drive=0.05", "rack.tip_radius_coefficient_coast=0.05"], "pinion tip land -0.004 mm (transverse)"),
+          "rack.tip_radius_coefficient_drive=0.05", "rack.tip_radius_coefficient_coast=0.05"], "pinion tip land -0.004 mm (transverse)", "pointed_tip"),
         (["pair.pinion_teeth=13", "rack.pressure_angle_drive_deg=20", "rack.pressure_angle_coast_deg=25"],
-         "rack.pinion_profile_shift_coefficient: pinion undercut on the drive flank"),
-        (["pair.pinion_teeth=13"], "rack.pinion_profile_shift_coefficient: pinion undercut on the coast flank"),
-        (["rack.dedendum_coefficient=1.1", "rack.pressure_angle_drive_deg=20"], "the gear tip meets the pinion drive fillet (interference)"),
+         "rack.pinion_profile_shift_coefficient: pinion undercut on the drive flank", "undercut"),
+        (["pair.pinion_teeth=13"], "rack.pinion_profile_shift_coefficient: pinion undercut on the coast flank", "undercut"),
+        (["rack.dedendum_coefficient=1.1", "rack.pressure_angle_drive_deg=20"], "the gear tip meets the pinion drive fillet (interference)", "interference"),
         (["pair.helix_angle_deg=0", "rack.addendum_coefficient=0.6", "rack.dedendum_coefficient=0.85", "rack.tip_radius_coefficient_drive=0.2",
-          "rack.tip_radius_coefficient_coast=0.2"], "no continuous mesh on the drive flanks: total contact ratio"),
-        (["bodies.pinion_hub_radius_mm=26"], "bodies.pinion_hub_radius_mm: 26.000 mm must be below the pinion root radius"),
-        (["bodies.gear_rim_thickness_mm=60"], "bodies.gear_rim_thickness_mm"),
-        (["rack.pressure_angle_drive_deg=40"], "rack.tip_radius_coefficient_drive: rack tip rounds overlap"),
+          "rack.tip_radius_coefficient_coast=0.2"], "no continuous mesh on the drive flanks: total contact ratio", "contact_ratio"),
+        (["bodies.pinion_hub_radius_mm=26"], "bodies.pinion_hub_radius_mm: 26.000 mm must be below the pinion root radius", None),
+        (["bodies.gear_rim_thickness_mm=60"], "bodies.gear_rim_thickness_mm", None),
+        (["rack.pressure_angle_drive_deg=40"], "rack.tip_radius_coefficient_drive: rack tip rounds overlap", "rack_tip"),
         (["rack.dedendum_coefficient=1.9", "rack.pressure_angle_drive_deg=40", "rack.tip_radius_coefficient_drive=0",
-          "rack.tip_radius_coefficient_coast=0"], "rack.dedendum_coefficient: the rack tooth is pointed"),
+          "rack.tip_radius_coefficient_coast=0"], "rack.dedendum_coefficient: the rack tooth is pointed", "rack_tip"),
     ],
 )
 @pytest.mark.parametrize("command", ["check", "geometry"])
-def test_bad_design_one_line_exit_2(capsys, tmp_path, command, overrides, needle) -> None:
+def test_bad_design_one_line_exit_2(capsys, tmp_path, command, overrides, needle, limit) -> None:
+    """One line, exit 2; a geometric limit is a GeometricLimitError naming the limit, bad input an InputError."""
     argv = [command, CASE] + [a for o in overrides for a in ("--set", o)]
     if command == "geometry":
         argv += ["-o", str(tmp_path)]
-    _one_line_error(capsys, argv, needle)
+    _one_line_error(capsys, argv, needle, "infeasible design" if limit else "error")
+    with pytest.raises(InputError) as err:
+        geometry_stage.result(load_case(CASE, overrides))
+    assert getattr(err.value, "limit", None) == limit and isinstance(err.value, GeometricLimitError) == (limit is not None)
     if command == "geometry":
         assert not any(tmp_path.iterdir())
 

@@ -59,7 +59,7 @@ def test_ltca_and_stiffness_commands(tmp_path: Path, capsys: pytest.CaptureFixtu
     st = _json(capsys, ["stiffness", *common_args, *fast])
     assert KEYS <= set(st) and st["positions"] == 8
     assert st["fit_error"]["dense_positions"] == 64 and st["fit_error"]["max_rel"] < 0.2
-    assert 0.3 < st["iso6336"]["ratio_mean_K_m_to_c_gamma_alpha"] < 3.0
+    assert 0.3 < st["iso6336"]["ratio_K_m_transverse_to_c_gamma_alpha"] < 3.0
     assert (tmp_path / "runs" / "paper_symmetric_20" / "stiffness" / "mesh_stiffness.png").stat().st_size > 0
 
     case = load_case(CASE, ["ltca.axial_points=12", "ltca.dense_positions=64"])

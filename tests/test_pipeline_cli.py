@@ -35,7 +35,7 @@ def test_run_bad_geometry_is_one_line_exit_2(tmp_path: Path, capsys: pytest.Capt
     argv = ["run", CASE, "--until", "geometry", "--runs", str(tmp_path), "--set", "rack.pressure_angle_drive_deg=45", *SETS]
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith(f"asymgear: error: {CASE}: geometry: ")
+    assert err.count("\n") == 1 and err.startswith(f"asymgear: infeasible design: {CASE}: geometry: ")
 
 
 def _grid_study(tmp_path: Path) -> Path:

@@ -6,12 +6,14 @@ from pathlib import Path
 
 import pytest
 
-from pipelines import study
+from geometry.errors import ConvergenceError, GeometricLimitError, InputError
+from pipelines import orchestrate, study
 from pipelines.cli import main
 from pipelines.config import CaseError
 from pipelines.orchestrate import CaseRun
 
 ROOT = Path(__file__).resolve().parents[1]
+BASE = ROOT / "cases" / "paper_asymmetric_25.toml"
 
 
 def _write(tmp_path: Path, text: str) -> Path:
@@ -99,13 +101,19 @@ def test_optimum_interior_edge_and_binding_limit() -> None:
     assert study.optimum([_row(20, None, "tip thickness")])["binds"] == "no feasible variant"
 
 
-def test_limit_classification() -> None:
-    def failed(field: str, reason: str, bad: bool = True) -> CaseRun:
-        return CaseRun("v", "p", (), f"geometry: {field}: {reason}", bad, field)
+def test_limit_classification_comes_from_the_error_type(tmp_path: Path) -> None:
+    """Limits come from GeometricLimitError's name, never from words in the message: a bad
+    tip-relief key ("tip" in its name) is bad input, not the tip-thickness limit."""
+    def run_of(exc: Exception) -> CaseRun:
+        return orchestrate._failed("v", "p", (), "geometry", exc)
 
-    assert study.limit_of(failed("geometry.min_tip_thickness_coefficient", "tip land 0.1 mm below 0.4 mm")) == "tip thickness"
-    assert study.limit_of(failed("rack.pressure_angle_drive_deg", "transverse contact ratio 0.95 < 1")) == "contact ratio"
-    rack = "rack tip rounds overlap: they need 0.971 mm of the rack tip land 0.788 mm (normal section)"
-    assert study.limit_of(failed("rack.tip_radius_coefficient_drive", rack)) == "rack tip thickness"
-    assert study.limit_of(failed("x", "RuntimeError: boom", bad=False)) is None
+    assert study.limit_of(run_of(GeometricLimitError("geometry.min_tip_thickness_coefficient", "tip land 0.1 mm", "tip_thickness"))) == "tip thickness"
+    assert study.limit_of(run_of(GeometricLimitError("rack.pressure_angle_drive_deg", "ratio 0.95 < 1", "contact_ratio"))) == "contact ratio"
+    assert study.limit_of(run_of(InputError("ltca.pinion_tip_relief_length_mm", "a relief with an amount needs a length > 0"))) is None
+    assert study.limit_of(run_of(ConvergenceError("ltca.solver", "near-field iteration did not converge"))) is None
+    assert study.limit_of(run_of(RuntimeError("boom"))) is None
     assert study.limit_of(CaseRun("v", "p", ())) is None
+    # a real rack whose tip rounds overlap: the geometry raises the rack-tip limit
+    spec = orchestrate.CaseSpec(str(BASE), ("rack.tip_radius_coefficient_drive=0.6", "rack.tip_radius_coefficient_coast=0.6"))
+    run = orchestrate.run_case(spec, tmp_path, tmp_path / "c.sqlite", orchestrate.STAGES[:1])
+    assert not run.ok and run.limit == "rack_tip" and study.limit_of(run) == "rack tip thickness"

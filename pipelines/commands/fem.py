@@ -15,18 +15,23 @@ import numpy as np
 from fem.compliance import Compliance, FemRun, FemSettings, compliance
 from fem.options import SOLVER_CHOICES
 from geometry import GearGeometry, build_pair
-from pipelines.cache import fetch
+from pipelines.cache import check_record, fetch
 from pipelines.commands import common
 from pipelines.config import Case, load_case
 from pipelines.io import atomic_write_npz
 from pipelines.specs import pair_spec
 
 GEARS = ("pinion", "gear")
-#: Cache entry kind; bump the version when the FE method changes what it computes.
+#: Cache entry kind (its key also holds the digest of the code that computes it).
 KIND = "fem.compliance"
-METHOD_VERSION = 2
 #: Run statistics stored beside each compliance in the cache entry.
 _STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s")
+#: The arrays of one body in the entry (``pinion.*``, ``gear.*``), see :func:`pipelines.cache.check_record`.
+_BODY = {
+    "gear": "U", "radii": "f r", "roll_angles": "f r", "axial": "f z", "offsets": "i o", "matrix": "f o P P",
+    "solver": "U", **{k: "i" if k in ("dofs", "elements") else "f" for k in _STATS},
+}
+RECORD = {f"{name}.{k}": v for name in GEARS for k, v in _BODY.items()}
 
 
 def settings(case: Case) -> FemSettings:
@@ -43,7 +48,7 @@ def cache_inputs(case: Case) -> dict[str, Any]:
     """Every case value that affects the compliance (the solver only changes the speed)."""
     fem_raw = {k: v for k, v in case.raw["fem"].items() if k != "solver"}
     sections = {name: case.raw[name] for name in ("pair", "rack", "material", "bodies", "geometry")}
-    return {"method": METHOD_VERSION, **sections, "fem": fem_raw}
+    return {**sections, "fem": fem_raw}
 
 
 def compute_body(case: Case, gear: GearGeometry) -> FemRun:
@@ -68,8 +73,16 @@ def _split(arrays: dict[str, np.ndarray], name: str) -> dict[str, np.ndarray]:
     return {k[len(prefix):]: v for k, v in arrays.items() if k.startswith(prefix)}
 
 
+def _validate(arrays: dict[str, np.ndarray]) -> None:
+    check_record(arrays, RECORD)
+    for name in GEARS:
+        c = Compliance.from_arrays(_split(arrays, name))
+        if c.gear != name or c.matrix.shape[1] != c.radii.size * c.axial.size:
+            raise ValueError(f"{name}: not the compliance of the {name} on its grid")
+
+
 def _fetch(case: Case, ctx: common.StageContext) -> tuple[dict[str, np.ndarray], str]:
-    return fetch(ctx.cache, KIND, cache_inputs(case), lambda: _compute(case))
+    return fetch(ctx.cache, KIND, cache_inputs(case), lambda: _compute(case), code=__name__, validate=_validate)
 
 
 def result(case: Case, ctx: common.StageContext) -> tuple[Compliance, Compliance]:

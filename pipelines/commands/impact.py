@@ -13,6 +13,8 @@ import argparse
 import math
 from typing import Any
 
+import numpy as np
+
 from ltca import impact
 from ltca.impact import ImpactResult
 from pipelines import cache
@@ -22,15 +24,12 @@ from pipelines.commands import ltca as ltca_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
 
-#: Bump when ltca/impact.py computes something different for the same inputs.
-ALGORITHM_VERSION = 1
 UM = 1e6
 
 
 def cache_inputs(case: Case) -> dict[str, Any]:
     """Every input of the impact: those of the LTCA, the speed and [impact]."""
     return {
-        "version": ALGORITHM_VERSION,
         "ltca": ltca_stage.cache_inputs(case, case.ltca.positions),
         "speed_rpm": case.raw["operating"]["pinion_speed_rpm"],
         "impact": case.raw["impact"],
@@ -53,9 +52,16 @@ def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
     return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen)
 
 
+def _validate(arrays: dict[str, np.ndarray]) -> None:
+    ImpactResult.from_arrays(arrays)
+    if not all(np.all(np.isfinite(a)) for a in arrays.values()):
+        raise ValueError("NaN or infinity in an impact record")
+
+
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
     """(the impact of ``case``, "cache" | "computed")."""
-    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), lambda: _compute(case, ctx).to_arrays())
+    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), lambda: _compute(case, ctx).to_arrays(),
+                                 code=__name__, validate=_validate)
     return ImpactResult.from_arrays(arrays), source
 
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import io
-import math
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +18,7 @@ import numpy as np
 from ltca.analysis import LTCAModel, analyse
 from ltca.fourier import PeriodicFit, fit_periodic
 from ltca.modifications import Modifications, Relief
-from ltca.plane import plane_of_action
+from ltca.plane import normal_force, plane_of_action
 from ltca.result import ARCSEC, LTCAResult
 from pipelines import cache
 from pipelines.commands import common
@@ -27,8 +26,6 @@ from pipelines.commands import geometry as geometry_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
 
-#: Bump when the LTCA computes something different for the same inputs.
-ALGORITHM_VERSION = 2
 #: [ltca] keys that do not change an LTCA (only the fit or which LTCAs are run).
 _FIT_KEYS = ("positions", "dense_positions", "harmonics")
 UM = 1e6
@@ -62,18 +59,34 @@ def model(case: Case, ctx: common.StageContext) -> LTCAModel:
     pair = geometry_stage.result(case, ctx)
     plane = plane_of_action(pair)
     pinion, gear = compliances(case, ctx)
-    normal_force = case.operating.pinion_torque / (plane.pinion_base_radius * math.cos(plane.base_helix_angle))
     return LTCAModel(
         plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
-        normal_force, case.ltca.axial_points,
+        normal_force(case.operating.pinion_torque, plane.pinion_base_radius, plane.base_helix_angle), case.ltca.axial_points,
     )
 
 
+#: The arrays of an LTCA entry (:func:`pipelines.cache.check_record`): n positions, K pairs, m points.
+RECORD = {
+    "tau": "f n", "positions_rad": "f n", "normal_force": "f", "base_radius": "f", "base_helix_angle": "f",
+    "base_pitch": "f", "transverse_contact_ratio": "f", "overlap_ratio": "f", "tau_mesh_in": "f",
+    "te_unloaded": "f n", "te_loaded": "f n", "deformation": "f n", "mesh_stiffness": "f n",
+    "load_share": "f n K", "pair_force": "f n K", "pair_stiffness": "f n K", "pair_engaged": "b n K",
+    "point_pair": "i n m", "point_s": "f? n m", "point_z": "f? n m", "point_length": "f? n m",
+    "point_gap": "f? n m", "point_force": "f? n m", "point_pressure": "f? n m", "complementarity": "f n",
+}
+
+
+def _validate(arrays: dict[str, np.ndarray]) -> None:
+    cache.check_record(arrays, RECORD)
+    if not np.all(arrays["mesh_stiffness"] > 0.0):
+        raise ValueError("mesh stiffness must be positive")
+
+
 def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
-    """Every input that changes an LTCA of ``case`` at ``positions`` positions."""
+    """Every case value that changes an LTCA of ``case`` at ``positions`` positions (the
+    code that computes it joins the key in :func:`fetch`)."""
     ltca_keys = {k: v for k, v in case.raw["ltca"].items() if k not in _FIT_KEYS}
     return {
-        "version": ALGORITHM_VERSION,
         "upstream": case.fingerprint("pair", "rack", "material", "bodies", "geometry", "fem"),
         "torque_Nm": case.raw["operating"]["pinion_torque_Nm"],
         "ltca": ltca_keys,
@@ -84,7 +97,9 @@ def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
 def fetch(case: Case, ctx: common.StageContext, positions: int | None = None) -> tuple[LTCAResult, str]:
     """(LTCA at ``positions`` (default [ltca] positions), "cache" | "computed")."""
     n = positions or case.ltca.positions
-    arrays, source = cache.fetch(ctx.cache, "ltca", cache_inputs(case, n), lambda: analyse(model(case, ctx), n).to_arrays())
+    arrays, source = cache.fetch(
+        ctx.cache, "ltca", cache_inputs(case, n), lambda: analyse(model(case, ctx), n).to_arrays(), code=__name__, validate=_validate,
+    )
     return LTCAResult.from_arrays(arrays), source
 
 

@@ -31,7 +31,7 @@ def add_run_options(parser: argparse.ArgumentParser) -> None:
 def report_failure(run: orchestrate.CaseRun) -> int:
     """Print a failed case's one-line error (bad input) or traceback; the exit code."""
     if run.input_error:
-        print(f"asymgear: error: {run.path}: {run.error}", file=sys.stderr)
+        print(f"asymgear: {'infeasible design' if run.limit else 'error'}: {run.path}: {run.error}", file=sys.stderr)
         return 2
     print(run.detail or run.error, file=sys.stderr)
     print(f"asymgear: {run.name}: {run.error}", file=sys.stderr)

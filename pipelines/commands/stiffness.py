@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from ltca.iso6336 import method_b
+from ltca.fourier import fit_error as fourier_fit_error
+from ltca.iso6336 import compare
 from ltca.result import LTCAResult, StiffnessFit
 from pipelines import cache
 from pipelines.commands import common
@@ -22,6 +23,20 @@ from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_json
+
+
+#: The arrays of a stiffness entry (:func:`pipelines.cache.check_record`): H harmonics.
+RECORD = {
+    "stiffness_mean": "f", "stiffness_cos": "f H", "stiffness_sin": "f H",
+    "transmission_error_mean": "f", "transmission_error_cos": "f H", "transmission_error_sin": "f H",
+    "tau_mesh_in": "f",
+}
+
+
+def _validate(arrays: dict[str, np.ndarray]) -> None:
+    cache.check_record(arrays, RECORD)
+    if not arrays["stiffness_mean"] > 0.0:
+        raise ValueError("mean mesh stiffness must be positive")
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
@@ -33,7 +48,7 @@ def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
         k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
         return StiffnessFit(k_fit, te_fit, res.tau_mesh_in).to_arrays()
 
-    arrays, source = cache.fetch(ctx.cache, "stiffness", inputs, compute)
+    arrays, source = cache.fetch(ctx.cache, "stiffness", inputs, compute, code=__name__, validate=_validate)
     return StiffnessFit.from_arrays(arrays), source
 
 
@@ -43,45 +58,29 @@ def result(case: Case, ctx: common.StageContext) -> StiffnessFit:
 
 
 def fit_error(fit: StiffnessFit, dense: LTCAResult) -> dict[str, float]:
-    """Error of the fit against a dense LTCA, relative to the dense mean."""
-    diff = fit.stiffness(dense.tau) - dense.mesh_stiffness
-    mean = float(dense.mesh_stiffness.mean())
+    """Error of the K_m fit against a dense LTCA (:func:`ltca.fourier.fit_error`), with the dense LTCA's figures."""
     return {
         "dense_positions": int(dense.tau.size),
-        "max_rel": float(np.abs(diff).max() / mean),
-        "rms_rel": float(np.sqrt(np.mean(diff**2)) / mean),
-        "mean_rel": float((fit.stiffness.mean - mean) / mean),
-        "dense_mean_N_per_m": mean,
+        **fourier_fit_error(fit.stiffness, dense.tau, dense.mesh_stiffness),
+        "dense_mean_N_per_m": float(dense.mesh_stiffness.mean()),
         "dense_peak_to_peak_N_per_m": float(np.ptp(dense.mesh_stiffness)),
     }
 
 
 def iso_comparison(case: Case, res: LTCAResult) -> dict[str, float]:
-    """ISO 6336-1 method B beside the LTCA: c' b against max K_s, c_gamma_alpha b against mean K_m."""
-    pair = geometry_stage.result(case)
-    p = pair.pinion
-    line_load = case.operating.pinion_torque / p.pitch_radius / p.face_width
-    iso = method_b(
-        p.teeth, pair.gear.teeth, case.rack.pinion_profile_shift_coefficient, case.rack.gear_profile_shift_coefficient,
-        p.helix_angle, p.base_helix_angle_drive, case.rack.pressure_angle_drive, case.rack.dedendum_coefficient,
-        pair.transverse_contact_ratio["drive"], p.face_width, line_load,
+    """ISO 6336-1 method B beside the LTCA, both in the transverse plane (:func:`ltca.iso6336.compare`)."""
+    return compare(
+        geometry_stage.result(case), case.operating.pinion_torque, float(res.mesh_stiffness.mean()), float(res.pair_stiffness.max()),
     )
-    mean = float(res.mesh_stiffness.mean())
-    single = float(res.pair_stiffness.max())
-    return {
-        "c_prime_N_per_mm_um": iso.single / 1e9,
-        "c_gamma_alpha_N_per_mm_um": iso.mesh / 1e9,
-        "single_N_per_m": iso.single_total,
-        "mesh_N_per_m": iso.mesh_total,
-        "ratio_mean_K_m_to_c_gamma_alpha": mean / iso.mesh_total,
-        "ratio_max_K_s_to_c_prime": single / iso.single_total,
-    }
 
 
 def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     """Fit, dense-LTCA fit error, ISO comparison; writes the JSON and the figure."""
     fit, source = fetch(case, ctx)
     res = ltca_stage.result(case, ctx)
+    if not math.isclose(fit.stiffness.mean, float(res.mesh_stiffness.mean()), rel_tol=1e-9):  # the fit's mean is the samples' mean
+        raise cache.CacheError(f"the stiffness fit (mean {fit.stiffness.mean:.6g} N/m) is not that of the LTCA "
+                               f"(mean {res.mesh_stiffness.mean():.6g} N/m); run `asymgear db clear --kind stiffness`")
     dense = ltca_stage.result(case, ctx, case.ltca.dense_positions)
     out = ltca_stage.summary(res, fit.stiffness, source)
     out["fit_error"] = fit_error(fit, dense)
@@ -102,7 +101,7 @@ def _run(args: argparse.Namespace) -> int:
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda out: (
         f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m; "
         f"fit vs {out['fit_error']['dense_positions']}-position LTCA: max {out['fit_error']['max_rel']:.2%}, "
-        f"rms {out['fit_error']['rms_rel']:.2%}; LTCA/ISO c_gamma {out['iso6336']['ratio_mean_K_m_to_c_gamma_alpha']:.3f}"
+        f"rms {out['fit_error']['rms_rel']:.2%}; transverse K_m / ISO c_gamma_alpha b {out['iso6336']['ratio_K_m_transverse_to_c_gamma_alpha']:.3f}"
     ))
 
 

@@ -1,0 +1,100 @@
+"""Which source files a stage's results depend on, and their digest.
+
+One mechanism serves both the cache keys (``pipelines.cache.fetch(..., code=MODULE)``) and
+the stage stamps of ``pipelines.orchestrate``: :func:`source_files` follows the ``import``
+statements (read with :mod:`ast`, nothing is imported; a dotted string that names a module
+counts, for lazy imports) from a module through every module of this repository it
+reaches, transitively, and :func:`code_digest` hashes those files.
+
+A stage therefore depends on the code it actually runs: the command module that builds its
+inputs, the stage packages it imports (``ltca`` pulls in the parts of ``geometry`` and
+``fem`` it uses) and the commands of the stages before it. An edit in ``ltca/`` changes the
+digest of the ltca, stiffness, impact and dynamics stages and not that of fem; an edit in
+``dynamics/`` changes none of the stages before dynamics. A new stage (its own package and
+command module) gets this by being imported, with nothing to declare.
+
+``skip`` leaves out plumbing whose change cannot change a computed array: the cache key
+passes :data:`PLUMBING` (case reading and validation, file writing, the cache itself; the
+case values they produce are in the key already). The stage stamps skip nothing, since the
+files a stage writes also depend on that plumbing.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+from functools import lru_cache
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Modules a cache key does not follow: they read, validate and write, they compute nothing.
+PLUMBING: frozenset[str] = frozenset({
+    "pipelines.cache", "pipelines.config", "pipelines.schema", "pipelines.io", "pipelines.commands.common",
+})
+
+
+def module_file(name: str) -> Path | None:
+    """The file of the dotted module ``name`` in this repository, or None (third-party, stdlib)."""
+    base = ROOT.joinpath(*name.split("."))
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _imports(path: Path, package: str) -> set[str]:
+    """Dotted names of the modules that ``path`` (a module of ``package``) imports, anywhere in
+    it; a dotted string naming a module counts too (lazy ``importlib.import_module("fem.compliance")``)."""
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_bytes(), str(path))):
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) and "." in node.value:
+            names.add(node.value)
+        elif isinstance(node, ast.Import):
+            names.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            parts = package.split(".")
+            base = ".".join(parts[: len(parts) - node.level + 1]) if node.level else ""
+            module = ".".join(p for p in (base, node.module or "") if p)
+            names.add(module)
+            names.update(f"{module}.{a.name}" for a in node.names)  # ``from pkg import module``
+    return names
+
+
+@lru_cache(maxsize=None)
+def source_files(module: str, skip: frozenset[str] = frozenset()) -> tuple[str, ...]:
+    """Repository-relative paths of ``module`` and every repository module it imports,
+    transitively (the packages' ``__init__`` included), except those in ``skip``; sorted."""
+    seen: dict[str, Path] = {}
+    todo = [module]
+    while todo:
+        name = todo.pop()
+        if name in seen or name in skip:
+            continue
+        path = module_file(name)
+        if path is None:
+            continue
+        seen[name] = path
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        parents = [".".join(name.split(".")[:i]) for i in range(1, name.count(".") + 1)]
+        todo.extend(parents + sorted(_imports(path, package)))
+    return tuple(sorted({str(p.relative_to(ROOT)) for p in seen.values()}))
+
+
+@lru_cache(maxsize=None)
+def file_digest(path: str) -> str:
+    """SHA-256 hex of the bytes of the repository file ``path`` (read once per process)."""
+    return hashlib.sha256((ROOT / path).read_bytes()).hexdigest()
+
+
+def digest(paths: tuple[str, ...]) -> str:
+    """SHA-256 hex over the names and contents of ``paths``."""
+    h = hashlib.sha256()
+    for path in paths:
+        h.update(f"{path}\0{file_digest(path)}\0".encode())
+    return h.hexdigest()
+
+
+def code_digest(module: str, skip: frozenset[str] = frozenset()) -> str:
+    """Digest of :func:`source_files` of ``module``: it changes when any code it runs changes."""
+    return digest(source_files(module, skip))
