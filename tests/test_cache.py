@@ -280,3 +280,90 @@ def test_unwritable_location_is_a_cache_error(tmp_path: Path) -> None:
         fetch(blocker / "c.sqlite", "k", {}, Counter())
     with pytest.raises(CacheError, match="folder, not a cache file"):
         fetch(tmp_path, "k", {}, Counter())
+
+
+def _rows(db: Path) -> list[tuple]:
+    with sqlite3.connect(db) as conn:
+        return conn.execute("SELECT key, blob, sha256 FROM entries ORDER BY key").fetchall()
+
+
+def test_swapped_blobs_are_refused_and_recomputed(tmp_path: Path) -> None:
+    """Two entries' blobs and checksums swapped (each a valid blob with its valid checksum):
+    neither is served under the other's key; each is recomputed."""
+    db = tmp_path / "c.sqlite"
+    fetch(db, "k", {"case": 25}, Counter(25.0))
+    fetch(db, "k", {"case": 30}, Counter(30.0))
+    (k1, b1, s1), (k2, b2, s2) = _rows(db)
+    with sqlite3.connect(db) as conn:
+        conn.execute("UPDATE entries SET blob=?, sha256=? WHERE key=?", (b2, s2, k1))
+        conn.execute("UPDATE entries SET blob=?, sha256=? WHERE key=?", (b1, s1, k2))
+    for k in (k1, k2):
+        with pytest.raises(CacheError, match="damaged"):
+            cache.load(db, k)
+    for seed in (25.0, 30.0):
+        compute = Counter(seed)
+        arrays, source = fetch(db, "k", {"case": int(seed)}, compute)
+        assert (source, compute.calls) == ("computed", 1)
+        _same(arrays, _arrays(seed))
+    assert fetch(db, "k", {"case": 25}, Counter())[1] == "cache"
+
+
+@pytest.mark.parametrize(
+    "column, value",
+    [("inputs", '{"case":30}'), ("meta", '{"arrays":{}}'), ("kind", "other"), ("key", "0" * 64)],
+)
+def test_tampered_columns_are_refused(tmp_path: Path, column: str, value: str) -> None:
+    db = tmp_path / "c.sqlite"
+    fetch(db, "k", {"case": 25}, Counter(25.0))
+    with sqlite3.connect(db) as conn:
+        conn.execute(f"UPDATE entries SET {column}=?", (value,))
+    key = _rows(db)[0][0]
+    with pytest.raises(CacheError, match="damaged"):
+        cache.load(db, key)
+    compute = Counter(25.0)
+    assert fetch(db, "k", {"case": 25}, compute)[1] == "computed" and compute.calls == 1
+
+
+def test_invalid_record_is_refused_by_its_kind(tmp_path: Path) -> None:
+    """A blob whose checksum, key and metadata are all right (stored so) but whose arrays are
+    not a valid record of the kind is never served: the kind's validate refuses it."""
+    db = tmp_path / "c.sqlite"
+    spec = {"tau": "f n", "k": "f n", "mean": "f"}
+    bad = {"tau": np.linspace(0, 1, 4), "k": np.array([1.0, np.nan, 1.0, 1.0]), "mean": np.array(1.0)}
+    fetch(db, "fit", {}, lambda: bad)  # stored without a validate
+    good = {"tau": np.linspace(0, 1, 4), "k": np.ones(4), "mean": np.array(1.0)}
+    arrays, source = fetch(db, "fit", {}, lambda: good, validate=lambda a: cache.check_record(a, spec))
+    assert source == "computed" and np.all(np.isfinite(arrays["k"]))
+    for wrong, message in [
+        ({**good, "k": np.ones(5)}, "length 5 along n"),
+        ({**good, "k": np.ones(4, int)}, "dtype"),
+        ({"tau": good["tau"], "mean": good["mean"]}, "missing"),
+        ({**good, "extra": np.ones(1)}, "unexpected"),
+        ({**good, "mean": np.ones(2)}, "dimensions"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            cache.check_record(wrong, spec)
+
+
+def test_read_only_cache_is_read_read_only(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A cache in a read-only folder serves its entries; what is computed then is not stored.
+    (As root, who ignores permissions, the folder is made read-only for ``os.access`` only.)"""
+    import os
+
+    folder = tmp_path / "ro"
+    db = folder / "c.sqlite"
+    fetch(db, "k", {"case": 25}, Counter(25.0))
+    if os.geteuid() == 0:
+        monkeypatch.setattr(os, "access", lambda path, mode: mode != os.W_OK)
+    for p in folder.iterdir():
+        p.chmod(0o444)
+    folder.chmod(0o555)
+    try:
+        arrays, source = fetch(db, "k", {"case": 25}, Counter())
+        assert source == "cache"
+        _same(arrays, _arrays(25.0))
+        compute = Counter(2.0)
+        assert fetch(db, "k", {"case": 99}, compute)[1] == "computed" and compute.calls == 1
+        assert len(cache.entries(db)) == 1
+    finally:
+        folder.chmod(0o755)

@@ -1,0 +1,118 @@
+"""Cache keys and stage stamps follow the source a stage runs: an edit in ltca/ changes the
+ltca, stiffness, impact and dynamics digests and not fem's; an edit in dynamics/ changes none
+of the stages before dynamics."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pipelines import cache, orchestrate, sources
+from pipelines.commands import fem, impact, ltca, stiffness
+from pipelines.config import load_case
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
+CACHED = {"fem": fem, "ltca": ltca, "stiffness": stiffness, "impact": impact}
+
+
+def _edited(monkeypatch: pytest.MonkeyPatch, path: str) -> None:
+    """Pretend the repository file ``path`` was edited (its digest changes)."""
+    original = sources.file_digest
+
+    def digest(p: str) -> str:
+        return "edited" if p == path else original(p)
+
+    monkeypatch.setattr(sources, "file_digest", digest)
+
+
+def _cache_digests() -> dict[str, str]:
+    return {name: sources.code_digest(m.__name__, sources.PLUMBING) for name, m in CACHED.items()}
+
+
+def _stamp_digests() -> dict[str, str]:
+    return {s.name: orchestrate.source_fingerprint(s) for s in orchestrate.STAGES}
+
+
+@pytest.mark.parametrize(
+    "path, changed",
+    [
+        ("ltca/solver.py", {"ltca", "stiffness", "impact"}),
+        ("ltca/impact.py", {"impact"}),
+        ("fem/compliance.py", {"fem", "ltca", "stiffness", "impact"}),
+        ("dynamics/model.py", set()),
+        ("pipelines/report.py", set()),
+        ("pipelines/schema.py", set()),  # plumbing: the case values it yields are in the key
+    ],
+)
+def test_cache_key_digest_follows_the_code_that_computes_the_entry(monkeypatch: pytest.MonkeyPatch, path: str, changed: set) -> None:
+    before = _cache_digests()
+    _edited(monkeypatch, path)
+    after = _cache_digests()
+    assert {n for n in CACHED if before[n] != after[n]} == changed
+
+
+@pytest.mark.parametrize(
+    "path, changed",
+    [
+        ("ltca/nearfield.py", {"ltca", "stiffness", "impact", "dynamics"}),
+        ("dynamics/simulate.py", {"dynamics"}),
+        ("geometry/pair.py", {"geometry", "mesh", "fem", "ltca", "stiffness", "impact", "dynamics"}),
+    ],
+)
+def test_stage_stamps_use_the_same_digest(monkeypatch: pytest.MonkeyPatch, path: str, changed: set) -> None:
+    before = _stamp_digests()
+    _edited(monkeypatch, path)
+    after = _stamp_digests()
+    assert {n for n in before if before[n] != after[n]} == changed
+
+
+def test_lazy_and_nested_imports_are_followed() -> None:
+    files = sources.source_files("pipelines.commands.ltca", sources.PLUMBING)
+    assert "geometry/pair.py" in files  # reached through geometry/__init__'s lazy import_module table
+    assert "pipelines/commands/fem.py" in files  # imported inside a function
+    assert not any(f.startswith(("dynamics/", "pipelines/cache", "pipelines/config")) for f in files)
+    assert "pipelines/config.py" in sources.source_files("pipelines.commands.ltca")  # stamps skip nothing
+
+
+def test_edited_source_recomputes_the_entry(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """End to end through ``ltca.fetch``: same case, edited ltca/ source -> a new key -> computed again."""
+    case = load_case(str(CASE))
+    calls = []
+
+    def analyse(model, n):  # a stand-in LTCA record, so no FE runs
+        calls.append(n)
+        return _FakeResult(n)
+
+    monkeypatch.setattr(ltca, "model", lambda case, ctx: None)
+    monkeypatch.setattr(ltca, "analyse", analyse)
+    monkeypatch.setattr(ltca, "LTCAResult", _FakeResult)
+    ctx = type("Ctx", (), {"cache": tmp_path / "c.sqlite"})()
+    assert ltca.fetch(case, ctx, 4)[1] == "computed"
+    assert ltca.fetch(case, ctx, 4)[1] == "cache"
+    _edited(monkeypatch, "dynamics/model.py")
+    assert ltca.fetch(case, ctx, 4)[1] == "cache"
+    _edited(monkeypatch, "ltca/solver.py")
+    assert ltca.fetch(case, ctx, 4)[1] == "computed"
+    assert calls == [4, 4]
+    assert len(cache.entries(ctx.cache)) == 2
+
+
+class _FakeResult:
+    def __init__(self, n: int) -> None:
+        self.n = n
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        n, k, m = self.n, 2, 3
+        f = {name: np.ones(n) for name in ("tau", "positions_rad", "te_unloaded", "te_loaded", "deformation", "mesh_stiffness", "complementarity")}
+        s = {name: np.array(1.0) for name in ("normal_force", "base_radius", "base_helix_angle", "base_pitch",
+                                             "transverse_contact_ratio", "overlap_ratio", "tau_mesh_in")}
+        nk = {name: np.ones((n, k)) for name in ("load_share", "pair_force", "pair_stiffness")}
+        nm = {name: np.full((n, m), np.nan) for name in ("point_s", "point_z", "point_length", "point_gap", "point_force", "point_pressure")}
+        return {**f, **s, **nk, **nm, "pair_engaged": np.ones((n, k), bool), "point_pair": np.zeros((n, m), int)}
+
+    @classmethod
+    def from_arrays(cls, arrays: dict[str, np.ndarray]) -> "_FakeResult":
+        return cls(arrays["tau"].size)
