@@ -38,6 +38,9 @@ from pipelines.orchestrate import CaseRun, CaseSpec
 from pipelines.schema import SCHEMA
 
 DEFAULT_AXIS = "rack.pressure_angle_drive_deg"
+#: Most values of one grid axis, and most variants of a study (each is a pipeline run).
+MAX_AXIS_POINTS = 1000
+MAX_VARIANTS = 10000
 
 
 @dataclass(frozen=True)
@@ -80,14 +83,19 @@ def _axis_values(file: str, key: str, spec: Any) -> list[Any]:
     if isinstance(spec, list):
         if not spec:
             raise CaseError(file, f"grid.{key}", "empty list")
+        if len(spec) > MAX_AXIS_POINTS:
+            raise CaseError(file, f"grid.{key}", f"{len(spec)} values; at most {MAX_AXIS_POINTS} per axis")
         return spec
     if isinstance(spec, dict) and set(spec) == {"start", "stop", "step"}:
         start, stop, step = (spec[k] for k in ("start", "stop", "step"))
-        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (start, stop, step)):
-            raise CaseError(file, f"grid.{key}", "start, stop and step must be numbers")
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in (start, stop, step)):
+            raise CaseError(file, f"grid.{key}", "start, stop and step must be finite numbers")
         if step <= 0 or stop < start:
             raise CaseError(file, f"grid.{key}", "needs step > 0 and stop >= start")
-        n = int(math.floor((stop - start) / step + 1e-9)) + 1
+        span = (stop - start) / step
+        if not span < MAX_AXIS_POINTS:
+            raise CaseError(file, f"grid.{key}", f"{span + 1:.3g} values; at most {MAX_AXIS_POINTS} per axis (raise step)")
+        n = int(math.floor(span + 1e-9)) + 1
         return [round(start + i * step, 10) for i in range(n)]
     raise CaseError(file, f"grid.{key}", "expected a list of values or {start, stop, step}")
 
@@ -131,6 +139,9 @@ def load_study(path: str | Path) -> Study:
         _check_key(file, "grid", key)
         axes.append((key, _axis_values(file, key, spec)))
     others = [k for k, _ in axes if k != axis]
+    count = len(cases) * math.prod(len(v) for _, v in axes)
+    if count > MAX_VARIANTS:
+        raise CaseError(file, "grid", f"{count} variants; at most {MAX_VARIANTS}")
     base = [str((p.parent / c).resolve()) if not Path(c).is_absolute() else c for c in cases]
     variants: list[CaseSpec] = []
     series: list[str] = []
@@ -218,7 +229,8 @@ def optimum(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     x = best["axis"]
     binds = "none: the minimum lies inside the feasible range"
     if x in (lo, hi):
-        beyond = [r for r in rows if r["limit"] and ((x == hi and r["axis"] > hi) or (x == lo and r["axis"] < lo))]
+        placed = [r for r in rows if r["limit"] and _number(r["axis"])]  # a failed variant may have no axis value
+        beyond = [r for r in placed if (x == hi and r["axis"] > hi) or (x == lo and r["axis"] < lo)]
         if beyond:
             nearest = min(beyond, key=lambda r: abs(r["axis"] - x))
             binds = f"{nearest['limit']} (first infeasible at {nearest['axis']:g}: {nearest['error']})"
@@ -233,7 +245,7 @@ def rows_of(study: Study, runs: Sequence[CaseRun]) -> list[dict[str, Any]]:
     for spec, series, run in zip(study.variants, study.series, runs):
         x = run.metrics.get("axis")
         if x is None:  # failed variants: the axis value from the overrides or the base file
-            x = next((float(o.split("=", 1)[1]) for o in spec.overrides if o.startswith(study.axis + "=")), None)
+            x = next((_value(o.split("=", 1)[1]) for o in spec.overrides if o.startswith(study.axis + "=")), None)
             if x is None:
                 x = _base_axis(spec.path, study.axis)
         rows.append({
@@ -242,6 +254,18 @@ def rows_of(study: Study, runs: Sequence[CaseRun]) -> list[dict[str, Any]]:
             "seconds": run.seconds, "metrics": {k: v for k, v in run.metrics.items() if k != "axis"},
         })
     return rows
+
+
+def _number(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def _value(literal: str) -> Any:
+    """A ``--set`` TOML literal's value, or None when it does not parse."""
+    try:
+        return tomllib.loads(f"v = {literal}")["v"]
+    except tomllib.TOMLDecodeError:
+        return None
 
 
 def _base_axis(path: str, axis: str) -> Any:
@@ -257,7 +281,8 @@ def by_series(rows: Sequence[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]
     groups: dict[str, list[dict[str, Any]]] = {}
     for r in rows:
         groups.setdefault(r["series"], []).append(r)
-    return {k: sorted(v, key=lambda r: (r["axis"] is None, r["axis"] or 0.0)) for k, v in groups.items()}
+    return {k: sorted(v, key=lambda r: (not _number(r["axis"]), r["axis"] if _number(r["axis"]) else 0.0, str(r["axis"])))
+            for k, v in groups.items()}
 
 
 def geometry_metrics(case: Case, pair: Any) -> dict[str, float]:

@@ -66,6 +66,14 @@ def test_case_list_without_grid(tmp_path: Path) -> None:
         ('[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = { start = 30.0, stop = 20.0, step = 1.0 }\n', "needs step > 0"),
         ('[study]\ncases = ["BASE"]\nspeed = 3\n', "study.speed: unknown key"),
         ('[study]\ncases = ["BASE"]\n[sweep]\n', "sweep: unknown section"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = { start = 20.0, stop = 30.0, step = nan }\n', "finite numbers"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = { start = nan, stop = 30.0, step = 1.0 }\n', "finite numbers"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = { start = 20.0, stop = inf, step = 1.0 }\n', "finite numbers"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = { start = "abc", stop = 30.0, step = 1.0 }\n', "finite numbers"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = { start = 20.0, stop = 30.0, step = 1e-12 }\n', "at most 1000 per axis"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = { start = 0.0, stop = 1e300, step = 1.0 }\n', "at most 1000 per axis"),
+        ('[study]\ncases = ["BASE"]\n[grid]\n"pair.pinion_teeth" = { start = 10, stop = 109, step = 1 }\n'
+         '"pair.gear_teeth" = { start = 10, stop = 209, step = 1 }\n', "20000 variants; at most 10000"),
     ],
 )
 def test_bad_study_file_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, needle: str) -> None:
