@@ -82,6 +82,18 @@ CLAIMS: dict[str, str] = {
 }
 
 
+#: Drive-side pressure angles (deg) of the cases each figure of the paper shows; a figure
+#: not listed shows every case.
+FIGURE_ANGLES: dict[str, tuple[float, ...]] = {
+    "Fig. 3": (20.0, 25.0),
+    "Figs. 4-5": (20.0, 25.0),
+    "Fig. 6": (25.0, 30.0, 35.0, 40.0),
+    "Figs. 7-9": (30.0, 35.0, 40.0),
+    "Fig. 10": (25.0, 30.0, 35.0, 40.0),
+    "Figs. 11-14": (25.0, 30.0, 35.0, 40.0),
+}
+
+
 def value(quantity: str, angle_deg: float, impact: bool = False) -> PaperValue | None:
     """The paper's value for a quantity at a drive pressure angle, or None when it gives none."""
     for v in VALUES:

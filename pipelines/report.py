@@ -285,6 +285,30 @@ def drive_angle_deg(case: Any) -> float:
     return float(case.raw["rack"]["pressure_angle_drive_deg"])
 
 
+#: Cases by label (unique; :func:`by_label`), in the order given.
+Cases = dict[str, Any]
+
+
+def by_label(cases: Sequence[Any]) -> Cases:
+    """``{label: case}``: the case's name, made unique with " (2)", " (3)", ... ."""
+    out: Cases = {}
+    for case in cases:
+        label, n = case.name, 1
+        while label in out:
+            n += 1
+            label = f"{case.name} ({n})"
+        out[label] = case
+    return out
+
+
+def shown(figure: str, cases: Cases) -> Cases:
+    """The cases a paper figure shows (:data:`pipelines.paper.FIGURE_ANGLES`), sorted by drive
+    angle; every case when the figure shows all or when none has one of its angles."""
+    angles = paper.FIGURE_ANGLES.get(figure)
+    chosen = {k: c for k, c in cases.items() if angles is None or any(abs(drive_angle_deg(c) - a) < 1e-9 for a in angles)}
+    return dict(sorted((chosen or cases).items(), key=lambda kc: drive_angle_deg(kc[1])))
+
+
 def _against_angle(title: str, ylabel: str, series: dict[str, tuple[list[float], list[float]]], refs: dict[str, tuple[list[float], list[float]]]) -> Figure:
     """Lines of ours and crosses of the paper's values against the drive pressure angle."""
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
@@ -303,17 +327,19 @@ def _paper_series(quantity: str, impact: bool = False, scale: float = 1.0) -> tu
     return [a for a, _ in refs], [v for _, v in refs]
 
 
-def table_3(cases: dict[float, Any], ctx: Any) -> str:
+def table_3(cases: Cases, ctx: Any) -> str:
     """Table 3: total and transverse contact ratio of the drive flank against the paper's."""
     from pipelines.commands import geometry as geometry_stage
     from pipelines.study import geometry_metrics
 
-    ours = {a: geometry_metrics(c, geometry_stage.result(c, ctx)) for a, c in sorted(cases.items())}
-    rows = [Row.of(f"{q.replace('_', ' ')}, {a:g} deg", q, a, m[q]) for q in ("total_contact_ratio", "transverse_contact_ratio") for a, m in ours.items()]
-    angles = list(ours)
+    chosen = shown("Table 3", cases)
+    ours = {k: geometry_metrics(c, geometry_stage.result(c, ctx)) for k, c in chosen.items()}
+    rows = [Row.of(f"{q.replace('_', ' ')}, {_label(chosen[k])}", q, drive_angle_deg(chosen[k]), m[q])
+            for q in ("total_contact_ratio", "transverse_contact_ratio") for k, m in ours.items()]
+    angles = [drive_angle_deg(c) for c in chosen.values()]
     fig = _against_angle(
         "Table 3: contact ratios (drive flank)", "contact ratio",
-        {q.replace("_", " "): (angles, [ours[a][q] for a in angles]) for q in ("total_contact_ratio", "transverse_contact_ratio")},
+        {q.replace("_", " "): (angles, [m[q] for m in ours.values()]) for q in ("total_contact_ratio", "transverse_contact_ratio")},
         {q.replace("_", " "): _paper_series(q) for q in ("total_contact_ratio", "transverse_contact_ratio")},
     )
     notes = [
@@ -321,7 +347,7 @@ def table_3(cases: dict[float, Any], ctx: Any) -> str:
         "pitch, total = transverse + overlap ratio b sin(beta) / (pi m_n).",
         "DESIGN.md: the paper's 20 and 25 deg rows follow from the stated geometry; its 30-40 deg transverse rows do not "
         "(the formula gives about 1.25, 1.19, 1.16). The geometry is not tuned to match.",
-        "Overlap ratio (ours): " + ", ".join(f"{a:g} deg {m['overlap_ratio']:.3f}" for a, m in ours.items()) + ".",
+        "Overlap ratio (ours): " + ", ".join(f"{_label(chosen[k])} {m['overlap_ratio']:.3f}" for k, m in ours.items()) + ".",
     ]
     return section("Table 3: contact ratios against the drive-side pressure angle", fig, table(rows), notes)
 
@@ -330,13 +356,17 @@ def table_3(cases: dict[float, Any], ctx: Any) -> str:
 STIFFNESS_PERIODS = 3
 
 
+def _symmetric(case: Any) -> bool:
+    return drive_angle_deg(case) == float(case.raw["rack"]["pressure_angle_coast_deg"])
+
+
 def _label(case: Any) -> str:
     a, c = drive_angle_deg(case), float(case.raw["rack"]["pressure_angle_coast_deg"])
-    return f"{a:g}/{c:g} deg" + (" (symmetric)" if a == c else "")
+    return f"{case.name} ({a:g}/{c:g} deg)"
 
 
-def _stiffness_figure(title: str, cases: dict[float, Any], ctx: Any) -> tuple[Figure, list[Row], dict[float, dict[str, float]]]:
-    """Fitted K_m(tau) of each case with its LTCA samples; rows of mean and peak-to-peak; metrics by angle."""
+def _stiffness_figure(title: str, cases: Cases, ctx: Any) -> tuple[Figure, list[Row], dict[str, dict[str, float]]]:
+    """Fitted K_m(tau) of each case with its LTCA samples; rows of mean and peak-to-peak; metrics by label."""
     import numpy as np
 
     from pipelines.commands import ltca as ltca_stage
@@ -346,13 +376,14 @@ def _stiffness_figure(title: str, cases: dict[float, Any], ctx: Any) -> tuple[Fi
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
     tau = np.linspace(0.0, STIFFNESS_PERIODS, 200 * STIFFNESS_PERIODS)
     rows, metrics = [], {}
-    for a, case in sorted(cases.items()):
+    for key, case in cases.items():
+        a = drive_angle_deg(case)
         fit = stiffness_stage.result(case, ctx)
         samples = ltca_stage.result(case, ctx)
         (line,) = ax.plot(tau, fit.stiffness(tau % 1.0), lw=1.2, label=_label(case))
         ts = np.concatenate([samples.tau + k for k in range(STIFFNESS_PERIODS)])
         ax.plot(ts, np.tile(samples.mesh_stiffness, STIFFNESS_PERIODS), "o", ms=3, color=line.get_color())
-        metrics[a] = m = stiffness_metrics(case, fit)
+        metrics[key] = m = stiffness_metrics(case, fit)
         rows.append(Row.of(f"mean stiffness, {_label(case)}", "mean_stiffness", a, m["mean_stiffness"]))
         rows.append(Row.of(f"peak-to-peak stiffness, {_label(case)}", "stiffness_fluctuation", a, m["stiffness_fluctuation"]))
     ax.set(xlabel="mesh phase tau (mesh periods)", ylabel="mesh stiffness K_m (N/m)", title=title)
@@ -364,40 +395,41 @@ def _stiffness_figure(title: str, cases: dict[float, Any], ctx: Any) -> tuple[Fi
 _FIT_NOTE = "Lines: the periodic (Fourier) fit the dynamics uses; dots: the LTCA positions it is fitted to."
 
 
-def iso_note(cases: dict[float, Any], ctx: Any) -> str:
-    """Independent check: mean K_m against ISO 6336-1 method B (c_gamma_alpha b), from the stiffness stage's JSON."""
+def iso_note(cases: Cases, ctx: Any) -> str:
+    """Independent check: transverse mean K_m cos^2(beta_b) against ISO 6336-1 method B
+    c_gamma_alpha b (both transverse), from the stiffness stage's JSON."""
     import json
 
     parts = []
-    for a, case in sorted(cases.items()):
+    for case in cases.values():
         iso = json.loads((ctx.stage_dir(case, "stiffness") / "stiffness.json").read_text(encoding="utf-8"))["iso6336"]
-        parts.append(f"{_label(case)}: {iso['mesh_N_per_m']:.3g} N/m, ours/ISO {iso['ratio_mean_K_m_to_c_gamma_alpha']:.2f}")
-    return "ISO 6336-1 method B mesh stiffness c_gamma_alpha b (independent of the FE): " + "; ".join(parts) + "."
+        parts.append(f"{_label(case)}: {iso['mesh_N_per_m']:.3g} N/m, ours/ISO {iso['ratio_K_m_transverse_to_c_gamma_alpha']:.2f}")
+    return ("ISO 6336-1 method B mesh stiffness c_gamma_alpha b (independent of the FE) beside our mean K_m cos^2(beta_b), "
+            "both in the transverse plane: " + "; ".join(parts) + ".")
 
 
-def fig_3(cases: dict[float, Any], ctx: Any) -> str:
-    """Fig. 3: K_m of the symmetric 20/20 and the asymmetric 25/20 pair."""
-    chosen = {a: c for a, c in cases.items() if a in (20.0, 25.0)}
-    if not chosen:
-        return ""
+def fig_3(cases: Cases, ctx: Any) -> str:
+    """Fig. 3: K_m of the symmetric and the asymmetric pair."""
+    chosen = shown("Fig. 3", cases)
     title = "Fig. 3: mesh stiffness, symmetric and asymmetric pair"
     fig, rows, m = _stiffness_figure(title, chosen, ctx)
     notes = [f"Paper: {paper.CLAIMS['Fig. 3']}.", _FIT_NOTE, iso_note(chosen, ctx)]
-    if len(m) == 2:
-        notes.append(f"Ours: mean 25/20 over 20/20 = {m[25.0]['mean_stiffness'] / m[20.0]['mean_stiffness']:.3f}, "
-                     f"peak-to-peak 25/20 over 20/20 = {m[25.0]['stiffness_fluctuation'] / m[20.0]['stiffness_fluctuation']:.3f} "
+    sym = [k for k, c in chosen.items() if _symmetric(c)]
+    asym = [k for k, c in chosen.items() if not _symmetric(c)]
+    if len(sym) == 1 and len(asym) == 1:
+        (s, a) = (m[sym[0]], m[asym[0]])
+        notes.append(f"Ours: mean {asym[0]} over {sym[0]} = {a['mean_stiffness'] / s['mean_stiffness']:.3f}, "
+                     f"peak-to-peak = {a['stiffness_fluctuation'] / s['stiffness_fluctuation']:.3f} "
                      "(the paper's claim: > 1 and < 1).")
     return section(title, fig, table(rows), notes)
 
 
-def fig_6(cases: dict[float, Any], ctx: Any) -> str:
-    """Fig. 6: K_m for drive pressure angles 25-40 deg."""
-    chosen = {a: c for a, c in cases.items() if a >= 25.0}
-    if not chosen:
-        return ""
+def fig_6(cases: Cases, ctx: Any) -> str:
+    """Fig. 6: K_m against the drive pressure angle."""
+    chosen = shown("Fig. 6", cases)
     title = "Fig. 6: mesh stiffness against the drive-side pressure angle"
     fig, rows, m = _stiffness_figure(title, chosen, ctx)
-    trend = ", ".join(f"{a:g} deg: {v['mean_stiffness']:.3g} / {v['stiffness_fluctuation']:.3g}" for a, v in sorted(m.items()))
+    trend = ", ".join(f"{_label(chosen[k])}: {v['mean_stiffness']:.3g} / {v['stiffness_fluctuation']:.3g}" for k, v in m.items())
     notes = [f"Paper: {paper.CLAIMS['Fig. 6']}.", f"Ours, mean / peak-to-peak (N/m): {trend}.", _FIT_NOTE, iso_note(chosen, ctx)]
     return section(title, fig, table(rows), notes)
 
@@ -422,13 +454,9 @@ class Motion:
 def motion(case: Any, ctx: Any, impact: bool) -> Motion:
     """The with- or without-impact run of ``case`` from ``<runs>/<case>/dynamics/``.
 
-    The stage stores no velocity of the run without impact: it is the finite-difference
-    derivative of the stored displacement, and that run's Poincare points are its samples at
-    the starts of the mesh periods.
+    Both runs come with the velocity and the Poincare points the dynamics stage computed.
     """
     import json
-
-    import numpy as np
 
     from pipelines.io import read_npz
 
@@ -438,14 +466,9 @@ def motion(case: Any, ctx: Any, impact: bool) -> Motion:
     period = 1.0 / summary["mesh_frequency_hz"]
     steady = summary if impact else summary["without_impact"]
     first = int(steady["settled_after_periods"])
-    if impact:
-        t, y, dy, force = data["t_s"], data["y_m"], data["dy_m_per_s"], data["force_N"]
-        poincare = data["poincare"][first:]
-    else:
-        t, y, force = data["t_without_impact_s"], data["y_without_impact_m"], data["force_without_impact_N"]
-        dy = np.gradient(y, t)
-        starts = t[0] + period * np.arange(first, int(round((t[-1] - t[0]) / period)))
-        poincare = np.column_stack([np.interp(starts, t, y), np.interp(starts, t, dy)])
+    run = "" if impact else "_without_impact"
+    t, y, dy, force = (data[f"{name}{run}_{unit}"] for name, unit in (("t", "s"), ("y", "m"), ("dy", "m_per_s"), ("force", "N")))
+    poincare = data[f"poincare{run}"][first:]
     t0 = t[0] + first * period
     keep = (t >= t0 - 1e-12 * period) & (t <= t0 + case.dynamics.history_periods * period)
     return Motion(t[keep], y[keep], dy[keep], force[keep], poincare, steady)
@@ -467,11 +490,8 @@ def _response_grid(title: str, motions: Sequence[tuple[str, Motion]]) -> Figure:
     return fig
 
 
-def _dynamics_section(title: str, cases: dict[float, Any], ctx: Any, impact: bool, claim_keys: Sequence[str]) -> str:
-    chosen = sorted(cases.items())
-    if not chosen:
-        return ""
-    motions = [(a, c, motion(c, ctx, impact)) for a, c in chosen]
+def _dynamics_section(title: str, cases: Cases, ctx: Any, impact: bool, claim_keys: Sequence[str]) -> str:
+    motions = [(drive_angle_deg(c), c, motion(c, ctx, impact)) for c in shown(claim_keys[0], cases).values()]
     rows = []
     for a, c, m in motions:
         rows.append(Row.of(f"peak-to-peak displacement, {_label(c)}", "pp_displacement", a, m.steady["displacement_pp_um"] * 1e-6, impact))
@@ -484,35 +504,30 @@ def _dynamics_section(title: str, cases: dict[float, Any], ctx: Any, impact: boo
     return section(title, fig, table(rows), notes)
 
 
-def fig_4_5(cases: dict[float, Any], ctx: Any) -> str:
+def fig_4_5(cases: Cases, ctx: Any) -> str:
     """Figs. 4-5: symmetric vs asymmetric pair, without impact."""
-    return _dynamics_section("Figs. 4-5: dynamic response, symmetric 20/20 and asymmetric 25/20 (no impact)",
-                             {a: c for a, c in cases.items() if a in (20.0, 25.0)}, ctx, False, ["Figs. 4-5"])
+    return _dynamics_section("Figs. 4-5: dynamic response, symmetric and asymmetric pair (no impact)", cases, ctx, False, ["Figs. 4-5"])
 
 
-def fig_7_9(cases: dict[float, Any], ctx: Any) -> str:
-    """Figs. 7-9: 30, 35, 40 deg without impact."""
-    return _dynamics_section("Figs. 7-9: dynamic response at 30, 35 and 40 deg (no impact)",
-                             {a: c for a, c in cases.items() if a in (30.0, 35.0, 40.0)}, ctx, False, ["Figs. 7-9"])
+def fig_7_9(cases: Cases, ctx: Any) -> str:
+    """Figs. 7-9: the steeper drive flanks without impact."""
+    return _dynamics_section("Figs. 7-9: dynamic response against the drive pressure angle (no impact)", cases, ctx, False, ["Figs. 7-9"])
 
 
-def fig_11_14(cases: dict[float, Any], ctx: Any) -> str:
-    """Figs. 11-14: 25-40 deg with the meshing-in impact."""
-    return _dynamics_section("Figs. 11-14: dynamic response with the meshing-in impact, 25-40 deg",
-                             {a: c for a, c in cases.items() if a >= 25.0}, ctx, True, ["Figs. 11-14"])
+def fig_11_14(cases: Cases, ctx: Any) -> str:
+    """Figs. 11-14: the asymmetric pairs with the meshing-in impact."""
+    return _dynamics_section("Figs. 11-14: dynamic response with the meshing-in impact", cases, ctx, True, ["Figs. 11-14"])
 
 
-def fig_10(cases: dict[float, Any], ctx: Any) -> str:
-    """Fig. 10: dynamic mesh load with impact, 25-40 deg; F_s against the paper's peak impact load."""
+def fig_10(cases: Cases, ctx: Any) -> str:
+    """Fig. 10: dynamic mesh load with impact; F_s against the paper's peak impact load."""
     from pipelines.commands import impact as impact_stage
 
-    chosen = sorted((a, c) for a, c in cases.items() if a >= 25.0)
-    if not chosen:
-        return ""
     title = "Fig. 10: dynamic mesh load with the meshing-in impact"
     fig, ax = plt.subplots(figsize=(8.0, 4.2))
     rows = []
-    for a, c in chosen:
+    for c in shown("Fig. 10", cases).values():
+        a = drive_angle_deg(c)
         m = motion(c, ctx, True)
         ax.plot((m.t - m.t[0]) * 1e3, m.force, lw=0.8, label=_label(c))
         rec = impact_stage.result(c, ctx)
@@ -527,31 +542,29 @@ def fig_10(cases: dict[float, Any], ctx: Any) -> str:
     return section(title, fig, table(rows), notes)
 
 
-def fig_15(cases: dict[float, Any], ctx: Any) -> str:
+def fig_15(cases: Cases, ctx: Any) -> str:
     """Fig. 15: vibration amplitude with and without impact against the drive pressure angle."""
-    chosen = sorted(cases.items())
-    if not chosen:
-        return ""
-    amp = {flag: [motion(c, ctx, flag).steady["displacement_pp_um"] for _, c in chosen] for flag in (False, True)}
-    angles = [a for a, _ in chosen]
+    chosen = list(shown("Fig. 15", cases).values())
+    amp = {flag: [motion(c, ctx, flag).steady["displacement_pp_um"] for c in chosen] for flag in (False, True)}
+    angles = [drive_angle_deg(c) for c in chosen]
     fig = _against_angle(
         "Fig. 15: vibration amplitude with and without meshing impact", "peak-to-peak displacement (um)",
         {"without impact": (angles, amp[False]), "with impact": (angles, amp[True])},
         {"without impact": _paper_series("pp_displacement", False, 1e6), "with impact": _paper_series("pp_displacement", True, 1e6)},
     )
-    rows = [Row.of(f"peak-to-peak, {'with' if flag else 'without'} impact, {a:g} deg", "pp_displacement", a, v * 1e-6, flag)
-            for flag in (False, True) for a, v in zip(angles, amp[flag])]
-    least = {flag: angles[min(range(len(angles)), key=amp[flag].__getitem__)] for flag in (False, True)}
-    gain = ", ".join(f"{a:g}: {w / wo:.2f}" for a, w, wo in zip(angles, amp[True], amp[False]) if wo > 0)
+    rows = [Row.of(f"peak-to-peak, {'with' if flag else 'without'} impact, {_label(c)}", "pp_displacement", a, v * 1e-6, flag)
+            for flag in (False, True) for c, a, v in zip(chosen, angles, amp[flag])]
+    least = {flag: _label(chosen[min(range(len(chosen)), key=amp[flag].__getitem__)]) for flag in (False, True)}
+    gain = ", ".join(f"{_label(c)}: {w / wo:.2f}" for c, w, wo in zip(chosen, amp[True], amp[False]) if wo > 0)
     notes = [f"Paper: {paper.CLAIMS['Fig. 15']}.",
-             f"Ours: least amplitude at {least[False]:g} deg without impact and {least[True]:g} deg with impact "
-             f"(among the cases run); with/without ratio by angle: {gain}."]
+             f"Ours: least amplitude for {least[False]} without impact and {least[True]} with impact "
+             f"(among the cases run); with/without ratio: {gain}."]
     return section("Fig. 15: vibration amplitude with and without the meshing-in impact", fig, table(rows), notes)
 
 
-#: Section builders of the paper report, in the paper's order: (cases by drive angle, ctx) -> HTML.
+#: Section builders of the paper report, in the paper's order: (cases by label, ctx) -> HTML.
 #: Each with the stages whose outputs it reads; it is built only when they all ran.
-PAPER_SECTIONS: tuple[tuple[Callable[[dict[float, Any], Any], str], tuple[str, ...]], ...] = (
+PAPER_SECTIONS: tuple[tuple[Callable[[Cases, Any], str], tuple[str, ...]], ...] = (
     (table_3, ("geometry",)),
     (fig_3, ("ltca", "stiffness")),
     (fig_4_5, ("dynamics",)),
@@ -570,7 +583,7 @@ def paper_report(cases: Sequence[Any], runs: Sequence[Any], ctx: Any) -> str:
     A section whose stages were not run is listed as not built; a section that fails shows
     its error and the others are still built.
     """
-    ok = {drive_angle_deg(c): c for c, r in zip(cases, runs) if r.ok}
+    ok = by_label([c for c, r in zip(cases, runs) if r.ok])
     ran = set.intersection(*({s.stage for s in r.stages} for r in runs if r.ok)) if ok else set()
     failed = [r for r in runs if not r.ok]
     intro = [

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +33,7 @@ def _write_dynamics(ctx: StageContext, case, pp_without: float, pp_with: float) 
     """A settled period-1 response: y = mean + A sin(w t + phase), as the dynamics stage stores it."""
     folder = ctx.stage_dir(case, "dynamics")
     t, y, dy = _harmonic(pp_with / 2, 40e-6, 0.3)
-    tw, yw, _ = _harmonic(pp_without / 2, 40e-6, 0.7)
+    tw, yw, dyw = _harmonic(pp_without / 2, 40e-6, 0.7)
     first = 5
     steady = {"displacement_pp_um": pp_with * 1e6, "poincare_spread_um": 0.0, "periodicity": "period-1",
               "settled_after_periods": first, "dynamic_load_max_N": 4000.0}
@@ -41,7 +42,8 @@ def _write_dynamics(ctx: StageContext, case, pp_without: float, pp_with: float) 
     atomic_write_json(folder / "summary.json", summary)
     atomic_write_npz(folder / "response.npz", {
         "t_s": t, "y_m": y, "dy_m_per_s": dy, "force_N": 4000 + 0 * t, "poincare": np.column_stack([y, dy])[:-1:STEPS],
-        "t_without_impact_s": tw, "y_without_impact_m": yw, "force_without_impact_N": 4000 + 0 * tw,
+        "t_without_impact_s": tw, "y_without_impact_m": yw, "dy_without_impact_m_per_s": dyw, "force_without_impact_N": 4000 + 0 * tw,
+        "poincare_without_impact": np.column_stack([yw, dyw])[:-1:STEPS],
     })
 
 
@@ -51,21 +53,21 @@ def setup(tmp_path: Path):
     cases = {a: load_case(ROOT / "cases" / f"paper_asymmetric_{a}.toml") for a in (25, 30)}
     _write_dynamics(ctx, cases[25], 0.5e-6, 1.0e-6)
     _write_dynamics(ctx, cases[30], 0.4e-6, 0.9e-6)
-    return ctx, {float(a): c for a, c in cases.items()}
+    return ctx, report.by_label(cases.values())
 
 
-def test_motion_without_impact_is_rebuilt_from_the_stored_displacement(setup) -> None:
+def test_motion_without_impact_is_the_stored_record(setup) -> None:
+    """Velocity and Poincare points come from the dynamics stage's record, not rebuilt."""
     ctx, cases = setup
-    m = report.motion(cases[25.0], ctx, impact=False)
-    # finite-difference velocity of a 64-step sinusoid: error ~ (2 pi / 64)^2 / 6 of the amplitude
+    m = report.motion(cases["paper_asymmetric_25"], ctx, impact=False)
     w = 2 * math.pi * F_MESH
     exact = 0.25e-6 * w * np.cos(w * m.t + 0.7)
-    assert np.max(np.abs(m.dy - exact)) < 3e-3 * 0.25e-6 * w
+    assert np.max(np.abs(m.dy - exact)) < 1e-12 * 0.25e-6 * w
     # Poincare points of a period-1 response: one point, y(0) = mean + A sin(phase)
     assert np.allclose(m.poincare[:, 0], 40e-6 + 0.25e-6 * math.sin(0.7), atol=1e-15)
     assert m.poincare.shape[0] == PERIODS - 5
     # the shown window: history_periods periods from the settled period
-    shown = cases[25.0].dynamics.history_periods
+    shown = cases["paper_asymmetric_25"].dynamics.history_periods
     assert m.t[-1] - m.t[0] == pytest.approx(shown / F_MESH)
     assert m.t[0] == pytest.approx(5 / F_MESH)
 
@@ -76,9 +78,9 @@ def test_fig_15_table_puts_ours_beside_the_paper(setup) -> None:
     rows = re.findall(r"<tr><td[^>]*>([^<]*)</td><td>um</td><td>([^<]*)</td><td>([^<]*)</td><td>([^<]*)</td>", text)
     by = {r[0]: r[1:] for r in rows}
     paper_25 = paper.value("pp_displacement", 25, True).value
-    assert by["peak-to-peak, with impact, 25 deg"] == (f"{paper_25 * 1e6:.4g}", "1", f"{1.0 / (paper_25 * 1e6):.4g}")
-    assert by["peak-to-peak, without impact, 30 deg"] == (f"{0.81:.4g}", "0.4", f"{0.4 / 0.81:.4g}")
-    assert "least amplitude at 30 deg without impact and 30 deg with impact" in text
+    assert by["peak-to-peak, with impact, paper_asymmetric_25 (25/20 deg)"] == (f"{paper_25 * 1e6:.4g}", "1", f"{1.0 / (paper_25 * 1e6):.4g}")
+    assert by["peak-to-peak, without impact, paper_asymmetric_30 (30/20 deg)"] == (f"{0.81:.4g}", "0.4", f"{0.4 / 0.81:.4g}")
+    assert "least amplitude for paper_asymmetric_30 (30/20 deg) without impact and paper_asymmetric_30 (30/20 deg) with impact" in text
     assert "data:image/png;base64," in text
 
 
@@ -97,3 +99,28 @@ def test_every_paper_value_has_a_source_and_a_known_quantity() -> None:
         assert v.quantity in paper.QUANTITIES and v.source
         assert paper.value(v.quantity, v.angle_deg, v.impact) is v
     assert json.dumps(paper.CLAIMS)
+
+
+def test_report_builds_from_any_set_of_cases(tmp_path: Path) -> None:
+    """A user's case list: angles the paper never shows, and two cases of the same angle
+    (other torque): every case appears under its own label, none overwrites another."""
+    ctx = StageContext(tmp_path, tmp_path / "c.sqlite")
+    base = ROOT / "cases" / "paper_asymmetric_25.toml"
+    cases = [
+        load_case(base, ["rack.pressure_angle_drive_deg=27.5"]),
+        load_case(base, ["rack.pressure_angle_drive_deg=32.5"]),
+        load_case(base, ["rack.pressure_angle_drive_deg=32.5", "operating.pinion_torque_Nm=200"]),
+    ]
+    cases = [replace(c, name=n) for c, n in zip(cases, ("a27", "b32", "b32"))]
+    labelled = report.by_label(cases)
+    assert list(labelled) == ["a27", "b32", "b32 (2)"]
+    for (key, case), pp in zip(labelled.items(), (0.5e-6, 0.6e-6, 0.7e-6)):
+        _write_dynamics(ctx, replace(case, name=key), pp, 2 * pp)
+    labelled = {k: replace(c, name=k) for k, c in labelled.items()}
+    runs = [CaseRun(k, c.path, tuple(StageRun(s, "ran", 0.1) for s in ("dynamics",))) for k, c in labelled.items()]
+    text = report.paper_report(list(labelled.values()), runs, ctx)
+    for section in ("Figs. 4-5", "Figs. 7-9", "Figs. 11-14", "Fig. 15"):
+        assert section in text and f"{section}: not built" not in text
+    for label in ("a27 (27.5/20 deg)", "b32 (32.5/20 deg)", "b32 (2) (32.5/20 deg)"):
+        assert f"peak-to-peak, without impact, {label}" in text
+    assert "least amplitude for a27 (27.5/20 deg) without impact" in text
