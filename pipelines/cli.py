@@ -20,6 +20,7 @@ import pkgutil  # noqa: E402
 import sys  # noqa: E402
 from typing import Sequence  # noqa: E402
 
+from asymgear import __version__  # noqa: E402
 from geometry.errors import GearError  # noqa: E402
 from pipelines import commands  # noqa: E402
 from pipelines.cache import CacheError  # noqa: E402
@@ -40,6 +41,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         description="Asymmetric helical gear pairs: geometry, FE compliance, LTCA, mesh stiffness, "
         "meshing-in impact and nonlinear dynamics.",
     )
+    parser.add_argument("--version", action="version", version=f"asymgear {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in [only] if only else command_names():
         importlib.import_module(f"pipelines.commands.{name}").register(sub)
