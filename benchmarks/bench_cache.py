@@ -1,9 +1,12 @@
 """Stiffness database: hit and store times against plain .npz files, and a warm ``asymgear stiffness``.
 
-Run: .venv/bin/python benchmarks/bench_cache.py [--fe]
+Run: .venv/bin/python benchmarks/bench_cache.py [--fe] [--baseline OLD_CACHE_PY] [--no-warm]
 
 1. fetch() of a compliance-sized entry (5 x 600 x 600 float64, 14 MB) and of a small one,
-   side by side with np.savez / np.load of the same arrays to a file (the baseline).
+   side by side with np.savez / np.load of the same arrays to a file (the baseline). Keyed
+   with ``code=`` (the source digest) and checked with a ``validate`` of the kind, as the
+   stages call it. With ``--baseline`` (e.g. ``git show OLD:pipelines/cache.py > /tmp/old.py``)
+   the same store and hit of that older cache module run beside it, in the same process.
 2. Wall time of a warm ``asymgear stiffness`` of the paper 25/20 case in a fresh process
    (target <= 2 s), beside ``asymgear db list`` (the CLI's start-up alone). The cache is
    filled first; without --fe the FE compliance is replaced by ltca.synthetic (the warm
@@ -35,20 +38,39 @@ def _median(f, repeat: int = REPEAT) -> float:
     return median_time(f, repeat)[0]
 
 
-def storage(folder: Path) -> None:
+def _baseline(path: str | None):
+    """The cache module at ``path`` (an older pipelines/cache.py), or None."""
+    if path is None:
+        return None
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("baseline_cache", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def storage(folder: Path, old) -> None:
     rng = np.random.default_rng(0)
-    for label, arrays in [
-        ("compliance 14 MB", {"matrix": rng.random((5, 600, 600)), "axial": rng.random(20)}),
-        ("fit 1 kB", {"mean": np.array(7e8), "cos": rng.random(8), "sin": rng.random(8)}),
+    for label, arrays, record in [
+        ("compliance 14 MB", {"matrix": rng.random((5, 600, 600)), "axial": rng.random(20)}, {"matrix": "f o P P", "axial": "f z"}),
+        ("fit 1 kB", {"mean": np.array(7e8), "cos": rng.random(8), "sin": rng.random(8)}, {"mean": "f", "cos": "f H", "sin": "f H"}),
     ]:
         db, npz = folder / f"{label[:4]}.sqlite", folder / f"{label[:4]}.npz"
         counter = iter(range(10**9))
-        store = _median(lambda: cache.fetch(db, "bench", {"i": next(counter)}, lambda: arrays))
-        hit = _median(lambda: cache.fetch(db, "bench", {"i": 0}, lambda: arrays))
+        keyed = {"code": "pipelines.commands.fem", "validate": lambda a, r=record: cache.check_record(a, r)}
+        store = _median(lambda: cache.fetch(db, "bench", {"i": next(counter)}, lambda: arrays, **keyed))
+        hit = _median(lambda: cache.fetch(db, "bench", {"i": 0}, lambda: arrays, **keyed))
         write = _median(lambda: npz.write_bytes(npz_bytes(arrays)))
         read = _median(lambda: read_npz(npz.read_bytes()))
         print(f"{label:17s}  cache store {store * 1e3:8.2f} ms  (npz write {write * 1e3:7.2f} ms, x{store / write:5.2f})   "
               f"cache hit {hit * 1e3:7.2f} ms  (npz read {read * 1e3:6.2f} ms, x{hit / read:5.2f})")
+        if old is not None:
+            db_old = folder / f"{label[:4]}-old.sqlite"
+            store_old = _median(lambda: old.fetch(db_old, "bench", {"i": next(counter)}, lambda: arrays))
+            hit_old = _median(lambda: old.fetch(db_old, "bench", {"i": 0}, lambda: arrays))
+            print(f"{'':17s}  baseline store {store_old * 1e3:8.2f} ms (new/old x{store / store_old:5.2f})   "
+                  f"baseline hit {hit_old * 1e3:7.2f} ms (new/old x{hit / hit_old:5.2f})")
 
 
 _FILL = """
@@ -91,8 +113,10 @@ def warm_stiffness(folder: Path, fe: bool) -> None:
 def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        storage(folder)
-        warm_stiffness(folder, "--fe" in sys.argv)
+        args = sys.argv[1:]
+        storage(folder, _baseline(args[args.index("--baseline") + 1] if "--baseline" in args else None))
+        if "--no-warm" not in args:
+            warm_stiffness(folder, "--fe" in args)
 
 
 if __name__ == "__main__":

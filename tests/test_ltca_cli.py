@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import math
+import sqlite3
 from pathlib import Path
 
 import numpy as np
@@ -11,12 +13,13 @@ import pytest
 from ltca.plane import plane_of_action
 from ltca.result import StiffnessFit
 from ltca.synthetic import exponential_compliance
-from pipelines import cli
+from pipelines import cache, cli
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
 from pipelines.commands import stiffness as stiffness_stage
 from pipelines.config import load_case
+from pipelines.io import npz_bytes, read_npz
 
 CASE = "cases/paper_symmetric_20.toml"
 KEYS = {"mean_N_per_m", "peak_to_peak_N_per_m", "positions_rad", "K_m_N_per_m", "load_share", "fourier",
@@ -67,6 +70,24 @@ def test_ltca_and_stiffness_commands(tmp_path: Path, capsys: pytest.CaptureFixtu
     fit = stiffness_stage.result(case, ctx)
     assert isinstance(fit, StiffnessFit) and fit.tau_mesh_in == 0.0
     assert fit.stiffness.mean == pytest.approx(st["fourier"]["mean"])
+
+    # ISO like for like: the LTCA's normal K_m turned transverse, K_m cos^2(beta_b), against c_gamma_alpha b
+    iso, beta_b = st["iso6336"], geometry_stage.result(case).pinion.base_helix_angle_drive
+    assert iso["K_m_transverse_N_per_m"] == pytest.approx(st["mean_N_per_m"] * math.cos(beta_b) ** 2, rel=1e-12)
+    assert iso["ratio_K_m_transverse_to_c_gamma_alpha"] == pytest.approx(iso["K_m_transverse_N_per_m"] / iso["mesh_N_per_m"], rel=1e-12)
+    assert iso["mesh_N_per_m"] == pytest.approx(iso["c_gamma_alpha_N_per_mm_um"] * 1e9 * case.pair.face_width, rel=1e-12)
+
+    # a stiffness entry whose fit is not that of the LTCA it sits beside (valid checksum, right key) is refused
+    with sqlite3.connect(tmp_path / "c.sqlite") as conn:
+        key, kind, inputs, meta, blob = conn.execute("SELECT key, kind, inputs, meta, blob FROM entries WHERE kind='stiffness'").fetchone()
+        arrays = read_npz(bytes(blob))
+        arrays["stiffness_mean"] = arrays["stiffness_mean"] * 1.03
+        forged = npz_bytes(arrays)
+        conn.execute("UPDATE entries SET blob=?, sha256=? WHERE key=?", (forged, cache.checksum(key, kind, inputs, meta, forged), key))
+    capsys.readouterr()
+    assert cli.main(["stiffness", *common_args, *fast]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "is not that of the LTCA" in err[0]
 
 
 def test_bad_key_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:

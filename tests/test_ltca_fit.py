@@ -69,3 +69,34 @@ def test_iso_helical_and_pressure_angle_trends() -> None:
     steep = method_b(26, 75, 0, 0, 0.0, 0.0, math.radians(25), 1.25, 1.55, 30e-3, 1.2e5)
     assert helical.single < spur.single  # cos(beta) outweighs the larger virtual tooth numbers
     assert steep.single == pytest.approx(spur.single * 1.1)  # C_B pressure-angle term
+
+
+def test_fit_error_against_samples() -> None:
+    """Near zero for samples the fit resolves (the spline-Fourier fit is 4th order, 1e-5 here);
+    a uniform offset d of the samples shows as d / mean in every measure."""
+    from ltca.fourier import fit_error
+
+    tau = np.arange(16) / 16
+    values = 5e8 + 2e7 * np.cos(2 * np.pi * tau) + 1e7 * np.sin(4 * np.pi * tau)
+    fit = fit_periodic(tau, values, 3)
+    exact = fit_error(fit, tau, values)
+    assert max(abs(v) for v in exact.values()) < 3e-5
+    shifted = fit_error(fit, tau, values + 1e7)
+    mean = values.mean() + 1e7
+    assert shifted["max_rel"] == pytest.approx(1e7 / mean, abs=3e-5) and shifted["rms_rel"] == pytest.approx(1e7 / mean, abs=3e-5)
+    assert shifted["mean_rel"] == pytest.approx(-1e7 / mean, abs=1e-12)
+
+
+def test_normal_force_and_transverse_stiffness_closed_forms() -> None:
+    """F_n = T / (r_b cos beta_b); the transverse stiffness of a normal K is K cos^2(beta_b):
+    transverse force F_n cos(beta_b) over transverse approach delta_n / cos(beta_b)."""
+    from ltca.iso6336 import line_load, transverse
+    from ltca.plane import normal_force
+
+    beta_b = math.radians(17.0)
+    f_n = normal_force(100.0, 0.03, beta_b)
+    assert f_n * 0.03 * math.cos(beta_b) == pytest.approx(100.0)
+    k_n, delta_n = 5e8, f_n / 5e8
+    assert transverse(k_n, beta_b) == pytest.approx((f_n * math.cos(beta_b)) / (delta_n / math.cos(beta_b)))
+    assert transverse(k_n, 0.0) == k_n
+    assert line_load(100.0, 0.03, 0.02) == pytest.approx(100.0 / 0.03 / 0.02)
