@@ -15,6 +15,7 @@ Run: .venv/bin/python benchmarks/bench_cache.py [--fe] [--baseline OLD_CACHE_PY]
 
 from __future__ import annotations
 
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -46,6 +47,7 @@ def _baseline(path: str | None):
 
     spec = importlib.util.spec_from_file_location("baseline_cache", path)
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up there
     spec.loader.exec_module(module)
     return module
 
@@ -65,12 +67,20 @@ def storage(folder: Path, old) -> None:
         read = _median(lambda: read_npz(npz.read_bytes()))
         print(f"{label:17s}  cache store {store * 1e3:8.2f} ms  (npz write {write * 1e3:7.2f} ms, x{store / write:5.2f})   "
               f"cache hit {hit * 1e3:7.2f} ms  (npz read {read * 1e3:6.2f} ms, x{hit / read:5.2f})")
-        if old is not None:
+        if old is not None:  # new and old alternate call by call, so the machine's load hits both alike
             db_old = folder / f"{label[:4]}-old.sqlite"
-            store_old = _median(lambda: old.fetch(db_old, "bench", {"i": next(counter)}, lambda: arrays))
-            hit_old = _median(lambda: old.fetch(db_old, "bench", {"i": 0}, lambda: arrays))
-            print(f"{'':17s}  baseline store {store_old * 1e3:8.2f} ms (new/old x{store / store_old:5.2f})   "
-                  f"baseline hit {hit_old * 1e3:7.2f} ms (new/old x{hit / hit_old:5.2f})")
+            pairs = {
+                "store": (lambda: cache.fetch(db, "bench", {"i": next(counter)}, lambda: arrays, **keyed),
+                          lambda: old.fetch(db_old, "bench", {"i": next(counter)}, lambda: arrays)),
+                "hit": (lambda: cache.fetch(db, "bench", {"i": 0}, lambda: arrays, **keyed),
+                        lambda: old.fetch(db_old, "bench", {"i": 0}, lambda: arrays)),
+            }
+            old.fetch(db_old, "bench", {"i": 0}, lambda: arrays)
+            for what, (new_fn, old_fn) in pairs.items():
+                times = [(median_time(new_fn, 1)[0], median_time(old_fn, 1)[0]) for _ in range(3 * REPEAT)]
+                t_new, t_old = (statistics.median(t[k] for t in times) for k in (0, 1))
+                print(f"{'':17s}  {what:5s} new {t_new * 1e3:8.2f} ms, baseline {t_old * 1e3:8.2f} ms: new/old x{t_new / t_old:5.2f} "
+                      f"(medians of {3 * REPEAT} alternating calls)")
 
 
 _FILL = """
@@ -117,6 +127,9 @@ def main() -> None:
         storage(folder, _baseline(args[args.index("--baseline") + 1] if "--baseline" in args else None))
         if "--no-warm" not in args:
             warm_stiffness(folder, "--fe" in args)
+    import resource
+
+    print(f"peak memory of this process: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB")
 
 
 if __name__ == "__main__":
