@@ -2,8 +2,8 @@
 
 One mechanism serves both the cache keys (``pipelines.cache.fetch(..., code=MODULE)``) and
 the stage stamps of ``pipelines.orchestrate``: :func:`source_files` follows the ``import``
-statements (read with :mod:`ast`, nothing is imported; a dotted string that names a module
-counts, for lazy imports) from a module through every module of this repository it
+statements (read as text, nothing is imported; a dotted string that names a module counts,
+for lazy imports) from a module through every module of this repository it
 reaches, transitively, and :func:`code_digest` hashes those files.
 
 A stage therefore depends on the code it actually runs: the command module that builds its
@@ -21,8 +21,8 @@ files a stage writes also depend on that plumbing.
 
 from __future__ import annotations
 
-import ast
 import hashlib
+import re
 from functools import lru_cache
 from pathlib import Path
 
@@ -43,22 +43,27 @@ def module_file(name: str) -> Path | None:
     return None
 
 
-def _imports(path: Path, package: str) -> set[str]:
+_FROM = re.compile(r"^[ \t]*from[ \t]+(\.*)([\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n#]*)", re.M)
+_IMPORT = re.compile(r"^[ \t]*import[ \t]+([^\n#]*)", re.M)
+_DOTTED = re.compile(r"""["']([A-Za-z_]\w*(?:\.[A-Za-z_]\w*)+)["']""")
+
+
+@lru_cache(maxsize=None)
+def _imports(path: Path, package: str) -> frozenset[str]:
     """Dotted names of the modules that ``path`` (a module of ``package``) imports, anywhere in
-    it; a dotted string naming a module counts too (lazy ``importlib.import_module("fem.compliance")``)."""
-    names: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_bytes(), str(path))):
-        if isinstance(node, ast.Constant) and isinstance(node.value, str) and "." in node.value:
-            names.add(node.value)
-        elif isinstance(node, ast.Import):
-            names.update(a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom):
+    it (function bodies too); a dotted string naming a module counts too (lazy
+    ``importlib.import_module("fem.compliance")``). Read with regular expressions, not
+    imported; a name that is no module of the repository is dropped later."""
+    text = path.read_text(encoding="utf-8")
+    names = {m.split(" as ")[0].strip() for line in _IMPORT.findall(text) for m in line.split(",")}
+    for dots, module, what in _FROM.findall(text):
+        if dots:
             parts = package.split(".")
-            base = ".".join(parts[: len(parts) - node.level + 1]) if node.level else ""
-            module = ".".join(p for p in (base, node.module or "") if p)
-            names.add(module)
-            names.update(f"{module}.{a.name}" for a in node.names)  # ``from pkg import module``
-    return names
+            module = ".".join(p for p in (".".join(parts[: len(parts) - len(dots) + 1]), module) if p)
+        names.add(module)
+        names.update(f"{module}.{n.split(' as ')[0].strip()}" for n in what.strip("()").replace("\n", ",").split(","))
+    names.update(_DOTTED.findall(text))
+    return frozenset(n for n in names if n)
 
 
 @lru_cache(maxsize=None)
