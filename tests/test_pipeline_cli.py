@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from geometry.errors import ConvergenceError, GeometricLimitError, InputError
 from pipelines import orchestrate, study
 from pipelines.cli import main
 
@@ -131,3 +132,23 @@ cases = ["{CASE}", "{tmp_path / 'missing.toml'}"]
     assert any("no such case file" in r["error"] for r in bad) and any("abc" in r["error"] for r in bad)
     assert (out / "study.html").read_text().count("<html") == 1
     assert (out / "study.csv").read_text().count("\n") == 7
+
+
+@pytest.mark.parametrize(
+    "error, prefix",
+    [
+        (InputError("ltca.positions", "must be >= 1"), "asymgear: error: "),
+        (GeometricLimitError("rack.pressure_angle_drive_deg", "total contact ratio 0.9 < 1", "contact_ratio"), "asymgear: infeasible design: "),
+        (ConvergenceError("ltca.solver", "near-field iteration did not converge"), "asymgear: did not converge: "),
+    ],
+)
+def test_each_error_type_is_one_line_exit_2(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], error, prefix) -> None:
+    from pipelines.commands import check
+
+    def fail(*args, **kwargs):
+        raise error
+
+    monkeypatch.setattr(check, "result", fail)
+    assert main(["check", CASE]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"{prefix}{CASE}: {error.field}: {error.reason}")
