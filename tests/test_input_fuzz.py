@@ -1,7 +1,7 @@
 """Every case-file key and every CLI option, fed bad, odd and edge values.
 
 Each input must end in exit 0 (a valid value) or exit 2 with one line on stderr
-(``asymgear: error: ...``): never a traceback, never a hang (an alarm turns one into a
+(``asymgear: error: ...``, or ``infeasible design`` / ``did not converge``): never a traceback, never a hang (an alarm turns one into a
 failure), never a nonsense value accepted. Values outside a key's declared range must be
 refused; the declared ranges themselves are what ``asymgear keys`` shows.
 """
@@ -25,6 +25,8 @@ from test_dynamics_cli import synthetic  # noqa: F401 - the fixture: stiffness a
 CASE = str(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
 #: Sections whose keys `check` reads (the rest are validated by the loader alone here).
 CHECKED = {"pair", "rack", "material", "operating", "bodies", "geometry"}
+#: The one-line error's openings: bad input, an infeasible design, a non-converged iteration.
+ONE_LINE = ("asymgear: error: ", "asymgear: infeasible design: ", "asymgear: did not converge: ")
 #: Values no numeric key may accept (TOML literals).
 ALWAYS_BAD_NUMBER = ["nan", "inf", "-inf", "1e309", "9" * 400, "-" + "9" * 400, "9" * 5000, '"abc"', "true", "{ a = 1 }", "1979-05-27"]
 #: Values that are fine for some keys and not for others.
@@ -102,7 +104,7 @@ def alarm() -> Iterator[None]:
 def _one_line_or_ok(code: int, err: str) -> None:
     assert code in (0, 2), code
     if code == 2:
-        assert err.startswith("asymgear: error: ") and err.count("\n") == 1, err
+        assert err.startswith(ONE_LINE) and err.count("\n") == 1, err
     else:
         assert err == "", err
 
@@ -156,7 +158,7 @@ def test_cli_option_ranges_refused_in_one_line(argv: list[str], tmp_path: Path, 
     code = main([*argv, "--runs", str(tmp_path / "runs")] if len(argv) > 1 and argv[0] not in ("db",) else argv)
     err = capsys.readouterr().err
     assert code == 2, err
-    assert err.startswith("asymgear: error: ") and err.count("\n") == 1, err
+    assert err.startswith(ONE_LINE) and err.count("\n") == 1, err
 
 
 def test_file_system_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -166,7 +168,7 @@ def test_file_system_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureF
                  ["check", str(a_file)]):
         assert main(argv) == 2
         err = capsys.readouterr().err
-        assert err.startswith("asymgear: error: ") and err.count("\n") == 1, err
+        assert err.startswith(ONE_LINE) and err.count("\n") == 1, err
 
 
 def test_broken_pipe_ends_quietly(capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
