@@ -20,8 +20,10 @@ from matplotlib.figure import Figure
 
 from dynamics import analysis, plots
 from dynamics.discretize import Numerics
-from dynamics.model import DOF_NAMES, GearPair, Impact, System, model_parameters, modes, reduce
+from dynamics.impact import from_result
+from dynamics.model import DOF_NAMES, GearPair, System, model_parameters, modes, reduce
 from dynamics.simulate import Response, simulate
+from dynamics.stability import floquet_max
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import impact as impact_stage
@@ -41,10 +43,7 @@ def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
     geo = geometry_stage.result(case, ctx)
     fit = stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
-    imp = None
-    if dyn.impact:
-        r = impact_stage.result(case, ctx)
-        imp = Impact(force=r.impact_force, duration=r.impact_duration, tau=r.tau % 1.0, speed=r.pinion_speed)
+    imp = from_result(impact_stage.result(case, ctx)) if dyn.impact else None
     return GearPair(
         pinion_teeth=geo.pinion.teeth,
         mass=(geo.pinion.mass, geo.gear.mass),
@@ -62,6 +61,7 @@ def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
         torque=case.operating.pinion_torque,
         stiffness=fit.stiffness,
         transmission_error=fit.transmission_error if dyn.te_excitation else None,
+        tangent_stiffness=fit.tangent,
         backlash=dyn.backlash,
         installation_error=(*dyn.pinion_installation_error, *dyn.gear_installation_error),
         impact=imp,
@@ -110,9 +110,11 @@ def in_units(m: dict[str, Any]) -> dict[str, Any]:
         "dynamic_load_min_N": m["dynamic_load_min"],
         "displacement_min_um": m["displacement_min"] * 1e6,
         "contact_loss": m["contact_loss"],
+        "contact_loss_periods": m["contact_loss_periods"],
         "periodicity": m["periodicity"],
         "settled_after_periods": m["settled_after_periods"],
         "settled": m["settled"],
+        "stability": m["stability"],
     }
 
 
@@ -132,7 +134,8 @@ class DynamicsResult:
 
 def _steady(case: Case, system: System, r: Response) -> dict[str, Any]:
     d = case.dynamics
-    return analysis.steady(r.poincare, r.stats, r.period, system.static_load, d.settling_tolerance, d.periodicity_tolerance)
+    return analysis.steady(r.poincare, r.stats, r.period, system.static_load, d.settling_tolerance, d.periodicity_tolerance,
+                           floquet_max(r.discrete), system.pair.backlash == 0.0)
 
 
 def result(case: Case, ctx: common.StageContext) -> DynamicsResult:
@@ -186,9 +189,7 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     freq, shapes = modes(system)
     first = int(res.steady["settled_after_periods"])
     win = _window(r, first, case.dynamics.periods - first)
-    _, yu = analysis.uniform(r.t[win], r.y[win], r.dy[win], SPECTRUM_SAMPLES, r.period)
-    f, amp = analysis.spectrum(yu, r.period / SPECTRUM_SAMPLES)
-    lines = analysis.harmonic_amplitudes(f, amp, r.discrete.mesh_frequency, HARMONICS)
+    f, amp, lines = analysis.response_spectrum(r.t[win], r.y[win], r.dy[win], r.period, SPECTRUM_SAMPLES, HARMONICS)
     files = _figures(case, res, out, (f, amp, lines), freq, shapes)
     atomic_write_npz(out / "response.npz", {
         "t_s": r.t, "y_m": r.y, "dy_m_per_s": r.dy, "force_N": r.force, "poincare": r.poincare, "stats": r.stats,
@@ -213,6 +214,8 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
         "natural_frequencies_hz": freq,
         "mesh_frequency_hz": r.discrete.mesh_frequency,
         "impact": system.pair.impact is not None,
+        "tangent_mesh_stiffness_N_per_m": system.k_mean,
+        "secant_mesh_stiffness_N_per_m": float(system.pair.stiffness.mean),
         "mesh_harmonics": [{"harmonic": h, "frequency_hz": fh, "amplitude_um": a * 1e6} for h, fh, a in lines],
         "without_impact": in_units(res.steady_without),
         "model": model,
@@ -220,6 +223,12 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     })
     atomic_write_json(out / "summary.json", summary)
     return summary
+
+
+def _contact_note(summary: dict[str, Any]) -> str:
+    """', CONTACT LOST in N periods' when the run loses contact (these numbers then hold for a mesh in tension), else ''."""
+    n = summary["contact_loss_periods"]
+    return f", CONTACT LOST in {n} periods" if summary["contact_loss"] else ""
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -233,7 +242,8 @@ def _run(args: argparse.Namespace) -> int:
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda summary: (
         f"{case.name}: pp {summary['displacement_pp_um']:.3f} um, rms {summary['displacement_rms_um']:.3f} um, "
         f"Poincare spread {summary['poincare_spread_um']:.2e} um, F max {summary['dynamic_load_max_N']:.0f} N "
-        f"(factor {summary['dynamic_factor']:.3f}), {summary['periodicity']}; "
+        f"(factor {summary['dynamic_factor']:.3f}), {summary['periodicity']} (Floquet {summary['stability']['floquet_max']:.4f})"
+        f"{_contact_note(summary)}; "
         f"f_mesh {summary['mesh_frequency_hz']:.0f} Hz -> {Path(args.runs) / case.name / 'dynamics'}"
     ))
 

@@ -1,4 +1,4 @@
-"""``asymgear stiffness CASE [--json]``: periodic mesh-stiffness function, its fit error, ISO 6336.
+"""``asymgear stiffness CASE [--json]``: periodic mesh-stiffness function (secant and tangent), its fit error, ISO 6336.
 
 Stage module: ``result(case, ctx)`` -> cached :class:`ltca.StiffnessFit` (the K_m and loaded
 TE fits dynamics uses), ``run_stage(case, ctx)`` also runs a dense LTCA ([ltca]
@@ -14,7 +14,9 @@ from typing import Any
 
 import numpy as np
 
+from ltca import tangent
 from ltca.fourier import fit_error as fourier_fit_error
+from ltca.fourier import fit_periodic
 from ltca.iso6336 import compare
 from ltca.result import LTCAResult, StiffnessFit
 from pipelines import cache
@@ -29,7 +31,7 @@ from pipelines.io import atomic_write_json
 RECORD = {
     "stiffness_mean": "f", "stiffness_cos": "f H", "stiffness_sin": "f H",
     "transmission_error_mean": "f", "transmission_error_cos": "f H", "transmission_error_sin": "f H",
-    "tau_mesh_in": "f",
+    "tau_mesh_in": "f", "tangent_mean": "f", "tangent_cos": "f H", "tangent_sin": "f H",
 }
 
 
@@ -41,12 +43,13 @@ def _validate(arrays: dict[str, np.ndarray]) -> None:
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
     """(fit of the LTCA at the case's positions, "cache" | "computed")."""
-    inputs = {**ltca_stage.cache_inputs(case, case.ltca.positions), "harmonics": case.ltca.harmonics}
+    inputs = {**ltca_stage.cache_inputs(case, case.ltca.positions), "harmonics": case.ltca.harmonics, "tangent_step": tangent.STEP}
 
     def compute() -> dict[str, np.ndarray]:
         res = ltca_stage.result(case, ctx)
         k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
-        return StiffnessFit(k_fit, te_fit, res.tau_mesh_in).to_arrays()
+        k_t = tangent.tangent_stiffness(ltca_stage.model(case, ctx), res.tau)
+        return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics)).to_arrays()
 
     arrays, source = cache.fetch(ctx.cache, "stiffness", inputs, compute, code=__name__, validate=_validate)
     return StiffnessFit.from_arrays(arrays), source
@@ -86,6 +89,9 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     out["fit_error"] = fit_error(fit, dense)
     out["iso6336"] = iso_comparison(case, res)
     out["harmonics"] = fit.stiffness.harmonics
+    out["tangent_mean_N_per_m"] = fit.tangent.mean
+    out["tangent_to_secant_mean"] = fit.tangent.mean / fit.stiffness.mean
+    out["tangent_fourier"] = {"mean": fit.tangent.mean, "cos": fit.tangent.cos, "sin": fit.tangent.sin}
     out["transmission_error_fourier"] = {"mean": fit.transmission_error.mean, "cos": fit.transmission_error.cos, "sin": fit.transmission_error.sin}
     folder = ctx.stage_dir(case, "stiffness")
     out["figures"] = ["mesh_stiffness.png"]
@@ -101,7 +107,8 @@ def _run(args: argparse.Namespace) -> int:
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda out: (
         f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m; "
         f"fit vs {out['fit_error']['dense_positions']}-position LTCA: max {out['fit_error']['max_rel']:.2%}, "
-        f"rms {out['fit_error']['rms_rel']:.2%}; transverse K_m / ISO c_gamma_alpha b {out['iso6336']['ratio_K_m_transverse_to_c_gamma_alpha']:.3f}"
+        f"rms {out['fit_error']['rms_rel']:.2%}; tangent/secant {out['tangent_to_secant_mean']:.4f}; "
+        f"transverse K_m / ISO c_gamma_alpha b {out['iso6336']['ratio_K_m_transverse_to_c_gamma_alpha']:.3f}"
     ))
 
 
