@@ -54,7 +54,7 @@ def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
 
 def _validate(arrays: dict[str, np.ndarray]) -> None:
     ImpactResult.from_arrays(arrays)
-    if not all(np.all(np.isfinite(a)) for a in arrays.values()):
+    if not all(np.all(np.isfinite(a)) for a in arrays.values() if a.dtype.kind == "f"):
         raise ValueError("NaN or infinity in an impact record")
 
 
