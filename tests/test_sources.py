@@ -111,7 +111,10 @@ class _FakeResult:
                                              "transverse_contact_ratio", "overlap_ratio", "tau_mesh_in")}
         nk = {name: np.ones((n, k)) for name in ("load_share", "pair_force", "pair_stiffness")}
         nm = {name: np.full((n, m), np.nan) for name in ("point_s", "point_z", "point_length", "point_gap", "point_force", "point_pressure")}
-        return {**f, **s, **nk, **nm, "pair_engaged": np.ones((n, k), bool), "point_pair": np.zeros((n, m), int)}
+        extra = {"pair_index": np.arange(k), "point_side": np.zeros((n, m), int), "extended_contact": np.array(False),
+                 "zone_start": np.array(0.0), "zone_end": np.array(1.0), "edge_radius": np.array(0.0),
+                 "entry_advance": np.zeros(n), "exit_extension": np.zeros(n), "edge_share": np.zeros(n)}
+        return {**f, **s, **nk, **nm, **extra, "pair_engaged": np.ones((n, k), bool), "point_pair": np.zeros((n, m), int)}
 
     @classmethod
     def from_arrays(cls, arrays: dict[str, np.ndarray]) -> "_FakeResult":
