@@ -79,7 +79,7 @@ STAMP_PREFIX = ".stage-"
 STAGES: tuple[Stage, ...] = (
     Stage("geometry", "pipelines.commands.geometry"),
     Stage("mesh", "pipelines.commands.mesh", "fem"),
-    *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics")),
+    *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics", "strength")),
 )
 
 def source_fingerprint(stage: Stage) -> str:
@@ -99,6 +99,7 @@ STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
     "ltca": (*FE_SECTIONS, "operating", "ltca"),
     "stiffness": (*FE_SECTIONS, "operating", "ltca"),
     "impact": (*FE_SECTIONS, "operating", "ltca", "impact"),
+    "strength": (*FE_SECTIONS, "operating", "ltca"),
 }
 
 
