@@ -9,7 +9,7 @@ problem (ltca.solver, inside the Newton loop of ltca.nearfield.solve).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -41,6 +41,20 @@ class PositionResult:
 
 
 @dataclass(frozen=True)
+class Prepared:
+    """What a position needs besides the gaps and the load.
+
+    points : ContactPoints; fe : (n, n) m/N FE far field; strips : near-field strips (None
+    without hertz); radius : (n,) m effective radius across the line
+    """
+
+    points: ContactPoints
+    fe: np.ndarray
+    strips: nearfield.LineStrips | None
+    radius: np.ndarray
+
+
+@dataclass(frozen=True)
 class LTCAModel:
     """Everything an LTCA needs.
 
@@ -50,6 +64,10 @@ class LTCAModel:
     hertz : add the near field of the Hertz bands (ltca.nearfield). False (FE only) is for
         compliances that are well conditioned by themselves (analytic ones in tests): an
         interpolated FE far field is smooth and nearly singular without it
+    positions : memo of what a position needs that the flank deviations and the load do
+        not change (its points, FE matrix and near-field strips), by (tau, pairs). Models
+        made from this one with ``dataclasses.replace`` (other modifications or force)
+        share it, so an optimisation or a torque sweep builds each position once.
     """
 
     plane: PlaneOfAction
@@ -61,6 +79,7 @@ class LTCAModel:
     normal_force: float
     axial_points: int
     hertz: bool = True
+    positions: dict[tuple[float, tuple[int, ...] | None], Prepared] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.plane.transverse_contact_ratio + self.plane.overlap_ratio < 1.0:
@@ -83,17 +102,26 @@ class LTCAModel:
         radius = self.plane.effective_radius(points.s)
         return nearfield.LineStrips(along, points.length, radius, points.pair, self.youngs_modulus, self.poisson_ratio)
 
+    def prepare(self, tau: float, pairs: tuple[int, ...] | None = None) -> Prepared:
+        """The points, FE matrix and strips at phase ``tau`` (memoized in :attr:`positions`)."""
+        key = (float(tau), pairs)
+        if key not in self.positions:
+            points = contact_points(self.plane, tau, self.axial_points)
+            if pairs is not None:
+                keep = np.isin(points.pair, pairs)
+                points = ContactPoints(points.s[keep], points.z[keep], points.length[keep], points.pair[keep])
+            radius = self.plane.effective_radius(points.s)
+            self.positions[key] = Prepared(points, self.fe_matrix(points), self.strips(points), radius)
+        return self.positions[key]
+
     def solve(self, tau: float, pairs: tuple[int, ...] | None = None) -> PositionResult:
         """Contact at phase ``tau``; ``pairs`` restricts it to those pair indices (None: all)."""
-        points = contact_points(self.plane, tau, self.axial_points)
-        if pairs is not None:
-            keep = np.isin(points.pair, pairs)
-            points = ContactPoints(points.s[keep], points.z[keep], points.length[keep], points.pair[keep])
+        prep = self.prepare(tau, pairs)
+        points = prep.points
         gap = gaps(self.plane, points, self.modifications)
-        out = nearfield.solve(self.fe_matrix(points), gap, self.normal_force, self.strips(points))
+        out = nearfield.solve(prep.fe, gap, self.normal_force, prep.strips)
         line_load = out.solution.force / points.length
-        radius = self.plane.effective_radius(points.s)
-        pressure = hertz.max_pressure(line_load, radius, self.youngs_modulus, self.poisson_ratio)
+        pressure = hertz.max_pressure(line_load, prep.radius, self.youngs_modulus, self.poisson_ratio)
         return PositionResult(points, gap, out.solution, line_load, pressure, out.residual, out.iterations)
 
 

@@ -71,11 +71,19 @@ class LineStrips:
         return 2.0 * patch_compliance(0.0, 0.0, l, width, l, width, self.youngs_modulus, self.poisson_ratio)
 
     def matrix(self, width: np.ndarray) -> np.ndarray:
-        """(n, n) m/N: mean displacement of strip i per newton on strip j, both bodies."""
-        dx = self.along[:, None] - self.along[None, :]
-        l, w = self.length, width
-        m = 2.0 * patch_compliance(dx, 0.0, l[:, None], w[:, None], l[None, :], w[None, :], self.youngs_modulus, self.poisson_ratio)
-        m = np.where(self.line[:, None] == self.line[None, :], m, 0.0)
+        """(n, n) m/N: mean displacement of strip i per newton on strip j, both bodies.
+
+        Block diagonal by line (strips of different lines do not couple), so only the blocks
+        of each line are evaluated.
+        """
+        m = np.zeros((self.along.size, self.along.size))
+        for line in np.unique(self.line):
+            on = np.nonzero(self.line == line)[0]
+            a, l, w = self.along[on], self.length[on], width[on]
+            block = 2.0 * patch_compliance(
+                a[:, None] - a[None, :], 0.0, l[:, None], w[:, None], l[None, :], w[None, :], self.youngs_modulus, self.poisson_ratio
+            )
+            m[np.ix_(on, on)] = block
         return 0.5 * (m + m.T)
 
     def self_slope(self, force: np.ndarray, width: np.ndarray) -> np.ndarray:
@@ -112,16 +120,17 @@ def solve(fe: np.ndarray, gap: np.ndarray, total: float, strips: LineStrips | No
         return NonlinearSolution(sol, _residual(fe, np.zeros_like(fe), gap, sol), 1, np.zeros(gap.size))
     floor = LINE_LOAD_FLOOR * total / strips.length.sum()
     force = np.full(gap.size, total / gap.size)
+    width = strips.widths(force, floor)
+    local = strips.matrix(width)
     active = None
     for iteration in range(1, MAX_ITER + 1):
-        width = strips.widths(force, floor)
-        local = strips.matrix(width)
         slope = strips.self_slope(force, width)
         tangent = fe + local + np.diag(slope)
         sol = solve_contact(tangent, gap - slope * force, total, active)
         force = sol.force
         width = strips.widths(force, floor)
-        residual = _residual(fe, strips.matrix(width), gap, sol)
+        local = strips.matrix(width)  # the residual's near field is the next step's
+        residual = _residual(fe, local, gap, sol)
         if residual <= RTOL:
             return NonlinearSolution(sol, residual, iteration, width)
         active = force > 0.0

@@ -18,7 +18,7 @@ import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 #: Factor from the unit named in a key suffix to SI.
 UNITS: dict[str, float] = {
@@ -82,7 +82,23 @@ class Field:
         return self.default is _REQUIRED
 
 
-Schema = Mapping[str, Mapping[str, Field]]
+@dataclass(frozen=True)
+class Table:
+    """A section of nested tables (``[optimize]``, ``[optimize.variables]``) checked by its own function.
+
+    check : (file, given mapping) -> (raw: JSON-ready values in the file's units, {} when the
+        section is absent; the SI record exposed as ``case.<section>``); raises CaseError
+    doc : one line for README and ``asymgear keys``
+    """
+
+    check: Callable[[str, Mapping[str, Any]], tuple[dict[str, Any], Any]]
+    doc: str
+
+    def __contains__(self, key: object) -> bool:
+        return False  # no single key of it can be set with --set or a study
+
+
+Schema = Mapping[str, "Mapping[str, Field] | Table"]
 
 
 def si_name(key: str, unit: str) -> str:
@@ -121,7 +137,7 @@ class Case:
     path : the case file
     name : its stem (used for run folders)
     raw : section -> key -> value in the file's units, defaults filled in
-    sections : section -> :class:`Section` of SI values
+    sections : section -> :class:`Section` of SI values (a :class:`Table` section: its record)
     """
 
     path: str
@@ -196,6 +212,32 @@ def _to_si(spec: Field, value: Any) -> Any:
     return value
 
 
+def check_field(file: str, dotted: str, spec: Field, value: Any) -> Any:
+    """``value`` checked against ``spec`` (one-line CaseError naming ``dotted``) and converted to SI."""
+    return _to_si(spec, _check_value(file, dotted, spec, value))
+
+
+def toml_literal(value: Any) -> str:
+    """A case value (bool, str, number or list of them) as a TOML literal."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(toml_literal(v) for v in value) + "]"
+    return repr(value)
+
+
+def case_toml(raw: Mapping[str, Mapping[str, Any]]) -> str:
+    """A case file's text from ``raw`` values (section -> key -> value, file units), flat sections only."""
+    out = []
+    for section, values in raw.items():
+        out.append(f"[{section}]")
+        out += [f"{key} = {toml_literal(value)}" for key, value in values.items()]
+        out.append("")
+    return "\n".join(out)
+
+
 def parse_override(text: str) -> tuple[str, str, Any]:
     """``section.key=value`` -> (section, key, value); value parsed as a TOML literal.
 
@@ -225,6 +267,9 @@ def validate(data: Mapping[str, Any], schema: Schema, file: str) -> Case:
     sections: dict[str, Section] = {}
     for name, fields in schema.items():
         given = dict(data.get(name, {}))
+        if isinstance(fields, Table):
+            raw[name], sections[name] = fields.check(file, given)
+            continue
         for key in given:
             if key not in fields:
                 raise CaseError(file, f"{name}.{key}", "unknown key")

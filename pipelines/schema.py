@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pipelines.config import Case, CaseError, Field
-from pipelines.sections import dynamics, fem, impact, ltca
+from pipelines.sections import dynamics, fem, impact, ltca, optimize
 
 PAIR = {
     "pinion_teeth": Field(int, ge=5, doc="number of pinion teeth z1"),
@@ -72,6 +72,7 @@ SCHEMA = {
     "ltca": ltca.SECTION,
     "impact": impact.SECTION,
     "dynamics": dynamics.SECTION,
+    "optimize": optimize.TABLE,
 }
 
 

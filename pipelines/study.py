@@ -24,7 +24,6 @@ says which limit, if any, binds.
 from __future__ import annotations
 
 import itertools
-import json
 import math
 import tomllib
 from dataclasses import dataclass
@@ -32,7 +31,7 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from pipelines.commands.common import StageContext
-from pipelines.config import Case, CaseError, read_toml
+from pipelines.config import Case, CaseError, read_toml, toml_literal
 from pipelines.orchestrate import CaseRun, CaseSpec
 from pipelines.schema import SCHEMA
 
@@ -55,17 +54,6 @@ class Study:
     grid_keys: tuple[str, ...]
     variants: tuple[CaseSpec, ...]
     series: tuple[str, ...]
-
-
-def _literal(value: Any) -> str:
-    """A value as a TOML literal for ``--set`` strings."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return json.dumps(value)
-    if isinstance(value, list):
-        return "[" + ", ".join(_literal(v) for v in value) + "]"
-    return repr(value)
 
 
 def _check_key(file: str, where: str, dotted: str) -> None:
@@ -138,7 +126,7 @@ def load_study(path: str | Path) -> Study:
         stem = Path(case_file).stem
         for point in itertools.product(*(values for _, values in axes)):
             chosen = dict(zip((k for k, _ in axes), point))
-            overrides = tuple(f"{k}={_literal(v)}" for k, v in {**fixed, **chosen}.items())
+            overrides = tuple(f"{k}={toml_literal(v)}" for k, v in {**fixed, **chosen}.items())
             name = stem + "".join(f"__{_leaf(k)}_{_shown(v)}" for k, v in chosen.items())
             while name in names:
                 name += "_"

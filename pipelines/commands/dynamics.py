@@ -22,6 +22,8 @@ from dynamics import analysis, plots
 from dynamics.discretize import Numerics
 from dynamics.model import DOF_NAMES, GearPair, Impact, System, model_parameters, modes, reduce
 from dynamics.simulate import Response, simulate
+from ltca.impact import ImpactResult
+from ltca.result import StiffnessFit
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import impact as impact_stage
@@ -35,15 +37,16 @@ HARMONICS = 6
 SPECTRUM_SAMPLES = 64
 
 
-def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
+def gear_pair(case: Case, ctx: common.StageContext, fit: StiffnessFit | None = None, impact: ImpactResult | None = None) -> GearPair:
     """The model inputs of ``case`` (SI). Masses and inertias are those of the gear solids
-    (geometry: teeth + body - bore); the Eq. 4 disk is not used."""
+    (geometry: teeth + body - bore); the Eq. 4 disk is not used. ``fit`` and ``impact``
+    replace the stiffness and impact stages' records (a modified design's)."""
     geo = geometry_stage.result(case, ctx)
-    fit = stiffness_stage.result(case, ctx)
+    fit = fit or stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
     imp = None
     if dyn.impact:
-        r = impact_stage.result(case, ctx)
+        r = impact or impact_stage.result(case, ctx)
         imp = Impact(force=r.impact_force, duration=r.impact_duration, tau=r.tau % 1.0, speed=r.pinion_speed)
     return GearPair(
         pinion_teeth=geo.pinion.teeth,

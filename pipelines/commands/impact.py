@@ -14,7 +14,9 @@ import math
 from typing import Any
 
 from ltca import impact
+from ltca.analysis import LTCAModel
 from ltca.impact import ImpactResult
+from ltca.result import LTCAResult
 from pipelines import cache
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
@@ -46,16 +48,20 @@ def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, flo
     }
 
 
-def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
+def from_ltca(case: Case, ctx: common.StageContext, model: LTCAModel, res: LTCAResult) -> ImpactResult:
+    """The impact of ``case`` with its flanks and load given by an LTCA ``model`` and its
+    result ``res`` (the stage's own, or a modified design's: ``asymgear optimize``)."""
     pair = geometry_stage.result(case, ctx)
     chosen = inertias(case, ctx)[case.impact.inertia]
-    model, res = ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)
     return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen)
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
     """(the impact of ``case``, "cache" | "computed")."""
-    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), lambda: _compute(case, ctx).to_arrays())
+    def compute() -> dict[str, Any]:
+        return from_ltca(case, ctx, ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)).to_arrays()
+
+    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), compute)
     return ImpactResult.from_arrays(arrays), source
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from pipelines.config import Field
+from pipelines.config import Field, Table
 from pipelines.schema import SCHEMA
 
 
@@ -16,6 +16,9 @@ def markdown_table() -> str:
     """The schema as a Markdown table (README's case-file reference is this text)."""
     lines = ["| key | default | meaning |", "| --- | --- | --- |"]
     for section, fields in SCHEMA.items():
+        if isinstance(fields, Table):
+            lines.append(f"| `[{section}]` | none | {fields.doc} |")
+            continue
         for key, spec in fields.items():
             lines.append(f"| `{section}.{key}` | {_default(spec)} | {spec.doc} |")
     return "\n".join(lines)
@@ -27,6 +30,9 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     for section, fields in SCHEMA.items():
         print(f"[{section}]")
+        if isinstance(fields, Table):
+            print(f"  {fields.doc}")
+            continue
         for key, spec in fields.items():
             print(f"  {key:<40} {_default(spec):<14} {spec.doc}")
     return 0
