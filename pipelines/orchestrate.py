@@ -82,13 +82,18 @@ STAGES: tuple[Stage, ...] = (
     *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics")),
 )
 
+#: Run after the pipeline by ``asymgear run`` when the case has an [optimize] section.
+OPTIMIZE = Stage("optimize", "pipelines.commands.optimize")
+
 _ROOT = Path(__file__).resolve().parents[1]
 #: The stage packages in import order: each imports only from those before it.
 PACKAGES = ("geometry", "fem", "ltca", "dynamics")
 #: How many of :data:`PACKAGES` a stage's code draws on (a stage not listed: all).
 STAGE_PACKAGES: dict[str, int] = {"geometry": 1, "mesh": 2, "fem": 2, "ltca": 3, "stiffness": 3, "impact": 3}
 #: Modules of ``pipelines`` that no stage imports (orchestration, reports, other commands).
-_NOT_STAGE_SOURCE = frozenset({"orchestrate.py", "report.py", "study.py", "paper.py", "cli.py"})
+_NOT_STAGE_SOURCE = frozenset({"orchestrate.py", "report.py", "study.py", "paper.py", "cli.py", "optimize.py"})
+#: Modules of ``pipelines`` that a stage after :data:`STAGES` runs besides its command module.
+_EXTRA_SOURCE: dict[str, tuple[str, ...]] = {"optimize": ("optimize.py",)}
 
 
 @lru_cache(maxsize=None)
@@ -105,10 +110,11 @@ def stage_sources(stage: Stage) -> tuple[str, ...]:
     its packages and those to their left, the case loader and helpers of ``pipelines``, and
     the command modules of the stages up to it."""
     names = [s.name for s in STAGES]
-    upto = names[: names.index(stage.name) + 1] if stage.name in names else names
+    upto = names[: names.index(stage.name) + 1] if stage.name in names else [*names, stage.name]
     packages = PACKAGES[: STAGE_PACKAGES.get(stage.name, len(PACKAGES))]
     files = [p for pkg in packages for p in sorted((_ROOT / pkg).rglob("*.py"))]
     files += [p for p in sorted((_ROOT / "pipelines").glob("*.py")) if p.name not in _NOT_STAGE_SOURCE]
+    files += [_ROOT / "pipelines" / name for name in _EXTRA_SOURCE.get(stage.name, ())]
     files += sorted((_ROOT / "pipelines" / "sections").glob("*.py"))
     files += [_ROOT / "pipelines" / "commands" / f"{n}.py" for n in ("common", *upto)]
     return tuple(str(p.relative_to(_ROOT)) for p in files if p.is_file())

@@ -4,7 +4,6 @@ the impact removed by relief, bad [optimize] sections, the command (synthetic FE
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
@@ -231,5 +230,14 @@ def test_a_case_without_optimize_has_nothing_to_optimize(tmp_path: Path, capsys:
     assert "optimize: the case has no [optimize] section" in capsys.readouterr().err
 
 
-def test_math_of_the_fixture() -> None:
-    assert math.isclose(SPUR_PLANE.base_helix_angle, 0.0)
+
+def test_optimize_is_a_resumable_stage(synthetic_fe, tmp_path: Path) -> None:
+    from pipelines import orchestrate
+
+    spec = orchestrate.CaseSpec(str(_case_file(tmp_path)), ("ltca.axial_points=12",))
+    first = orchestrate.run_case(spec, tmp_path / "runs", tmp_path / "c.sqlite", (orchestrate.OPTIMIZE,))
+    assert first.ok and first.stages[0].status == "ran" and "te_pp" in first.stages[0].summary["table"]
+    again = orchestrate.run_case(spec, tmp_path / "runs", tmp_path / "c.sqlite", (orchestrate.OPTIMIZE,))
+    assert again.stages[0].status == "skipped" and again.stages[0].summary == first.stages[0].summary
+    assert "pipelines/optimize.py" in orchestrate.stage_sources(orchestrate.OPTIMIZE)
+    assert "pipelines/optimize.py" not in orchestrate.stage_sources(orchestrate.STAGES[-1])
