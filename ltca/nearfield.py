@@ -65,10 +65,9 @@ class LineStrips:
         q = np.maximum(force / self.length, floor)
         return STRIP_WIDTH * hertz.half_width(q, self.radius, self.youngs_modulus, self.poisson_ratio)
 
-    def _self(self, width: np.ndarray) -> np.ndarray:
-        """(n,) m/N: self compliance of each strip, both bodies."""
-        l = self.length
-        return 2.0 * patch_compliance(0.0, 0.0, l, width, l, width, self.youngs_modulus, self.poisson_ratio)
+    def _self(self, width: np.ndarray, length: np.ndarray) -> np.ndarray:
+        """Self compliance (m/N, both bodies) of strips of these widths and lengths."""
+        return 2.0 * patch_compliance(0.0, 0.0, length, width, length, width, self.youngs_modulus, self.poisson_ratio)
 
     def matrix(self, width: np.ndarray) -> np.ndarray:
         """(n, n) m/N: mean displacement of strip i per newton on strip j, both bodies.
@@ -89,7 +88,9 @@ class LineStrips:
     def self_slope(self, force: np.ndarray, width: np.ndarray) -> np.ndarray:
         """(n,) m/N: F_i d(self compliance)/dF_i, from w ~ sqrt(F): (w / 2) d/dw."""
         h = WIDTH_STEP * width
-        d = (self._self(width + h) - self._self(width - h)) / (2.0 * h)
+        n = width.size
+        both = self._self(np.concatenate([width + h, width - h]), np.concatenate([self.length, self.length]))
+        d = (both[:n] - both[n:]) / (2.0 * h)
         return np.where(force > 0.0, 0.5 * width * d, 0.0)
 
 
