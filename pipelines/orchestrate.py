@@ -128,7 +128,7 @@ def source_fingerprint(stage: Stage) -> str:
 #: Sections that the FE compliance depends on; cases equal on these share its cache entry.
 FE_SECTIONS = ("pair", "rack", "material", "bodies", "geometry", "fem")
 #: Case sections each stage reads (directly or through the stages before it); a stage not
-#: listed depends on every section.
+#: listed depends on every section ([optimize] only for the optimize stage).
 STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
     "geometry": ("pair", "rack", "material", "bodies", "geometry"),
     "mesh": FE_SECTIONS,
@@ -142,7 +142,7 @@ STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
 def stage_fingerprint(case: Case, stage: Stage) -> str:
     """SHA-256 of what a stage's output depends on: its name, the case sections it reads
     (:data:`STAGE_SECTIONS`), its source (:func:`stage_sources`)."""
-    sections = STAGE_SECTIONS.get(stage.name, tuple(case.raw))
+    sections = STAGE_SECTIONS.get(stage.name, tuple(n for n in case.raw if n != OPTIMIZE.name or stage.name == OPTIMIZE.name))
     text = json.dumps({"stage": stage.name, "case": case.fingerprint(*sections), "source": source_fingerprint(stage)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
