@@ -45,6 +45,8 @@ PENALTY = 100.0
 XATOL = 2e-3
 #: ... and the scalar objective varies by less than this (it is O(1): values / before).
 FATOL = 1e-4
+#: Nelder-Mead calls allowed per new design (the rest are repeats the memo answers).
+CALLS_PER_DESIGN = 4
 #: Fallback normalisation (SI) of an objective that is 0 before: 1 um, 1 N, 1 MPa.
 UNIT_SCALE = {"um": 1e-6, "N": 1.0, "MPa": 1e6}
 
@@ -77,27 +79,42 @@ def _simplex(start: np.ndarray, step: float) -> np.ndarray:
     return np.array(simplex)
 
 
+class Exhausted(Exception):
+    """Raised by an objective when its evaluation budget is spent (the search then stops)."""
+
+
 def nelder_mead(f: Callable[[np.ndarray], float], start: np.ndarray, step: float, budget: int) -> np.ndarray:
     """Minimise ``f`` on [0, 1]^n by bounded Nelder-Mead from ``start``; at most ``budget`` calls.
 
     step : edge of the initial simplex (the seeding grid's spacing)
     A simplex squeezed against a bound loses a dimension, so the search restarts from its
     best point with a fresh simplex of half the previous edge until a restart gains less
-    than FATOL or the budget is spent.
+    than FATOL or the budget is spent. ``f`` may raise :class:`Exhausted` to stop it.
     returns : the best point found
     """
     n = start.size
+    seen: list[tuple[float, np.ndarray]] = []
+
+    def tracked(u: np.ndarray) -> float:
+        value = f(u)
+        seen.append((value, np.clip(u, 0.0, 1.0)))
+        return value
+
     best, f_best, calls = start, None, 0
-    while budget - calls > n + 1 and step > XATOL:
-        res = minimize(f, best, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n,
-                       options={"initial_simplex": _simplex(best, step), "maxfev": budget - calls, "xatol": XATOL, "fatol": FATOL})
-        calls += res.nfev
-        gain = None if f_best is None else f_best - res.fun
-        if f_best is None or res.fun < f_best:
-            best, f_best = np.clip(res.x, 0.0, 1.0), float(res.fun)
-        if gain is not None and gain < FATOL:
-            break
-        step *= 0.5
+    try:
+        while budget - calls > n + 1 and step > XATOL:
+            res = minimize(tracked, best, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n,
+                           options={"initial_simplex": _simplex(best, step), "maxfev": budget - calls, "xatol": XATOL, "fatol": FATOL})
+            calls += res.nfev
+            gain = None if f_best is None else f_best - res.fun
+            if f_best is None or res.fun < f_best:
+                best, f_best = np.clip(res.x, 0.0, 1.0), float(res.fun)
+            if gain is not None and gain < FATOL:
+                break
+            step *= 0.5
+    except Exhausted:
+        if seen:
+            best = min(seen, key=lambda s: s[0])[1]
     return best
 
 
@@ -138,6 +155,7 @@ class Evaluator:
         self.torque = case.operating.pinion_torque
         self._ltca: dict[tuple[Modifications, float], tuple[LTCAModel, LTCAResult]] = {}
         self._measures: dict[Design, dict[str, float]] = {}
+        self.limit: int | None = None  # designs allowed in all; a new one beyond raises Exhausted
 
     @property
     def evaluations(self) -> int:
@@ -181,6 +199,8 @@ class Evaluator:
     def measure(self, design: Design) -> dict[str, float]:
         """Every objective and constraint of the spec at ``design``, SI (memoized)."""
         if design not in self._measures:
+            if self.limit is not None and self.evaluations >= self.limit:
+                raise Exhausted
             mods = self.modifications(design)
             names = (*self.spec.measures, *self.spec.constraints)
             self._measures[design] = {n: MEASURES[n](self, mods) for n in names}
@@ -278,17 +298,26 @@ def _scale(before: dict[str, float]) -> dict[str, float]:
 
 
 def _search(ev: Evaluator, scalar: Scalar, seeds: dict[str, list[tuple[np.ndarray, Design]]], step: float, budget: int) -> Design:
-    """Nelder-Mead from the best seed of each shape under ``scalar`` (``budget`` calls in all,
-    initial simplex edge ``step``); the best design seen."""
+    """Nelder-Mead from the best seed of each shape under ``scalar``, ``budget`` new designs
+    in all (shared equally by the shapes), initial simplex edge ``step``; the best design seen."""
     shapes = list(seeds)
-    per_shape = max(budget // max(len(shapes), 1), 0)
     best: list[tuple[float, Design]] = []
-    for shape in shapes:
+    for k, shape in enumerate(shapes):
         unit, design = min(seeds[shape], key=lambda s: scalar(ev.measure(s[1])))
-        point = nelder_mead(lambda u: scalar(ev.measure(ev.design(u, shape))), unit, step, per_shape)
+        ev.limit = ev.evaluations + budget // (len(shapes) - k) if budget > 0 else ev.evaluations
+        start = ev.evaluations
+        point = nelder_mead(lambda u: scalar(ev.measure(ev.design(u, shape))), unit, step, CALLS_PER_DESIGN * budget + 10)
+        ev.limit = None
+        budget -= ev.evaluations - start
         found = ev.design(point, shape)
         best += [(scalar(ev.measure(found)), found), (scalar(ev.measure(design)), design)]
     return min(best, key=lambda b: b[0])[1]
+
+
+def _best_shape(scalar: Scalar, ev: Evaluator, seeds: dict[str, list[tuple[np.ndarray, Design]]]) -> dict[str, list[tuple[np.ndarray, Design]]]:
+    """The seeds of the shape whose grid holds the best design under ``scalar``."""
+    shape = min(((s, d) for s in seeds for _, d in seeds[s]), key=lambda sd: scalar(ev.measure(sd[1])))[0]
+    return {shape: seeds[shape]}
 
 
 def _levels(spec: OptimizeSpec, shapes: int) -> int:
@@ -343,12 +372,15 @@ def optimise(ev: Evaluator) -> Outcome:
     scalar = Scalar(weights, scale, limits)
     front: list[Design] = []
     if spec.pareto:
-        runs = [scalar] if spec.weights else []
         a, b = spec.pareto
-        runs += [Scalar({a: w, b: 1.0 - w} if 0.0 < w < 1.0 else {a if w == 1.0 else b: 1.0}, scale, limits)
-                 for w in np.linspace(0.0, 1.0, spec.pareto_points)]
-        bests = [_search(ev, s, seeds, step, remaining // len(runs)) for s in runs]
-        best = bests[0] if spec.weights else min(bests, key=lambda d: scalar(ev.measure(d)))
+        weighted = _search(ev, scalar, seeds, step, remaining // 2) if spec.weights else None
+        weightings = [Scalar({a: w, b: 1.0 - w} if 0.0 < w < 1.0 else {a if w == 1.0 else b: 1.0}, scale, limits)
+                      for w in np.linspace(0.0, 1.0, spec.pareto_points)]
+        bests = []
+        for k, each in enumerate(weightings):
+            share = max(spec.max_evaluations - ev.evaluations, 0) // (len(weightings) - k)
+            bests.append(_search(ev, each, _best_shape(each, ev, seeds), step, share))
+        best = weighted or min(bests, key=lambda d: scalar(ev.measure(d)))
         feasible = [d for d in ev.measured() if scalar.feasible(ev.measure(d))]
         pts = np.array([[ev.measure(d)[a] / scale[a], ev.measure(d)[b] / scale[b]] for d in feasible])
         front = [feasible[i] for i in nondominated(pts)] if feasible else []

@@ -245,7 +245,7 @@ def run_stage(case: Case, ctx: common.StageContext, show: bool = False) -> dict[
 def _run(args: argparse.Namespace) -> int:
     case = common.load(args)
     ctx = common.StageContext.from_args(args)
-    return common.report(args, run_stage(case, ctx, show=not args.json), lambda out: "\n".join([
+    return common.report(args, run_stage(case, ctx, show=True), lambda out: "\n".join([
         f"{case.name}: best " + ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}" for k, v in out["best"].items()),
         out["table"],
         f"{out['evaluations']} designs, {out['ltca_runs']} LTCAs ({out['source']}) -> {Path(args.runs) / case.name / 'optimize'}",
