@@ -13,8 +13,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 import numpy as np
 
@@ -93,115 +94,100 @@ def optimized_case(case: Case, best: dict[str, Any], record: dict[str, Any]) -> 
     return "\n".join(head) + case_toml(raw)
 
 
-def _harris_figure(path: Path, record: dict[str, Any], title: str) -> str:
+@contextmanager
+def _figure(path: Path, *grid: int, figsize: tuple[float, float]) -> Iterator[tuple[Any, Any]]:
+    """(figure, axes) of ``plt.subplots(*grid)``; laid out and written to ``path`` as PNG at the end."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    fig, axes = plt.subplots(*grid, figsize=figsize)
+    yield fig, axes
+    fig.tight_layout()
+    save_figure(path, fig)
+    plt.close(fig)
+
+
+def _harris_figure(path: Path, record: dict[str, Any], title: str) -> str:
     h = record["harris_map"]
     relief, torque, te = np.array(h["relief_um"]), np.array(h["torque_Nm"]), np.array(h["te_pp_um"])
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11.0, 4.2))
-    cs = a1.contourf(relief, torque, te.T, levels=20, cmap="viridis")
-    fig.colorbar(cs, ax=a1, label="loaded TE peak-to-peak (um)")
-    a1.plot(h["deflection_um"], torque, "w--", label="mesh deflection (Harris's relief)")
-    best = record["best"]
-    tips = [best[k] for k in ("pinion_tip_relief_um", "gear_tip_relief_um") if k in best]
-    tol = record["robustness"]["tolerance_um"]
-    if tips:
-        a = float(np.mean(tips))
-        a1.axvspan(a - tol, a + tol, color="w", alpha=0.25, label=f"best tip relief +-{tol:g} um")
-        a2.axvspan(a - tol, a + tol, color="0.8", label=f"best +-{tol:g} um")
-    a1.set(xlabel="tip relief amount, both gears (um)", ylabel="pinion torque (N m)", title=f"{title}: Harris map")
-    a1.legend(fontsize=7, loc="upper left")
-    for k in sorted({0, torque.size // 2, torque.size - 1}):
-        a2.plot(relief, te[:, k], "o-", ms=3, label=f"{torque[k]:.0f} N m")
-    a2.set(xlabel="tip relief amount, both gears (um)", ylabel="loaded TE peak-to-peak (um)", title="TE p-p against relief")
-    a2.legend(fontsize=7)
-    fig.tight_layout()
-    name = save_figure(path, fig)
-    plt.close(fig)
-    return name
+    with _figure(path, 1, 2, figsize=(11.0, 4.2)) as (fig, (a1, a2)):
+        cs = a1.contourf(relief, torque, te.T, levels=20, cmap="viridis")
+        fig.colorbar(cs, ax=a1, label="loaded TE peak-to-peak (um)")
+        a1.plot(h["deflection_um"], torque, "w--", label="mesh deflection (Harris's relief)")
+        best = record["best"]
+        tips = [best[k] for k in ("pinion_tip_relief_um", "gear_tip_relief_um") if k in best]
+        tol = record["robustness"]["tolerance_um"]
+        if tips:
+            a = float(np.mean(tips))
+            a1.axvspan(a - tol, a + tol, color="w", alpha=0.25, label=f"best tip relief +-{tol:g} um")
+            a2.axvspan(a - tol, a + tol, color="0.8", label=f"best +-{tol:g} um")
+        a1.set(xlabel="tip relief amount, both gears (um)", ylabel="pinion torque (N m)", title=f"{title}: Harris map")
+        a1.legend(fontsize=7, loc="upper left")
+        for k in sorted({0, torque.size // 2, torque.size - 1}):
+            a2.plot(relief, te[:, k], "o-", ms=3, label=f"{torque[k]:.0f} N m")
+        a2.set(xlabel="tip relief amount, both gears (um)", ylabel="loaded TE peak-to-peak (um)", title="TE p-p against relief")
+        a2.legend(fontsize=7)
+    return path.name
 
 
 def _objective_figure(path: Path, record: dict[str, Any], title: str) -> str:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
 
     m = record["objective_map"]
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    cs = ax.contourf(m["x_values"], m["y_values"], np.array(m["objective"]).T, levels=20, cmap="viridis")
-    fig.colorbar(cs, ax=ax, label="weighted objective (1 = the case as given)")
-    bx, by = record["best"][m["x"]], record["best"][m["y"]]
-    tol = record["robustness"]["tolerance_um"]
-    ax.plot([bx], [by], "r*", ms=12, label="best")
-    if m["x"].endswith("_relief_um") or m["y"].endswith("_relief_um"):
-        dx = tol if m["x"].endswith("_relief_um") else 0.0
-        dy = tol if m["y"].endswith("_relief_um") else 0.0
-        ax.add_patch(plt.Rectangle((bx - dx, by - dy), 2 * dx, 2 * dy, fill=False, ec="r", ls="--", label=f"+-{tol:g} um"))
-    ax.set(xlabel=m["x"], ylabel=m["y"], title=f"{title}: objective over the two most influential variables")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    name = save_figure(path, fig)
-    plt.close(fig)
-    return name
+    with _figure(path, figsize=(6.4, 4.8)) as (fig, ax):
+        cs = ax.contourf(m["x_values"], m["y_values"], np.array(m["objective"]).T, levels=20, cmap="viridis")
+        fig.colorbar(cs, ax=ax, label="weighted objective (1 = the case as given)")
+        bx, by = record["best"][m["x"]], record["best"][m["y"]]
+        tol = record["robustness"]["tolerance_um"]
+        ax.plot([bx], [by], "r*", ms=12, label="best")
+        if m["x"].endswith("_relief_um") or m["y"].endswith("_relief_um"):
+            dx = tol if m["x"].endswith("_relief_um") else 0.0
+            dy = tol if m["y"].endswith("_relief_um") else 0.0
+            ax.add_patch(Rectangle((bx - dx, by - dy), 2 * dx, 2 * dy, fill=False, ec="r", ls="--", label=f"+-{tol:g} um"))
+        ax.set(xlabel=m["x"], ylabel=m["y"], title=f"{title}: objective over the two most influential variables")
+        ax.legend(fontsize=8)
+    return path.name
 
 
 def _pareto_figure(path: Path, record: dict[str, Any], title: str) -> str:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     p = record["pareto"]
     a, b = p["objectives"]
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    pts = np.array(p["evaluated"])
-    ax.plot(pts[:, 0], pts[:, 1], ".", color="0.7", ms=4, label="evaluated designs")
-    front = np.array([[f["objectives"][a], f["objectives"][b]] for f in p["front"]])
-    if front.size:
-        ax.plot(front[:, 0], front[:, 1], "o-", label="Pareto front")
-    before, after = record["objectives"]["before"], record["objectives"]["after"]
-    ax.plot([before[a]], [before[b]], "ks", label="case as given")
-    ax.plot([after[a]], [after[b]], "r*", ms=12, label="best")
-    ax.set(xlabel=f"{a} ({opt.unit_of(a)})", ylabel=f"{b} ({opt.unit_of(b)})", title=f"{title}: Pareto front")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    name = save_figure(path, fig)
-    plt.close(fig)
-    return name
+    with _figure(path, figsize=(6.4, 4.6)) as (fig, ax):
+        pts = np.array(p["evaluated"])
+        ax.plot(pts[:, 0], pts[:, 1], ".", color="0.7", ms=4, label="evaluated designs")
+        front = np.array([[f["objectives"][a], f["objectives"][b]] for f in p["front"]])
+        if front.size:
+            ax.plot(front[:, 0], front[:, 1], "o-", label="Pareto front")
+        before, after = record["objectives"]["before"], record["objectives"]["after"]
+        ax.plot([before[a]], [before[b]], "ks", label="case as given")
+        ax.plot([after[a]], [after[b]], "r*", ms=12, label="best")
+        ax.set(xlabel=f"{a} ({opt.unit_of(a)})", ylabel=f"{b} ({opt.unit_of(b)})", title=f"{title}: Pareto front")
+        ax.legend(fontsize=8)
+    return path.name
 
 
 def _robustness_figure(path: Path, record: dict[str, Any], title: str) -> str:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     r = record["robustness"]
     after = record["objectives"]["after"]
     names = list(after)
     variables = list(r["shifted"])
-    fig, ax = plt.subplots(figsize=(7.2, 4.2))
-    width = 0.8 / max(len(names), 1)
-    for k, n in enumerate(names):
-        scale = after[n] if after[n] else 1.0
-        lo = [r["shifted"][v]["minus"][n] / scale for v in variables]
-        hi = [r["shifted"][v]["plus"][n] / scale for v in variables]
-        x = np.arange(len(variables)) + (k - (len(names) - 1) / 2) * width
-        ax.vlines(x, np.minimum(lo, hi), np.maximum(lo, hi), lw=6, color=f"C{k}", alpha=0.6, label=n)
-        ax.plot(x, lo, "v", color=f"C{k}", ms=5)
-        ax.plot(x, hi, "^", color=f"C{k}", ms=5)
-    ax.axhline(1.0, color="k", lw=0.8)
-    ax.set_xticks(np.arange(len(variables)), variables, fontsize=7)
-    ax.set(ylabel="objective / its optimum", title=f"{title}: each relief amount -/+ {r['tolerance_um']:g} um")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    name = save_figure(path, fig)
-    plt.close(fig)
-    return name
+    with _figure(path, figsize=(7.2, 4.2)) as (fig, ax):
+        width = 0.8 / max(len(names), 1)
+        for k, n in enumerate(names):
+            scale = after[n] if after[n] else 1.0
+            lo = [r["shifted"][v]["minus"][n] / scale for v in variables]
+            hi = [r["shifted"][v]["plus"][n] / scale for v in variables]
+            x = np.arange(len(variables)) + (k - (len(names) - 1) / 2) * width
+            ax.vlines(x, np.minimum(lo, hi), np.maximum(lo, hi), lw=6, color=f"C{k}", alpha=0.6, label=n)
+            ax.plot(x, lo, "v", color=f"C{k}", ms=5)
+            ax.plot(x, hi, "^", color=f"C{k}", ms=5)
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_xticks(np.arange(len(variables)), variables, fontsize=7)
+        ax.set(ylabel="objective / its optimum", title=f"{title}: each relief amount -/+ {r['tolerance_um']:g} um")
+        ax.legend(fontsize=8)
+    return path.name
 
 
 def table(record: dict[str, Any]) -> str:

@@ -22,7 +22,7 @@ optimize command before any LTCA.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 from pipelines.config import CaseError, Field, Table, check_field
 
@@ -143,6 +143,21 @@ def _objective(file: str, key: str, name: str) -> str:
     return name
 
 
+def _limits(file: str, given: Mapping[str, Any], key: str, known: Mapping[str, Any], what: str,
+            spec: Callable[[str], Field]) -> dict[str, float]:
+    """The table ``optimize.<key>`` {name: number}: names from ``known``, each number checked by ``spec(name)`` (SI)."""
+    table = given.get(key, {})
+    if not isinstance(table, dict):
+        raise CaseError(file, f"optimize.{key}", f"expected a table {{{what} = number}}")
+    out = {}
+    for name, value in table.items():
+        dotted = f"optimize.{key}.{name}"
+        if name not in known:
+            raise CaseError(file, dotted, f"unknown {what} {name!r} (known: {', '.join(known)})")
+        out[name] = check_field(file, dotted, spec(name), value)
+    return out
+
+
 def check(file: str, given: Mapping[str, Any]) -> tuple[dict[str, Any], OptimizeSpec]:
     """The :class:`Table` check of [optimize]: (the given table, the spec)."""
     if not given:
@@ -160,28 +175,13 @@ def check(file: str, given: Mapping[str, Any]) -> tuple[dict[str, Any], Optimize
         bad = [s for s in shapes if s not in RELIEF_SHAPES]
         if bad:
             raise CaseError(file, f"optimize.variables.{CATEGORICAL}", f"unknown shape {bad[0]!r} (known: {', '.join(RELIEF_SHAPES)})")
-    weights_in = given.get("objectives", {})
-    if not isinstance(weights_in, dict):
-        raise CaseError(file, "optimize.objectives", "expected a table {objective = weight}")
-    weights = {}
-    for name, w in weights_in.items():
-        key = f"optimize.objectives.{name}"
-        _objective(file, key, name)
-        weights[name] = check_field(file, key, Field(float, gt=0.0), w)
+    weights = _limits(file, given, "objectives", OBJECTIVES, "objective", lambda name: Field(float, gt=0.0))
     pareto = tuple(_objective(file, "optimize.pareto", n) for n in _names(file, "optimize.pareto", given["pareto"])) if "pareto" in given else ()
     if pareto and (len(pareto) != 2 or pareto[0] == pareto[1]):
         raise CaseError(file, "optimize.pareto", "expected two different objectives")
     if not weights and not pareto:
         raise CaseError(file, "optimize.objectives", "give at least one objective (or optimize.pareto)")
-    constraints_in = given.get("constraints", {})
-    if not isinstance(constraints_in, dict):
-        raise CaseError(file, "optimize.constraints", "expected a table {constraint = limit}")
-    constraints = {}
-    for name, limit in constraints_in.items():
-        key = f"optimize.constraints.{name}"
-        if name not in CONSTRAINTS:
-            raise CaseError(file, key, f"unknown constraint (known: {', '.join(CONSTRAINTS)})")
-        constraints[name] = check_field(file, key, Field(float, CONSTRAINTS[name][0], gt=0.0), limit)
+    constraints = _limits(file, given, "constraints", CONSTRAINTS, "constraint", lambda name: Field(float, CONSTRAINTS[name][0], gt=0.0))
     lists = {}
     for key, (unit, _) in _LISTS.items():
         values = check_field(file, f"optimize.{key}", Field(list, unit), given.get(key, []))
