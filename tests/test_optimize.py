@@ -241,3 +241,15 @@ def test_optimize_is_a_resumable_stage(synthetic_fe, tmp_path: Path) -> None:
     assert again.stages[0].status == "skipped" and again.stages[0].summary == first.stages[0].summary
     assert "pipelines/optimize.py" in orchestrate.stage_sources(orchestrate.OPTIMIZE)
     assert "pipelines/optimize.py" not in orchestrate.stage_sources(orchestrate.STAGES[-1])
+
+
+def test_the_shipped_optimized_case_is_a_plain_case() -> None:
+    """cases/paper_asymmetric_35_optimized.toml: the 35-degree case with its reliefs set, FE inputs unchanged."""
+    best = load_case(ROOT / "cases" / "paper_asymmetric_35_optimized.toml")
+    base = load_case(ROOT / "cases" / "paper_asymmetric_35.toml")
+    assert not best.optimize.enabled and base.optimize.enabled
+    from pipelines.orchestrate import FE_SECTIONS
+
+    assert best.fingerprint(*FE_SECTIONS) == base.fingerprint(*FE_SECTIONS)
+    mods = ltca_stage.modifications(best)
+    assert mods.gear_tip.amount > 0.0 and mods.pinion_tip.amount > 0.0

@@ -28,7 +28,7 @@ from pipelines.config import Case, CaseError, case_toml
 from pipelines.io import atomic_write_bytes, atomic_write_json
 
 #: Bump when pipelines/optimize.py finds something different for the same inputs.
-ALGORITHM_VERSION = 1
+ALGORITHM_VERSION = 2
 
 
 def cache_inputs(case: Case) -> dict[str, Any]:
@@ -86,7 +86,7 @@ def optimized_case(case: Case, best: dict[str, Any], record: dict[str, Any]) -> 
     after = record["objectives"]["after"]
     head = [
         f"# {case.name}, micro-geometry optimised by `asymgear optimize {case.path}`.",
-        f"# Objectives after (before): " + ", ".join(
+        "# Objectives after (before): " + ", ".join(
             f"{n} {after[n]:.4g} ({record['objectives']['before'][n]:.4g}) {opt.unit_of(n)}" for n in after),
         f"# {record['evaluations']} designs evaluated, {record['ltca_runs']} LTCAs on the cached FE compliance.",
         "",
@@ -138,7 +138,7 @@ def _objective_figure(path: Path, record: dict[str, Any], title: str) -> str:
     m = record["objective_map"]
     with _figure(path, figsize=(6.4, 4.8)) as (fig, ax):
         cs = ax.contourf(m["x_values"], m["y_values"], np.array(m["objective"]).T, levels=20, cmap="viridis")
-        fig.colorbar(cs, ax=ax, label="weighted objective (1 = the case as given)")
+        fig.colorbar(cs, ax=ax, label=f"weighted objective (case as given: {record['scalar']['before']:.3g})")
         bx, by = record["best"][m["x"]], record["best"][m["y"]]
         tol = record["robustness"]["tolerance_um"]
         ax.plot([bx], [by], "r*", ms=12, label="best")
@@ -176,7 +176,7 @@ def _robustness_figure(path: Path, record: dict[str, Any], title: str) -> str:
     with _figure(path, figsize=(7.2, 4.2)) as (fig, ax):
         width = 0.8 / max(len(names), 1)
         for k, n in enumerate(names):
-            scale = after[n] if after[n] else 1.0
+            scale = after[n] or record["objectives"]["before"][n] or 1.0
             lo = [r["shifted"][v]["minus"][n] / scale for v in variables]
             hi = [r["shifted"][v]["plus"][n] / scale for v in variables]
             x = np.arange(len(variables)) + (k - (len(names) - 1) / 2) * width
@@ -185,7 +185,7 @@ def _robustness_figure(path: Path, record: dict[str, Any], title: str) -> str:
             ax.plot(x, hi, "^", color=f"C{k}", ms=5)
         ax.axhline(1.0, color="k", lw=0.8)
         ax.set_xticks(np.arange(len(variables)), variables, fontsize=7)
-        ax.set(ylabel="objective / its optimum", title=f"{title}: each relief amount -/+ {r['tolerance_um']:g} um")
+        ax.set(ylabel="objective / its optimum (/ before where that is 0)", title=f"{title}: each relief amount -/+ {r['tolerance_um']:g} um")
         ax.legend(fontsize=8)
     return path.name
 
