@@ -253,3 +253,17 @@ def test_the_shipped_optimized_case_is_a_plain_case() -> None:
     assert best.fingerprint(*FE_SECTIONS) == base.fingerprint(*FE_SECTIONS)
     mods = ltca_stage.modifications(best)
     assert mods.gear_tip.amount > 0.0 and mods.pinion_tip.amount > 0.0
+
+
+def test_dynamic_load_drops_when_the_relief_removes_the_impact(synthetic_fe, tmp_path: Path) -> None:
+    """The dynamic mesh load objective runs the dynamics stage's model with the design's fit and
+    impact: without the impact pulse its peak falls, and it stays above the static normal load."""
+    case = load_case(_case_file(tmp_path), ["ltca.axial_points=12"])
+    spec = replace(case.optimize, dynamic_periods=40)
+    ev = opt.Evaluator(case, common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), spec)
+    none = ev.modifications(opt.Design((0.0, 0.0), "linear"))
+    d = microgeometry.mesh_deflection(ev.ltca(none)[1])
+    relieved = ev.modifications(opt.Design((2.0 * d, 0.0), "linear"))
+    with_impact, without = opt.MEASURES["dynamic_load"](ev, none), opt.MEASURES["dynamic_load"](ev, relieved)
+    assert without < with_impact
+    assert without > ev.model.normal_force
