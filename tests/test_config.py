@@ -8,10 +8,11 @@ from pathlib import Path
 import pytest
 
 from pipelines.cli import main
+from pipelines.commands.pipeline import PAPER_CASES
 from pipelines.config import CaseError, load_case
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
-PAPER = sorted(CASES.glob("paper_*.toml"))
+PAPER = [CASES.parent / c for c in PAPER_CASES]
 
 
 def test_paper_cases_load_in_si() -> None:

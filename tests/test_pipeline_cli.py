@@ -10,6 +10,7 @@ import pytest
 
 from pipelines import orchestrate, study
 from pipelines.cli import main
+from pipelines.commands.pipeline import PAPER_CASES
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = str(ROOT / "cases" / "paper_asymmetric_25.toml")
@@ -94,7 +95,7 @@ def test_study_on_local_cluster_equals_serial(tmp_path: Path) -> None:
 
 def test_pipeline_writes_report_with_table_3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "paper"
-    code = main(["pipeline", "--cases", str(ROOT / "cases" / "paper_*.toml"), "--out", str(out),
+    code = main(["pipeline", "--cases", *(str(ROOT / c) for c in PAPER_CASES), "--out", str(out),
                  "--cache", str(tmp_path / "c"), "--until", "geometry", *SETS])
     summary = json.loads((out / "pipeline.json").read_text())
     failed = [c for c in summary["cases"] if not c["ok"]]

@@ -21,7 +21,8 @@ from pipelines.commands.run import add_run_options, report_failure, stages_until
 from pipelines.config import CaseError
 from pipelines.io import atomic_write_json, atomic_write_text
 
-PAPER_CASES = "cases/paper_*.toml"
+#: The paper's five cases (other files in cases/, e.g. an optimized design, are not the paper's).
+PAPER_CASES = tuple(f"cases/paper_{name}.toml" for name in ("symmetric_20", "asymmetric_25", "asymmetric_30", "asymmetric_35", "asymmetric_40"))
 
 
 def case_files(patterns: list[str]) -> list[str]:
@@ -101,7 +102,8 @@ def add_batch_arguments(parser: argparse.ArgumentParser, what: str) -> None:
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("pipeline", help="the paper case study through every stage, and report.html")
-    p.add_argument("--cases", nargs="+", default=[PAPER_CASES], metavar="GLOB", help=f"case files (default: {PAPER_CASES})")
+    p.add_argument("--cases", nargs="+", default=list(PAPER_CASES), metavar="GLOB",
+                   help="case files (default: the five paper cases cases/paper_{symmetric_20,asymmetric_25,30,35,40}.toml)")
     p.add_argument("--out", default=os.path.join(common.DEFAULT_RUNS, "paper"), metavar="DIR", help="run folder root and report (default: runs/paper)")
     add_batch_arguments(p, "case")
     p.set_defaults(func=_run)
