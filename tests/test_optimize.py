@@ -23,6 +23,7 @@ from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
 from pipelines.config import load_case
+from pipelines.schema import SCHEMA
 from pipelines.sections.optimize import CONSTRAINTS, OBJECTIVES
 from pipelines.specs import pair_spec
 
@@ -152,9 +153,14 @@ def synthetic_fe(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(ltca_stage, "compliances", _synthetic)
 
 
-def test_relief_beyond_the_deflection_removes_the_impact(synthetic_fe, tmp_path: Path) -> None:
-    """Gear tip relief twice the mesh deflection: F_s = 0; none: F_s > 0 (through the impact stage)."""
-    case = load_case(_case_file(tmp_path), ["ltca.axial_points=12"])
+#: Every impact model the impact stage offers ([impact] model, once the bounded model lands), else its one model.
+IMPACT_MODELS = SCHEMA["impact"]["model"].choices if "model" in SCHEMA["impact"] else (None,)
+
+
+@pytest.mark.parametrize("model", IMPACT_MODELS)
+def test_relief_beyond_the_deflection_removes_the_impact(synthetic_fe, tmp_path: Path, model: str | None) -> None:
+    """Gear tip relief twice the mesh deflection: F_s = 0; none: F_s > 0 (through the impact stage, each model)."""
+    case = load_case(_case_file(tmp_path), ["ltca.axial_points=12", *([f"impact.model={json.dumps(model)}"] if model else [])])
     ev = opt.Evaluator(case, common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
     none = opt.Design((0.0, 0.0), "linear")
     d = microgeometry.mesh_deflection(ev.ltca(ev.modifications(none))[1])
