@@ -112,6 +112,10 @@ class Table:
     def __contains__(self, key: object) -> bool:
         return False  # no single key of it can be set with --set or a study
 
+    def items(self) -> tuple[()]:
+        """No flat keys (the table's check reads its nested tables)."""
+        return ()
+
 
 Schema = Mapping[str, "Mapping[str, Field] | Table"]
 

@@ -272,3 +272,21 @@ def test_dynamic_load_drops_when_the_relief_removes_the_impact(synthetic_fe, tmp
     with_impact, without = opt.MEASURES["dynamic_load"](ev, none), opt.MEASURES["dynamic_load"](ev, relieved)
     assert without < with_impact
     assert without > ev.model.normal_force
+
+
+@pytest.mark.parametrize("key", ["objectives", "pareto", "variables", "constraints", "torques_Nm", "speeds_rpm",
+                                 "tolerance_um", "grid_points", "max_evaluations", "harris_reliefs"])
+@pytest.mark.parametrize("value", ['"abc"', "-1", "[]", "{}", "nan", "1e400", "[true]", '{ te_pp = "x" }'])
+def test_optimize_keys_refuse_garbage_in_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str], key: str, value: str) -> None:
+    """Any value of the wrong kind or range at any [optimize] key: one line, exit 2 (or a valid section)."""
+    text = CASE_25.read_text(encoding="utf-8") + f"\n[optimize]\n{key} = {value}\n"
+    if key != "variables":
+        text += "objectives = { te_pp = 1.0 }\n" if key != "objectives" else ""
+        text += "[optimize.variables]\ngear_tip_relief_um = [0.0, 10.0]\n"
+    path = tmp_path / "fuzz.toml"
+    path.write_text(text, encoding="utf-8")
+    code = main(["check", str(path)])
+    err = capsys.readouterr().err.strip()
+    assert code in (0, 2)
+    if code == 2:
+        assert err.startswith("asymgear: error: ") and err.count("\n") == 0
