@@ -20,6 +20,7 @@ adds PENALTY x (value / limit - 1).
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass, replace
 from typing import Any, Callable, Sequence
 
@@ -203,7 +204,12 @@ class Evaluator:
                 raise Exhausted
             mods = self.modifications(design)
             names = (*self.spec.measures, *self.spec.constraints)
-            self._measures[design] = {n: MEASURES[n](self, mods) for n in names}
+            try:
+                self._measures[design] = {n: MEASURES[n](self, mods) for n in names}
+            except InputError:  # a design the stages refuse (contact or dynamics diverge): the worst value
+                if not self._measures:  # the case's own design must run
+                    raise
+                self._measures[design] = {n: math.inf for n in names}
             if self.progress:
                 self.progress(1)
         return self._measures[design]
@@ -290,7 +296,8 @@ class Scalar:
         return total + sum(PENALTY * max(values[n] / lim - 1.0, 0.0) for n, lim in self.limits.items())
 
     def feasible(self, values: dict[str, float]) -> bool:
-        return all(values[n] <= lim for n, lim in self.limits.items())
+        """Every constraint met (and the design computed)."""
+        return all(math.isfinite(v) for v in values.values()) and all(values[n] <= lim for n, lim in self.limits.items())
 
 
 def _scale(before: dict[str, float]) -> dict[str, float]:
@@ -438,8 +445,9 @@ def objective_map(ev: Evaluator, outcome: Outcome) -> dict[str, Any] | None:
             v[i] = bi.lower + ua * (bi.upper - bi.lower)
             v[j] = bj.lower + ub * (bj.upper - bj.lower)
             values[a, b] = outcome.scalar(ev.measure(Design(tuple(v), outcome.best.shape)))
+    shown = [[float(x) if math.isfinite(x) else None for x in row] for row in values]  # None: not computed
     return {"x": bi.name, "y": bj.name, "x_values": (bi.lower + levels * (bi.upper - bi.lower)) / UNITS[bi.unit],
-            "y_values": (bj.lower + levels * (bj.upper - bj.lower)) / UNITS[bj.unit], "objective": values,
+            "y_values": (bj.lower + levels * (bj.upper - bj.lower)) / UNITS[bj.unit], "objective": shown,
             "influence": dict(zip((b.name for b in spec.variables), effect))}
 
 
@@ -475,7 +483,8 @@ def record(outcome: Outcome, harris: dict[str, Any], objective: dict[str, Any] |
         "grid_levels": outcome.levels,
         "pareto": ({"objectives": list(ev.spec.pareto),
                     "front": [{"design": values_in_units(ev.names, units, d), "objectives": in_units(ev.measure(d))} for d in outcome.front],
-                    "evaluated": [[in_units(ev.measure(d))[n] for n in ev.spec.pareto] for d in ev.measured()]}
+                    "evaluated": [[in_units(ev.measure(d))[n] for n in ev.spec.pareto] for d in ev.measured()
+                                  if outcome.scalar.feasible(ev.measure(d))]}
                    if ev.spec.pareto else None),
         "harris_map": harris,
         "objective_map": objective,

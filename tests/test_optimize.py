@@ -290,3 +290,18 @@ def test_optimize_keys_refuse_garbage_in_one_line(tmp_path: Path, capsys: pytest
     assert code in (0, 2)
     if code == 2:
         assert err.startswith("asymgear: error: ") and err.count("\n") == 0
+
+
+def test_a_design_the_stages_refuse_is_the_worst_not_a_crash(synthetic_fe, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from geometry.errors import InputError
+
+    case = load_case(_case_file(tmp_path), ["ltca.axial_points=12"])
+    ev = opt.Evaluator(case, common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
+    ev.measure(ev.before())
+
+    def refuse(ev, mods):
+        raise InputError("ltca.solver", "did not converge")
+
+    monkeypatch.setitem(opt.MEASURES, "te_pp", refuse)
+    values = ev.measure(opt.Design((1e-5, 1e-5), "linear"))
+    assert values["te_pp"] == np.inf and not opt.Scalar({"te_pp": 1.0}, {"te_pp": 1.0}, {}).feasible(values)

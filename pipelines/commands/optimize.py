@@ -28,7 +28,7 @@ from pipelines.config import Case, CaseError, case_toml
 from pipelines.io import atomic_write_bytes, atomic_write_json
 
 #: Bump when pipelines/optimize.py finds something different for the same inputs.
-ALGORITHM_VERSION = 2
+ALGORITHM_VERSION = 3
 
 
 def cache_inputs(case: Case) -> dict[str, Any]:
@@ -137,7 +137,7 @@ def _objective_figure(path: Path, record: dict[str, Any], title: str) -> str:
 
     m = record["objective_map"]
     with _figure(path, figsize=(6.4, 4.8)) as (fig, ax):
-        cs = ax.contourf(m["x_values"], m["y_values"], np.array(m["objective"]).T, levels=20, cmap="viridis")
+        cs = ax.contourf(m["x_values"], m["y_values"], np.array(m["objective"], dtype=float).T, levels=20, cmap="viridis")
         fig.colorbar(cs, ax=ax, label=f"weighted objective (case as given: {record['scalar']['before']:.3g})")
         bx, by = record["best"][m["x"]], record["best"][m["y"]]
         tol = record["robustness"]["tolerance_um"]
