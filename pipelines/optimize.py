@@ -32,7 +32,7 @@ from ltca import microgeometry
 from ltca.analysis import LTCAModel, analyse
 from ltca.modifications import Modifications, Relief
 from ltca.plane import plane_of_action
-from ltca.result import LTCAResult, StiffnessFit
+from ltca.result import LTCAResult
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import impact as impact_stage
@@ -237,11 +237,11 @@ def _dynamic_load(ev: Evaluator, mods: Modifications) -> float:
     from dynamics.model import reduce
     from dynamics.simulate import sweep
     from pipelines.commands import dynamics as dynamics_stage
+    from pipelines.commands import stiffness as stiffness_stage
 
     model, res = ev.ltca(mods)
-    k_fit, te_fit = ltca_stage.stiffness_fit(res, ev.case.ltca.harmonics)
     imp = impact_stage.from_ltca(ev.case, ev.ctx, model, res)
-    system = reduce(dynamics_stage.gear_pair(ev.case, ev.ctx, StiffnessFit(k_fit, te_fit, res.tau_mesh_in), imp))
+    system = reduce(dynamics_stage.gear_pair(ev.case, ev.ctx, stiffness_stage.fit_of(ev.case, model, res), imp))
     speeds = np.array(ev.spec.speeds or (ev.case.operating.pinion_speed,))
     dyn = ev.case.dynamics
     sw = sweep(system, speeds, ev.spec.dynamic_periods, dynamics_stage.numerics(ev.case), impact=dyn.impact)
