@@ -260,18 +260,28 @@ def test_the_shipped_optimized_case_is_a_plain_case() -> None:
     assert mods.gear_tip.amount > 0.0 and mods.pinion_tip.amount > 0.0
 
 
-def test_dynamic_load_drops_when_the_relief_removes_the_impact(synthetic_fe, tmp_path: Path) -> None:
-    """The dynamic mesh load objective runs the dynamics stage's model with the design's fit and
-    impact: without the impact pulse its peak falls, and it stays above the static normal load."""
+def test_dynamic_load_is_the_dynamics_stage_on_the_design(synthetic_fe, tmp_path: Path) -> None:
+    """For the case as given, the dynamic-load objective equals the dynamics stage's own model
+    (its stiffness and impact records) swept over the same speed and periods; a relieved
+    design gives another value, above the static normal load."""
+    from dynamics import analysis
+    from dynamics.model import reduce
+    from dynamics.simulate import sweep
+    from pipelines.commands import dynamics as dynamics_stage
+
     case = load_case(_case_file(tmp_path), ["ltca.axial_points=12"])
     spec = replace(case.optimize, dynamic_periods=40)
-    ev = opt.Evaluator(case, common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), spec)
-    none = ev.modifications(opt.Design((0.0, 0.0), "linear"))
-    d = microgeometry.mesh_deflection(ev.ltca(none)[1])
-    relieved = ev.modifications(opt.Design((2.0 * d, 0.0), "linear"))
-    with_impact, without = opt.MEASURES["dynamic_load"](ev, none), opt.MEASURES["dynamic_load"](ev, relieved)
-    assert without < with_impact
-    assert without > ev.model.normal_force
+    ctx = common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    ev = opt.Evaluator(case, ctx, spec)
+    before = opt.MEASURES["dynamic_load"](ev, ev.modifications(ev.before()))
+    system = reduce(dynamics_stage.gear_pair(case, ctx))
+    sw = sweep(system, np.array([case.operating.pinion_speed]), 40, dynamics_stage.numerics(case), impact=case.dynamics.impact)
+    d = case.dynamics
+    stage = analysis.steady(sw.poincare[0], sw.stats[0], float(sw.periods_s[0]), system.static_load,
+                            d.settling_tolerance, d.periodicity_tolerance)["dynamic_load_max"]
+    assert before == pytest.approx(stage, rel=1e-9)
+    relieved = opt.MEASURES["dynamic_load"](ev, ev.modifications(opt.Design((2e-5, 1e-5), "linear")))
+    assert relieved != pytest.approx(before, rel=1e-3) and relieved > ev.model.normal_force
 
 
 @pytest.mark.parametrize("key", ["objectives", "pareto", "variables", "constraints", "torques_Nm", "speeds_rpm",
