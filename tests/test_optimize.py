@@ -315,3 +315,13 @@ def test_a_design_the_stages_refuse_is_the_worst_not_a_crash(synthetic_fe, tmp_p
     monkeypatch.setitem(opt.MEASURES, "te_pp", refuse)
     values = ev.measure(opt.Design((1e-5, 1e-5), "linear"))
     assert values["te_pp"] == np.inf and not opt.Scalar({"te_pp": 1.0}, {"te_pp": 1.0}, {}).feasible(values)
+
+
+def test_an_optimized_design_without_impact_runs_the_impact_command(synthetic_fe, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A relief beyond the approach (what the optimiser finds): F_s = 0 and no crossover speed (null), not an error."""
+    case = _case_file(tmp_path)
+    argv = ["impact", str(case), "--json", "--cache", str(tmp_path / "c.sqlite"), "--runs", str(tmp_path / "runs"),
+            "--set", "ltca.axial_points=12", "--set", "ltca.gear_tip_relief_um=60.0"]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["impact_force_N"] == 0.0 and out["crossover_speed_rpm"] is None

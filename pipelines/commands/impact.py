@@ -79,7 +79,8 @@ def _numbers(r: ImpactResult) -> dict[str, Any]:
         "kinetic_energy_J": r.kinetic_energy,
         "impulse_N_s": r.impulse,
         "eq9_force_N": r.eq9_force,
-        "crossover_speed_rpm": r.crossover_speed * 30.0 / math.pi,
+        # null: Eq. 9 is 0 at every speed (no approach, e.g. a relief beyond the deflection)
+        "crossover_speed_rpm": r.crossover_speed * 30.0 / math.pi if math.isfinite(r.crossover_speed) else None,
     }
 
 
