@@ -5,8 +5,7 @@ Run: .venv/bin/python benchmarks/bench_optimize.py [CASE] [--fe] [--set SECTION.
 Default CASE cases/paper_asymmetric_35.toml. Without --fe the tooth compliance is
 ltca.synthetic (the bench_impact one); with --fe the fem stage's, from the default cache
 (computed the first time). Printed side by side, measured in this run:
-- one design's LTCA (8 positions) on a model that rebuilds every position (the baseline:
-  points, FE matrix, strips per call) against the memoized one the optimiser uses;
+- one design's LTCA (8 positions);
 - a search over 4 variables (tip relief amount and length of both gears), objectives
   te_pp + impact_force, at most 200 designs: wall time against the 120 s target;
 - the 20 x 10 Harris map on a fresh evaluator: wall time against the 120 s target;
@@ -57,11 +56,9 @@ def main() -> None:
         design = opt.Design((10e-6, 10e-6, 2e-3, 2e-3), "linear")
         mods = ev.modifications(design)
         n = case.ltca.positions
-        fresh, _ = median_time(lambda: analyse(replace(ev.model, modifications=mods, positions={}), n), 5)
-        analyse(replace(ev.model, modifications=mods), n)
-        memo, _ = median_time(lambda: analyse(replace(ev.model, modifications=mods), n), 5)
+        one, _ = median_time(lambda: analyse(replace(ev.model, modifications=mods), n), 5)
         print(f"{case.name}, {'FE' if '--fe' in sys.argv else 'synthetic'} compliance, {n} positions, {case.ltca.axial_points} axial points")
-        print(f"one design's LTCA: rebuilt positions {fresh:.3f} s, memoized {memo:.3f} s (median of 5): x{fresh / memo:.2f}")
+        print(f"one design's LTCA: {one:.3f} s (median of 5)")
 
         start = time.perf_counter()
         search = opt.Evaluator(case, ctx, spec)

@@ -51,6 +51,8 @@ class LineStrips:
     radius : (n,) m, effective radius of curvature across the line (1/R = 1/R1 + 1/R2)
     line : (n,) int, which line (pair) the strip is on
     youngs_modulus : Pa; poisson_ratio
+    lever : (n,) closure per unit rigid approach (None: 1). The solve's unknowns are then
+        lever * force and its compliance is divided by lever_i lever_j (ltca.analysis)
     """
 
     along: np.ndarray
@@ -59,38 +61,34 @@ class LineStrips:
     line: np.ndarray
     youngs_modulus: float
     poisson_ratio: float
+    lever: np.ndarray | None = None
+
+    @property
+    def _lever(self) -> np.ndarray:
+        return np.ones(self.length.size) if self.lever is None else self.lever
 
     def widths(self, force: np.ndarray, floor: float) -> np.ndarray:
-        """(n,) m: uniform-strip widths (e/2) a(q), q = max(F / l, floor)."""
-        q = np.maximum(force / self.length, floor)
+        """(n,) m: uniform-strip widths (e/2) a(q), q = max(F / (lever l), floor)."""
+        q = np.maximum(force / (self._lever * self.length), floor)
         return STRIP_WIDTH * hertz.half_width(q, self.radius, self.youngs_modulus, self.poisson_ratio)
 
-    def _self(self, width: np.ndarray, length: np.ndarray) -> np.ndarray:
-        """Self compliance (m/N, both bodies) of strips of these widths and lengths."""
-        return 2.0 * patch_compliance(0.0, 0.0, length, width, length, width, self.youngs_modulus, self.poisson_ratio)
+    def _self(self, width: np.ndarray) -> np.ndarray:
+        """(n,) m/N: self compliance of each strip, both bodies."""
+        l = self.length
+        return 2.0 * patch_compliance(0.0, 0.0, l, width, l, width, self.youngs_modulus, self.poisson_ratio) / self._lever**2
 
     def matrix(self, width: np.ndarray) -> np.ndarray:
-        """(n, n) m/N: mean displacement of strip i per newton on strip j, both bodies.
-
-        Block diagonal by line (strips of different lines do not couple), so only the blocks
-        of each line are evaluated.
-        """
-        m = np.zeros((self.along.size, self.along.size))
-        for line in np.unique(self.line):
-            on = np.nonzero(self.line == line)[0]
-            a, l, w = self.along[on], self.length[on], width[on]
-            block = 2.0 * patch_compliance(
-                a[:, None] - a[None, :], 0.0, l[:, None], w[:, None], l[None, :], w[None, :], self.youngs_modulus, self.poisson_ratio
-            )
-            m[np.ix_(on, on)] = block
+        """(n, n) m/N: mean displacement of strip i per newton on strip j, both bodies."""
+        dx = self.along[:, None] - self.along[None, :]
+        l, w = self.length, width
+        m = 2.0 * patch_compliance(dx, 0.0, l[:, None], w[:, None], l[None, :], w[None, :], self.youngs_modulus, self.poisson_ratio)
+        m = np.where(self.line[:, None] == self.line[None, :], m, 0.0) / np.outer(self._lever, self._lever)
         return 0.5 * (m + m.T)
 
     def self_slope(self, force: np.ndarray, width: np.ndarray) -> np.ndarray:
         """(n,) m/N: F_i d(self compliance)/dF_i, from w ~ sqrt(F): (w / 2) d/dw."""
         h = WIDTH_STEP * width
-        n = width.size
-        both = self._self(np.concatenate([width + h, width - h]), np.concatenate([self.length, self.length]))
-        d = (both[:n] - both[n:]) / (2.0 * h)
+        d = (self._self(width + h) - self._self(width - h)) / (2.0 * h)
         return np.where(force > 0.0, 0.5 * width * d, 0.0)
 
 
@@ -121,17 +119,16 @@ def solve(fe: np.ndarray, gap: np.ndarray, total: float, strips: LineStrips | No
         return NonlinearSolution(sol, _residual(fe, np.zeros_like(fe), gap, sol), 1, np.zeros(gap.size))
     floor = LINE_LOAD_FLOOR * total / strips.length.sum()
     force = np.full(gap.size, total / gap.size)
-    width = strips.widths(force, floor)
-    local = strips.matrix(width)
     active = None
     for iteration in range(1, MAX_ITER + 1):
+        width = strips.widths(force, floor)
+        local = strips.matrix(width)
         slope = strips.self_slope(force, width)
         tangent = fe + local + np.diag(slope)
         sol = solve_contact(tangent, gap - slope * force, total, active)
         force = sol.force
         width = strips.widths(force, floor)
-        local = strips.matrix(width)  # the residual's near field is the next step's
-        residual = _residual(fe, local, gap, sol)
+        residual = _residual(fe, strips.matrix(width), gap, sol)
         if residual <= RTOL:
             return NonlinearSolution(sol, residual, iteration, width)
         active = force > 0.0

@@ -2,8 +2,7 @@
 
 A design is the values of the [optimize] variables ([ltca] keys, SI) and a relief shape.
 Its objectives compose the stages after the FE: the LTCA on the case's cached FE compliance
-(``ltca.analysis``; every design shares the model's memo of what the flank deviations do
-not change), the meshing-in impact through the impact stage (``commands.impact.from_ltca``)
+(``ltca.analysis``), the meshing-in impact through the impact stage (``commands.impact.from_ltca``)
 and the dynamics through the dynamics stage's model (``commands.dynamics.gear_pair``).
 
 Search: a coarse grid over the unit cube of the bounds seeds Nelder-Mead (scipy, with
@@ -143,8 +142,7 @@ def with_values(mods: Modifications, names: Sequence[str], values: Sequence[floa
 class Evaluator:
     """The objectives of designs of one case on its cached FE (memoized per design).
 
-    A design's LTCA at each torque is run once (memo by flank deviations and torque),
-    and all share the case model's memo of the positions (``LTCAModel.positions``).
+    A design's LTCA at each torque is run once (memo by flank deviations and torque).
     """
 
     def __init__(self, case: Case, ctx: common.StageContext, spec: OptimizeSpec, progress: Progress | None = None) -> None:

@@ -168,15 +168,16 @@ def test_relief_beyond_the_deflection_removes_the_impact(synthetic_fe, tmp_path:
     assert opt.MEASURES["impact_force"](ev, ev.modifications(opt.Design((2.0 * d, 0.0), "linear"))) == 0.0
 
 
-def test_a_design_reuses_the_positions_of_the_case(synthetic_fe, tmp_path: Path) -> None:
+def test_a_design_is_run_once_per_torque(synthetic_fe, tmp_path: Path) -> None:
+    """The evaluator's memo: the same flank deviations and torque are one LTCA, the same numbers as a fresh one."""
     case = load_case(_case_file(tmp_path), ["ltca.axial_points=12"])
     ev = opt.Evaluator(case, common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
-    first = ev.ltca(ev.modifications(opt.Design((1e-5, 0.0), "linear")))[1]
-    prepared = dict(ev.model.positions)
-    ev.ltca(ev.modifications(opt.Design((2e-5, 1e-5), "linear")), 50.0)
-    assert ev.model.positions.keys() == prepared.keys() and all(ev.model.positions[k] is prepared[k] for k in prepared)
-    fresh = analyse(replace(ev.model, modifications=ev.modifications(opt.Design((1e-5, 0.0), "linear")), positions={}),
-                    case.ltca.positions)
+    mods = ev.modifications(opt.Design((1e-5, 0.0), "linear"))
+    first = ev.ltca(mods)[1]
+    assert ev.ltca(mods)[1] is first and ev.ltcas == 1
+    ev.ltca(mods, 50.0)
+    assert ev.ltcas == 2
+    fresh = analyse(replace(ev.model, modifications=mods), case.ltca.positions)
     assert np.array_equal(fresh.te_loaded, first.te_loaded)
 
 

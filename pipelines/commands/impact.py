@@ -25,7 +25,7 @@ from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
 
 #: Bump when ltca/impact.py computes something different for the same inputs.
-ALGORITHM_VERSION = 3
+ALGORITHM_VERSION = 4
 UM = 1e6
 
 
@@ -53,7 +53,13 @@ def from_ltca(case: Case, ctx: common.StageContext, model: LTCAModel, res: LTCAR
     result ``res`` (the stage's own, or a modified design's: ``asymgear optimize``)."""
     pair = geometry_stage.result(case, ctx)
     chosen = inertias(case, ctx)[case.impact.inertia]
-    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, case.impact.model)
+    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, pulse_model(case))
+
+
+def pulse_model(case: Case) -> str:
+    """The pulse the impact stage computes: [impact] model, the bounded one for "contact"
+    (which adds no pulse in the dynamics; the stage reports the bounded pulse beside it)."""
+    return case.impact.model if case.impact.model in impact.MODELS else "bounded"
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
