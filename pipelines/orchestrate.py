@@ -82,6 +82,10 @@ STAGES: tuple[Stage, ...] = (
     *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics", "strength")),
 )
 
+#: Run after the pipeline by ``asymgear run`` when the case has an [optimize] section.
+OPTIMIZE = Stage("optimize", "pipelines.commands.optimize")
+
+
 def source_fingerprint(stage: Stage) -> str:
     """Digest of the source ``stage`` runs (:func:`pipelines.sources.code_digest` of its
     module, plumbing included: the files it writes depend on it too)."""
@@ -91,7 +95,7 @@ def source_fingerprint(stage: Stage) -> str:
 #: Sections that the FE compliance depends on; cases equal on these share its cache entry.
 FE_SECTIONS = ("pair", "rack", "material", "bodies", "geometry", "fem")
 #: Case sections each stage reads (directly or through the stages before it); a stage not
-#: listed depends on every section.
+#: listed depends on every section ([optimize] only for the optimize stage).
 STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
     "geometry": ("pair", "rack", "material", "bodies", "geometry"),
     "mesh": FE_SECTIONS,
@@ -106,7 +110,7 @@ STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
 def stage_fingerprint(case: Case, stage: Stage) -> str:
     """SHA-256 of what a stage's output depends on: its name, the case sections it reads
     (:data:`STAGE_SECTIONS`), its source (:func:`source_fingerprint`)."""
-    sections = STAGE_SECTIONS.get(stage.name, tuple(case.raw))
+    sections = STAGE_SECTIONS.get(stage.name, tuple(n for n in case.raw if n != OPTIMIZE.name or stage.name == OPTIMIZE.name))
     text = json.dumps({"stage": stage.name, "case": case.fingerprint(*sections), "source": source_fingerprint(stage)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 

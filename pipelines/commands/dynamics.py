@@ -25,6 +25,8 @@ from dynamics.model import DOF_NAMES, GearPair, System, model_parameters, modes,
 from dynamics.simulate import Response, simulate
 from dynamics.stability import floquet_max
 from geometry.errors import InputError
+from ltca.impact import ImpactResult
+from ltca.result import StiffnessFit
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import impact as impact_stage
@@ -49,14 +51,15 @@ def mesh_contact(case: Case) -> bool:
     return True
 
 
-def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
+def gear_pair(case: Case, ctx: common.StageContext, fit: StiffnessFit | None = None, impact: ImpactResult | None = None) -> GearPair:
     """The model inputs of ``case`` (SI). Masses and inertias are those of the gear solids
-    (geometry: teeth + body - bore); the Eq. 4 disk is not used."""
+    (geometry: teeth + body - bore); the Eq. 4 disk is not used. ``fit`` and ``impact``
+    replace the stiffness and impact stages' records (a modified design's)."""
     geo = geometry_stage.result(case, ctx)
-    fit = stiffness_stage.result(case, ctx)
+    fit = fit or stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
     contact = mesh_contact(case)
-    imp = from_result(impact_stage.result(case, ctx)) if dyn.impact and not contact else None
+    imp = from_result(impact or impact_stage.result(case, ctx)) if dyn.impact and not contact else None
     return GearPair(
         pinion_teeth=geo.pinion.teeth,
         mass=(geo.pinion.mass, geo.gear.mass),

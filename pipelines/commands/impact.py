@@ -16,7 +16,9 @@ from typing import Any
 import numpy as np
 
 from ltca import impact
+from ltca.analysis import LTCAModel
 from ltca.impact import ImpactResult
+from ltca.result import LTCAResult
 from pipelines import cache
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
@@ -45,10 +47,11 @@ def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, flo
     }
 
 
-def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
+def from_ltca(case: Case, ctx: common.StageContext, model: LTCAModel, res: LTCAResult) -> ImpactResult:
+    """The impact of ``case`` with its flanks and load given by an LTCA ``model`` and its
+    result ``res`` (the stage's own, or a modified design's: ``asymgear optimize``)."""
     pair = geometry_stage.result(case, ctx)
     chosen = inertias(case, ctx)[case.impact.inertia]
-    model, res = ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)
     return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, pulse_model(case))
 
 
@@ -66,8 +69,10 @@ def _validate(arrays: dict[str, np.ndarray]) -> None:
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
     """(the impact of ``case``, "cache" | "computed")."""
-    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), lambda: _compute(case, ctx).to_arrays(),
-                                 code=__name__, validate=_validate)
+    def compute() -> dict[str, Any]:
+        return from_ltca(case, ctx, ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)).to_arrays()
+
+    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), compute, code=__name__, validate=_validate)
     return ImpactResult.from_arrays(arrays), source
 
 
@@ -85,7 +90,8 @@ def _numbers(r: ImpactResult) -> dict[str, Any]:
         "kinetic_energy_J": r.kinetic_energy,
         "impulse_N_s": r.impulse,
         "eq9_force_N": r.eq9_force,
-        "crossover_speed_rpm": r.crossover_speed * 30.0 / math.pi,
+        # null: Eq. 9 is 0 at every speed (no approach, e.g. a relief beyond the deflection)
+        "crossover_speed_rpm": r.crossover_speed * 30.0 / math.pi if math.isfinite(r.crossover_speed) else None,
     }
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from pipelines.config import Field
+from pipelines.config import Field, Table
 from pipelines.schema import SCHEMA, module_limit_text
 
 
@@ -23,6 +23,9 @@ def markdown_table() -> str:
     """The schema as a Markdown table (README's case-file reference is this text)."""
     lines = ["| key | default | allowed | meaning |", "| --- | --- | --- | --- |"]
     for section, fields in SCHEMA.items():
+        if isinstance(fields, Table):
+            lines.append(f"| `[{section}]` | none | a table, see its doc | {fields.doc} |")
+            continue
         for key, spec in fields.items():
             lines.append(f"| `{section}.{key}` | {_default(spec)} | {allowed(section, key).replace('|', chr(92) + '|')} | {spec.doc} |")
     return "\n".join(lines)
@@ -34,6 +37,9 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     for section, fields in SCHEMA.items():
         print(f"[{section}]")
+        if isinstance(fields, Table):
+            print(f"  {fields.doc}")
+            continue
         for key, spec in fields.items():
             print(f"  {key:<38} {_default(spec):<16} {allowed(section, key):<40} {spec.doc}")
     return 0

@@ -16,6 +16,7 @@ import numpy as np
 
 from ltca import tangent
 from ltca.fourier import fit_error as fourier_fit_error
+from ltca.analysis import LTCAModel
 from ltca.fourier import fit_periodic
 from ltca.iso6336 import compare
 from ltca.result import LTCAResult, StiffnessFit
@@ -41,15 +42,19 @@ def _validate(arrays: dict[str, np.ndarray]) -> None:
         raise ValueError("mean mesh stiffness must be positive")
 
 
+def fit_of(case: Case, model: LTCAModel, res: LTCAResult) -> StiffnessFit:
+    """The fits of an LTCA ``model`` and its result ``res`` (the stage's, or a modified design's)."""
+    k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
+    k_t = tangent.tangent_stiffness(model, res.tau)
+    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics))
+
+
 def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
     """(fit of the LTCA at the case's positions, "cache" | "computed")."""
     inputs = {**ltca_stage.cache_inputs(case, case.ltca.positions), "harmonics": case.ltca.harmonics, "tangent_step": tangent.STEP}
 
     def compute() -> dict[str, np.ndarray]:
-        res = ltca_stage.result(case, ctx)
-        k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
-        k_t = tangent.tangent_stiffness(ltca_stage.model(case, ctx), res.tau)
-        return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics)).to_arrays()
+        return fit_of(case, ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)).to_arrays()
 
     arrays, source = cache.fetch(ctx.cache, "stiffness", inputs, compute, code=__name__, validate=_validate)
     return StiffnessFit.from_arrays(arrays), source
