@@ -239,14 +239,15 @@ def test_a_case_without_optimize_has_nothing_to_optimize(tmp_path: Path, capsys:
 
 def test_optimize_is_a_resumable_stage(synthetic_fe, tmp_path: Path) -> None:
     from pipelines import orchestrate
+    from pipelines.sources import source_files
 
     spec = orchestrate.CaseSpec(str(_case_file(tmp_path)), ("ltca.axial_points=12",))
     first = orchestrate.run_case(spec, tmp_path / "runs", tmp_path / "c.sqlite", (orchestrate.OPTIMIZE,))
     assert first.ok and first.stages[0].status == "ran" and "te_pp" in first.stages[0].summary["table"]
     again = orchestrate.run_case(spec, tmp_path / "runs", tmp_path / "c.sqlite", (orchestrate.OPTIMIZE,))
     assert again.stages[0].status == "skipped" and again.stages[0].summary == first.stages[0].summary
-    assert "pipelines/optimize.py" in orchestrate.stage_sources(orchestrate.OPTIMIZE)
-    assert "pipelines/optimize.py" not in orchestrate.stage_sources(orchestrate.STAGES[-1])
+    assert "pipelines/optimize.py" in source_files(orchestrate.OPTIMIZE.module)
+    assert all("pipelines/optimize.py" not in source_files(s.module) for s in orchestrate.STAGES)
 
 
 def test_the_shipped_optimized_case_is_a_plain_case() -> None:

@@ -61,10 +61,15 @@ def pulse_model(case: Case) -> str:
     return case.impact.model if case.impact.model in impact.MODELS else "bounded"
 
 
+#: Record entries that may be +inf: no crossover speed when the pair has no approach.
+_MAY_BE_INFINITE = frozenset({"crossover_speed"})
+
+
 def _validate(arrays: dict[str, np.ndarray]) -> None:
     ImpactResult.from_arrays(arrays)
-    if not all(np.all(np.isfinite(a)) for a in arrays.values() if a.dtype.kind == "f"):
-        raise ValueError("NaN or infinity in an impact record")
+    for name, a in arrays.items():
+        if a.dtype.kind == "f" and not (np.all(np.isfinite(a)) or (name in _MAY_BE_INFINITE and np.all(a == np.inf))):
+            raise ValueError(f"NaN or infinity in the impact record's {name}")
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
