@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 CASE   ?= cases/paper_asymmetric_25.toml
 CLI    := $(VENV)/bin/asymgear
 
-.PHONY: install test pipeline bench geometry mesh fem ltca stiffness impact dynamics strength clean
+.PHONY: install lint test pipeline bench geometry mesh fem ltca stiffness impact dynamics strength clean
 
 install: $(STAMP)
 
@@ -15,6 +15,9 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[dev]'
 	touch $(STAMP)
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
 
 test: $(STAMP)
 	$(PY) -m pytest

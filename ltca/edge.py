@@ -236,7 +236,7 @@ def _edge_points(
 ) -> ContactSet:
     """The edge points of one pair on one side (arguments from :func:`edge_set`)."""
     n = s.size
-    r1, r2, length = plane.pinion_base_radius, plane.gear_base_radius, plane.length
+    r1, length = plane.pinion_base_radius, plane.length
     entering = side == ENTERING_EDGE
     contact = tip.contact(s if entering else length - s)
     flank_s = tip.flank_base * contact.flank_roll  # roll distance on the touched flank from its base tangent point

@@ -297,8 +297,10 @@ def test_mass_and_inertia_from_the_solid(asym) -> None:
         assert g.mass == pytest.approx(mass, rel=2e-6)
         assert g.polar_inertia == pytest.approx(inertia, rel=2e-6)
         # between the disks of the root and tip circles
-        disk = lambda r: (g.density * math.pi * g.face_width * (r**2 - g.inner_radius**2),
-                          0.5 * g.density * math.pi * g.face_width * (r**4 - g.inner_radius**4))
+        def disk(r: float) -> tuple[float, float]:
+            return (g.density * math.pi * g.face_width * (r**2 - g.inner_radius**2),
+                    0.5 * g.density * math.pi * g.face_width * (r**4 - g.inner_radius**4))
+
         assert disk(g.root_radius)[0] < g.mass < disk(g.tip_radius)[0]
         assert disk(g.root_radius)[1] < g.polar_inertia < disk(g.tip_radius)[1]
         assert g.polar_inertia_disk == pytest.approx(disk(g.base_radius_drive)[1], rel=1e-14)
