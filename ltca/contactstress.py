@@ -2,9 +2,11 @@
 
 Each LTCA point carries the Hertz peak pressure of its line load (``LTCAResult.point_pressure``).
 A contact line ends either at a face end (|z| = b/2) or where it leaves the zone of action
-at a tip corner; the end pieces of every line are **edge contact** (on unmodified flanks the
-half-space near field concentrates load there), the other pieces are the **line pressure**.
-Both are reported apart, so that one corner does not stand for the working stress.
+at a tip corner; the end pieces of every line inside the zone of action are **edge contact**
+(on unmodified flanks the half-space near field concentrates load there), and so is every
+tip-edge point outside the zone (the extended contact of :mod:`ltca.edge`, Hertz of the edge
+round on the flank); the other pieces are the **line pressure**. Both are reported apart, so
+that one corner does not stand for the working stress.
 """
 
 from __future__ import annotations
@@ -13,15 +15,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ltca.plane import ZONE
 from ltca.result import LTCAResult
 
 
 def edge_points(res: LTCAResult) -> np.ndarray:
-    """(n, m) bool: the first and last point of every contact line (pair) at each position."""
-    edge = np.zeros(res.point_pair.shape, dtype=bool)
+    """(n, m) bool: the first and last zone point of every contact line (pair) at each
+    position, and every tip-edge point outside the zone."""
+    used = res.point_pair >= 0
+    zone = used & (res.point_side == ZONE)
+    edge = used & ~zone
     for i in range(res.point_pair.shape[0]):
-        for k in np.unique(res.point_pair[i][res.point_pair[i] >= 0]):
-            idx = np.flatnonzero(res.point_pair[i] == k)
+        for k in np.unique(res.point_pair[i][zone[i]]):
+            idx = np.flatnonzero(zone[i] & (res.point_pair[i] == k))
             order = idx[np.argsort(res.point_z[i, idx])]
             edge[i, order[[0, -1]]] = True
     return edge

@@ -132,17 +132,28 @@ def test_cli_strength_keys_cache_and_bad_flank(small: tuple[Path, dict], capsys:
         assert len(err) == 1 and "flank" in err[0]
 
 
-def test_edge_points_are_the_line_ends(small: tuple[Path, dict]) -> None:
+def test_edge_points_are_the_line_ends_and_the_tip_edges(small: tuple[Path, dict]) -> None:
+    """Inside the zone the first and last point of each line are edge contact; every tip-edge
+    point outside the zone (the extended contact) is edge contact too, never line pressure."""
+    from ltca.contactstress import contact_stress
+    from ltca.plane import ZONE
     from pipelines.commands import common, ltca as ltca_stage
 
     folder, _ = small
-    res = ltca_stage.result(load_case(ASYM, SMALL), common.StageContext(folder / "runs", folder / "c.sqlite"))
+    case = load_case(ASYM, [*SMALL, "operating.pinion_torque_Nm=400"])  # enough load for tip-edge contact
+    res = ltca_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite"))
     edge = edge_points(res)
+    outside = (res.point_pair >= 0) & (res.point_side != ZONE)
+    assert outside.any()
+    assert np.all(edge[outside])
     for i in range(res.tau.size):
-        for k in np.unique(res.point_pair[i][res.point_pair[i] >= 0]):
-            on = res.point_pair[i] == k
+        zone = (res.point_pair[i] >= 0) & (res.point_side[i] == ZONE)
+        for k in np.unique(res.point_pair[i][zone]):
+            on = zone & (res.point_pair[i] == k)
             z = res.point_z[i][on]
             assert set(np.flatnonzero(edge[i][on])) == {int(np.argmin(z)), int(np.argmax(z))}
+    line = np.where((res.point_pair >= 0) & ~edge, res.point_pressure, 0.0)
+    assert contact_stress(res).line_max == pytest.approx(line.max(), rel=1e-12)
 
 
 #: FE against ISO 6336-3 method B on spur pairs: Kawalec, Wiktor and Ceglarek (J. Mech. Des.
