@@ -16,7 +16,7 @@ import hashlib
 import json
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
@@ -360,6 +360,19 @@ def read_toml(path: str | Path, what: str = "case") -> dict[str, Any]:
         raise CaseError(file, "toml", "a number out of range") from None
     except OSError as exc:
         raise CaseError(file, "file", f"cannot read: {exc.strerror or exc}") from None
+
+
+def with_values(case: Case, values: Mapping[str, Any]) -> Case:
+    """``case`` with ``section.key`` -> value (file units) changed, validated again; same name."""
+    from pipelines.schema import SCHEMA, cross_check
+
+    data = {name: dict(section) for name, section in case.raw.items()}
+    for dotted, value in values.items():
+        section, key = dotted.split(".", 1)
+        data[section][key] = value
+    changed = replace(validate(data, SCHEMA, case.path), name=case.name)
+    cross_check(changed)
+    return changed
 
 
 def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = (), schema: Schema | None = None) -> Case:

@@ -596,6 +596,29 @@ def fig_15(cases: Cases, ctx: Any) -> str:
     return section("Fig. 15: vibration amplitude with and without the meshing-in impact", fig, table(rows), notes)
 
 
+def meshing_in_section(cases: Cases, ctx: Any) -> str:
+    """Meshing-in models: peak dynamic mesh load and p-p displacement at the case speed, no impact and each [impact] model."""
+    from pipelines.commands import dynamics as dynamics_stage
+
+    rows = []
+    for label, c in cases.items():
+        for model, m in dynamics_stage.meshing_in_models(c, ctx).items():
+            lost = f", contact lost in {m['contact_loss_periods']} periods" if m["contact_loss"] else ""
+            rows.append([_label(c) if label == c.name else label, model, f"{c.operating.pinion_speed * 30 / math.pi:.0f}",
+                         f"{m['dynamic_load_max']:.0f}", f"{m['dynamic_factor']:.3f}", f"{m['displacement_pp'] * 1e6:.3f}",
+                         f"{m['periodicity']}{lost}"])
+    header = ["case", "model", "speed (rpm)", "peak dynamic mesh load (N)", "peak / W", "p-p displacement (um)", "settled response"]
+    notes = [
+        "Each case at its own speed over [dynamics] periods, with [dynamics] impact = true: 'no impact' is the mesh without "
+        "a pulse; 'paper' adds Eq. 9's half sine from the theoretical start of contact B; 'bounded' (the default) adds "
+        "the 1-DOF pulse from the off-line meshing-in point D to B, bounded by the overlap; 'contact' adds no pulse, the "
+        "meshing-in is the LTCA's tip-edge contact, part of the mesh stiffness and TE excitation.",
+        "W: the static normal mesh load. The cached LTCA, stiffness and impact records are reused: four dynamics runs "
+        "per case, no FE or LTCA. The paper gives only its Eq. 9 model.",
+    ]
+    return section("Meshing-in models: no impact, Eq. 9, bounded pulse and tip-edge contact", None, plain_table(header, rows), notes)
+
+
 def strength_section(cases: Cases, ctx: Any) -> str:
     """Tooth strength: FE root stress and LTCA contact stress against the drive pressure angle, ISO 6336 beside them."""
     from pipelines.commands import strength as strength_stage
@@ -645,6 +668,7 @@ PAPER_SECTIONS: tuple[tuple[Callable[[Cases, Any], str], tuple[str, ...]], ...] 
     (fig_10, ("impact", "dynamics")),
     (fig_11_14, ("dynamics",)),
     (fig_15, ("dynamics",)),
+    (meshing_in_section, ("impact", "dynamics")),
     (strength_section, ("strength",)),
 )
 

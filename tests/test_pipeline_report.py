@@ -16,6 +16,7 @@ from pipelines.commands.common import StageContext
 from pipelines.config import load_case
 from pipelines.io import atomic_write_json, atomic_write_npz
 from pipelines.orchestrate import CaseRun, StageRun
+from test_optimize import synthetic_fe  # noqa: F401 - the fixture: synthetic FE compliance under the real LTCA
 
 ROOT = Path(__file__).resolve().parents[1]
 F_MESH = 4000.0  # Hz
@@ -125,3 +126,16 @@ def test_report_builds_from_any_set_of_cases(tmp_path: Path) -> None:
     for label in ("a27 (27.5/20 deg)", "b32 (32.5/20 deg)", "b32 (2) (32.5/20 deg)"):
         assert f"peak-to-peak, without impact, {label}" in text
     assert "least amplitude for a27 (27.5/20 deg) without impact" in text
+
+
+def test_meshing_in_section_compares_the_four_models(synthetic_fe, tmp_path: Path) -> None:
+    """The section has a row per model; the bounded pulse adds to the mesh force, so its peak
+    dynamic mesh load exceeds the no-impact run's (synthetic FE compliance, real LTCA, impact, dynamics)."""
+    ctx = StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    case = load_case(ROOT / "cases" / "paper_asymmetric_25.toml", ["ltca.axial_points=12", "dynamics.periods=150"])
+    text = report.meshing_in_section(report.by_label([case]), ctx)
+    assert "<h2>Meshing-in models" in text
+    rows = re.findall(r"<tr><td>paper_asymmetric_25 \(25/20 deg\)</td><td>([^<]*)</td><td>10000</td><td>([^<]*)</td>", text)
+    peak = {model: float(load) for model, load in rows}
+    assert list(peak) == ["no impact", "paper", "bounded", "contact"]
+    assert peak["bounded"] > peak["no impact"] > 0.0

@@ -31,7 +31,7 @@ from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import impact as impact_stage
 from pipelines.commands import stiffness as stiffness_stage
-from pipelines.config import Case
+from pipelines.config import Case, with_values
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
 
 #: Mesh harmonics labelled in the spectrum and listed in the summary.
@@ -163,6 +163,26 @@ def result(case: Case, ctx: common.StageContext) -> DynamicsResult:
     run = simulate(system, speed, periods, num, impact=True)
     bare = run if system.pair.impact is None else simulate(system, speed, periods, num, impact=False)
     return DynamicsResult(system, num, speed, run, bare, _steady(case, system, run), _steady(case, system, bare))
+
+
+#: The [impact] models compared by :func:`meshing_in_models`, each run with the impact on.
+MESHING_IN_MODELS = ("paper", "bounded", "contact")
+
+
+def meshing_in_models(case: Case, ctx: common.StageContext) -> dict[str, dict[str, Any]]:
+    """SI steady metrics at the case speed over ``[dynamics] periods`` for "no impact" and each
+    of :data:`MESHING_IN_MODELS` (``[dynamics] impact = true``). The cached LTCA, stiffness and
+    impact records are reused: one dynamics run per model plus the no-impact run (of the
+    bounded model's system without its pulse), no FE or LTCA."""
+    out: dict[str, dict[str, Any]] = {}
+    speed, periods = case.operating.pinion_speed, case.dynamics.periods
+    for model in MESHING_IN_MODELS:
+        variant = with_values(case, {"impact.model": model, "dynamics.impact": True})
+        system, num = reduce(gear_pair(variant, ctx)), numerics(variant)
+        if model == "bounded":
+            out["no impact"] = _steady(variant, system, simulate(system, speed, periods, num, impact=False))
+        out[model] = _steady(variant, system, simulate(system, speed, periods, num, impact=True))
+    return {name: out[name] for name in ("no impact", *MESHING_IN_MODELS)}
 
 
 def _window(r: Response, first: int, periods: int) -> slice:
