@@ -1,4 +1,4 @@
-"""Tooth compliance of a gear body: FE far field on a grid of the drive flank.
+"""Tooth compliance of a gear body: FE far field on a grid of each flank (drive and coast).
 
 Method (the split of Andersson & Vedmar, J. Sound Vib. 260 (2003), in the spirit of
 Vijayakar's FE far field + analytic near field):
@@ -8,13 +8,15 @@ Vijayakar's FE far field + analytic near field):
    (``support = "bore"``; ``"bore_shoulder"`` frees the axial motion of the bore except at
    one face end). No cut faces: a 5-tooth sector with free cuts made the paper's gear
    16 times too compliant.
-2. Load j is an inward pressure of total force 1 N on tooth 0's drive flank around grid
+2. Load j is an inward pressure of total force 1 N on tooth 0's flank around grid
    point j: uniform across its profile tile, a hat in z from the previous to the next grid
    point (:class:`fem.sector.FlankGrid`). Mesh nodes lie on the tile edges and layer
    boundaries at every grid z, so the loads integrate exactly. The displacement is measured
    with the same weights (mean inward normal displacement under load shape i of tooth k),
    hence ``G_FE[k] = W_k^T K^-1 W_0``, and ``G_FE[0]`` is symmetric (Maxwell-Betti) to
-   solver round-off.
+   solver round-off. The drive and the coast flank each have their grid; their loads are
+   one block of right-hand sides on the same factorization, and each flank's loads are
+   measured on the same flank of every tooth (a reverse torque loads only the coast flanks).
 3. The near field of ``G_FE[0]`` is the Boussinesq half-space response of the same load
    shapes (:mod:`fem.halfspace`, closed form on rectangles, E and nu of the body); it is the
    part a mesh resolves worst and the part the contact model adds analytically. The result
@@ -59,6 +61,8 @@ AXIAL_SIZE_IN_MODULE = 1.25
 FLANK_INTORDER = 4
 #: Profile resolution taken from the geometry for the outline splines (involute, fillet).
 PROFILE_POINTS = (60, 20)
+#: The flanks that get a load grid, each its own block of right-hand sides.
+FLANKS = ("drive", "coast")
 
 
 @dataclass(frozen=True)
@@ -68,7 +72,7 @@ class FemSettings:
     refinement : scales every element size by 1 / refinement (1 = default mesh)
     element : "hex" (20-node, structured twisted layers) or "tet" (10-node)
     solver : "auto", "pardiso" or "superlu"
-    profile_points, axial_points : grid size nr x nz on the drive flank
+    profile_points, axial_points : grid size nr x nz on each flank
     max_offset : tooth offsets -max_offset..max_offset are measured
     teeth_each_side : the body carries teeth -m..m
     support : "bore" or "bore_shoulder" (see :func:`support_dofs`)
@@ -99,10 +103,12 @@ class FemSettings:
 
 @dataclass(frozen=True)
 class Compliance:
-    """FE far-field compliance of one gear body on its drive-flank grid (docs/CONTRACTS.md).
+    """FE far-field compliance of one gear body on the grid of one flank (docs/CONTRACTS.md).
 
     gear : "pinion" or "gear"
-    radii : (nr,) m; roll_angles : (nr,) rad (sqrt(r^2 - r_b^2) / r_b, drive base radius)
+    flank : "drive" or "coast"; the record is in the gear's own frame (tooth offsets
+        counter-clockwise about +z, z as in the gear frame) whichever the flank
+    radii : (nr,) m; roll_angles : (nr,) rad (sqrt(r^2 - r_b^2) / r_b, that flank's base radius)
     axial : (nz,) m in [-b/2, b/2]
     offsets : (no,) int tooth offsets
     matrix : (no, np, np) m/N, np = nr nz, point i = ir nz + iz; matrix[k, i, j] = inward
@@ -111,6 +117,7 @@ class Compliance:
     """
 
     gear: str
+    flank: str
     radii: np.ndarray
     roll_angles: np.ndarray
     axial: np.ndarray
@@ -121,6 +128,7 @@ class Compliance:
         """Plain arrays (the gear name as a 0-d string array)."""
         return {
             "gear": np.str_(self.gear),
+            "flank": np.str_(self.flank),
             "radii": self.radii,
             "roll_angles": self.roll_angles,
             "axial": self.axial,
@@ -133,11 +141,30 @@ class Compliance:
         """Inverse of :meth:`to_arrays`."""
         return cls(
             gear=str(d["gear"]),
+            flank=str(d["flank"]),
             radii=np.asarray(d["radii"], dtype=float),
             roll_angles=np.asarray(d["roll_angles"], dtype=float),
             axial=np.asarray(d["axial"], dtype=float),
             offsets=np.asarray(d["offsets"], dtype=int),
             matrix=np.asarray(d["matrix"], dtype=float),
+        )
+
+    def mirrored(self) -> "Compliance":
+        """The same compliance seen after turning the gear by pi about its tooth 0's centre
+        line (x -> -x, z -> -z: a rotation, so the helix hand is kept). The coast flank
+        becomes the drive flank of the gear with drive and coast data swapped (and the drive
+        flank that gear's coast flank): tooth offsets k -> -k, axial positions z -> -z.
+        The grid's axial positions are symmetric (equal tiles over [-b/2, b/2]), so only the
+        point order and the offsets change."""
+        nr, nz = len(self.radii), len(self.axial)
+        if not np.allclose(self.axial, -self.axial[::-1], rtol=0.0, atol=1e-12 * max(np.ptp(self.axial), 1e-300)):
+            raise ValueError("mirrored: the axial grid is not symmetric about z = 0")
+        order = np.arange(nr * nz).reshape(nr, nz)[:, ::-1].ravel()
+        flip = np.argsort(-self.offsets)
+        return Compliance(
+            gear=self.gear, flank="coast" if self.flank == "drive" else "drive", radii=self.radii,
+            roll_angles=self.roll_angles, axial=self.axial, offsets=-self.offsets[flip],
+            matrix=self.matrix[flip][:, order][:, :, order],
         )
 
     def diagonal(self) -> np.ndarray:
@@ -156,14 +183,16 @@ class Compliance:
 class FemRun:
     """A computed compliance and what it took.
 
-    compliance : the result; body : the mesh; grid : the flank grid
+    compliance : the drive-flank result; coast : the coast-flank result
+    body : the mesh; grid : the drive-flank grid (``grids`` has both)
     dofs, elements : model size; solver : backend used
     mesh_s, assemble_s, factor_s, solve_s : wall seconds of each phase
     """
 
     compliance: Compliance
+    coast: Compliance
     body: BodyMesh
-    grid: FlankGrid
+    grids: dict[str, FlankGrid]
     dofs: int
     elements: int
     solver: str
@@ -173,20 +202,27 @@ class FemRun:
     solve_s: float
 
 
-def sector_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, FlankGrid]:
-    """The meshed body of ``gear`` (teeth -m..m on the full ring) and its drive-flank grid."""
+    @property
+    def grid(self) -> FlankGrid:
+        """The drive-flank grid."""
+        return self.grids["drive"]
+
+
+def sector_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, dict[str, FlankGrid]]:
+    """The meshed body of ``gear`` (teeth -m..m on the full ring) and its flank grids by side."""
     settings.check(gear.teeth)
-    grid = flank_grid(gear, settings.profile_points, settings.axial_points)
+    grids = {side: flank_grid(gear, side, settings.profile_points, settings.axial_points) for side in FLANKS}
+    grid = grids["drive"]
     h = gear.normal_module / settings.refinement
     sizes = SectorSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
     depth = gear.root_radius - gear.inner_radius
     sizes = replace(sizes, body=max(sizes.body, BODY_SIZE_IN_DEPTH * depth / settings.refinement))
     outline = sector_outline(
-        gear, gear.profile(*PROFILE_POINTS), grid, settings.teeth_each_side, settings.max_offset, sizes
+        gear, gear.profile(*PROFILE_POINTS), grids, settings.teeth_each_side, settings.max_offset, sizes
     )
     body = mesh_solid(outline, gear.face_width, gear.twist_rate * gear.face_width,
                       layer_levels(grid, AXIAL_SIZE_IN_MODULE * h), settings.element)  # type: ignore[arg-type]
-    return body, grid
+    return body, grids
 
 
 def layer_levels(grid: FlankGrid, size: float) -> np.ndarray:
@@ -253,12 +289,12 @@ def _stair(gear: GearGeometry, grid: FlankGrid, n: int) -> tuple[np.ndarray, ...
         for iz in range(nz):
             zlo, zhi = grid.axial_support(iz)
             zc, fz = _steps(zlo, zhi, n, lambda z: grid.axial_shape(iz, z))
-            pts, nrm = gear.surface("drive", radii, zc)  # (n, n, 3)
+            pts, nrm = gear.surface(grid.side, radii, zc)  # type: ignore[arg-type]  # (n, n, 3)
             h = 1e-6 * gear.normal_module
-            e1 = gear.surface("drive", radii + h, zc)[0] - pts
+            e1 = gear.surface(grid.side, radii + h, zc)[0] - pts  # type: ignore[arg-type]
             e1 -= np.sum(e1 * nrm, axis=-1, keepdims=True) * nrm
             e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
-            along = (gear.surface("drive", radii, zc + h)[0] - pts) / h
+            along = (gear.surface(grid.side, radii, zc + h)[0] - pts) / h  # type: ignore[arg-type]
             across = np.linalg.norm(along - np.sum(along * e1, axis=-1, keepdims=True) * e1, axis=-1)
             cen.append(pts.reshape(-1, 3))
             frac.append(np.outer(fr, fz).ravel())
@@ -324,35 +360,49 @@ def compliance(
     Timing: ``assemble_s`` covers the stiffness, the load operators and the near field.
     """
     t0 = time.perf_counter()
-    body, grid = sector_mesh(gear, settings)
+    body, grids = sector_mesh(gear, settings)
     t1 = time.perf_counter()
     basis = vector_basis(body.mesh)
     k = stiffness(basis, youngs_modulus, poisson_ratio)
     t2 = time.perf_counter()
     fixed = support_dofs(basis, body, settings.support)
-    pitch = 2.0 * math.pi / gear.teeth
     offsets = np.arange(-settings.max_offset, settings.max_offset + 1)
-    measures = []
+    measures = {side: _measures(gear, settings, basis, body, grids[side], offsets) for side in FLANKS}
+    centre = int(np.flatnonzero(offsets == 0)[0])
+    loads = np.hstack([measures[side][centre].toarray() for side in FLANKS])
+    sol = solve_fixed(k, loads, fixed, basis.doflocs[:, ::3].T, settings.solver)
+    t3 = time.perf_counter()
+    result = {}
+    for i, side in enumerate(FLANKS):
+        n = measures[side][centre].shape[1]
+        u = sol.displacement[:, i * n : (i + 1) * n]
+        matrix = np.stack([np.asarray(m.T @ u) for m in measures[side]])
+        matrix[offsets == 0] -= _near_field(gear, grids[side], youngs_modulus, poisson_ratio)
+        g = grids[side]
+        result[side] = Compliance(
+            gear=gear.name, flank=side, radii=g.radii, roll_angles=g.roll_angles, axial=g.axial,
+            offsets=offsets, matrix=matrix,
+        )
+    t4 = time.perf_counter()
+    return FemRun(
+        compliance=result["drive"], coast=result["coast"], body=body, grids=grids, dofs=int(basis.N),
+        elements=int(body.mesh.t.shape[1]), solver=sol.solver, mesh_s=t1 - t0,
+        assemble_s=t4 - t1 - sol.factor_s - sol.solve_s, factor_s=sol.factor_s, solve_s=sol.solve_s,
+    )
+
+
+def _measures(
+    gear: GearGeometry, settings: FemSettings, basis: Basis, body: BodyMesh, grid: FlankGrid, offsets: np.ndarray
+) -> list[sp.csc_matrix]:
+    """(N, np) load/measurement operators of ``grid``'s load shapes on the same flank of each
+    tooth in ``offsets`` (the column block of tooth 0 is the load block)."""
+    pitch = 2.0 * math.pi / gear.teeth
     # the other teeth's flank facets span several tiles: enough Gauss points for each tile
     coarse = SIZES_IN_MODULE["measured"] * gear.normal_module / settings.refinement
     coarse_order = max(FLANK_INTORDER, math.ceil(6.0 * coarse / grid.profile_lengths.min()))
+    out = []
     for off in offsets:
         order = FLANK_INTORDER if off == 0 else coarse_order
-        quad = surface_quadrature(basis, body.facets(f"drive_flank_{off}"), order)
-        weights = _tile_weights(quad, grid, off * pitch)
-        measures.append(sp.csc_matrix(quad.operator @ weights))
-    loads = measures[int(np.flatnonzero(offsets == 0)[0])].toarray()
-    sol = solve_fixed(k, loads, fixed, basis.doflocs[:, ::3].T, settings.solver)
-    t3 = time.perf_counter()
-    matrix = np.stack([np.asarray(m.T @ sol.displacement) for m in measures])
-    matrix[offsets == 0] -= _near_field(gear, grid, youngs_modulus, poisson_ratio)
-    t4 = time.perf_counter()
-    result = Compliance(
-        gear=gear.name, radii=grid.radii, roll_angles=grid.roll_angles, axial=grid.axial,
-        offsets=offsets, matrix=matrix,
-    )
-    return FemRun(
-        compliance=result, body=body, grid=grid, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]),
-        solver=sol.solver, mesh_s=t1 - t0, assemble_s=t4 - t1 - sol.factor_s - sol.solve_s,
-        factor_s=sol.factor_s, solve_s=sol.solve_s,
-    )
+        quad = surface_quadrature(basis, body.facets(f"{grid.side}_flank_{off}"), order)
+        out.append(sp.csc_matrix(quad.operator @ _tile_weights(quad, grid, off * pitch)))
+    return out

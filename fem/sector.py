@@ -1,11 +1,12 @@
-"""The transverse outline of a gear body and the load grid on the drive flank.
+"""The transverse outline of a gear body and the load grids on its drive and coast flanks.
 
 The body is the full ring from the inner radius (hub, or root minus rim) to the root
-circle, with teeth -m .. +m on it (tooth k turned by k 2 pi / z about +z). The drive involute of the loaded tooth 0 is split at the
-grid's tile edges, so mesh nodes sit on every tile boundary and each of its flank facets
-lies in exactly one tile (exact patch integration).
+circle, with teeth -m .. +m on it (tooth k turned by k 2 pi / z about +z). Both involutes of
+the loaded tooth 0 are split at their grid's tile edges, so mesh nodes sit on every tile
+boundary and each of its flank facets lies in exactly one tile (exact patch integration).
 
-Grid: the drive flank from the form radius to the tip is cut into ``n_profile`` tiles of
+Grid (one per flank, each on its own base circle): the flank from the form radius to the
+tip is cut into ``n_profile`` tiles of
 equal roll angle (equal steps along the line of action) and the face width into
 ``n_axial`` equal tiles; grid points are the tile centres (roll and axial midpoints).
 Load shape of a grid point: the product of a hat in roll angle and a hat in z, each from
@@ -29,13 +30,15 @@ _TILE_POINTS = 6
 
 @dataclass(frozen=True)
 class FlankGrid:
-    """Tiles and grid points on the drive flank (the same on every tooth, in its own frame).
+    """Tiles and grid points on one flank (the same on every tooth, in its own frame).
 
-    base_radius : r_b of the drive flank, m
+    side : "drive" or "coast"
+    base_radius : r_b of that flank, m
     roll_edges : (nr + 1,) roll angles of the tile edges, rad (form .. tip)
     axial_edges : (nz + 1,) m, -b/2 .. b/2
     """
 
+    side: str
     base_radius: float
     roll_edges: np.ndarray
     axial_edges: np.ndarray
@@ -102,16 +105,16 @@ class FlankGrid:
         return 0.5 * self.base_radius * np.diff(self.roll_edges**2)
 
 
-def flank_grid(gear: GearGeometry, n_profile: int, n_axial: int) -> FlankGrid:
-    """The :class:`FlankGrid` of ``gear``'s drive flank, form radius .. tip."""
-    rb = gear.base_radius_drive
+def flank_grid(gear: GearGeometry, side: str, n_profile: int, n_axial: int) -> FlankGrid:
+    """The :class:`FlankGrid` of ``gear``'s ``side`` ("drive" | "coast") flank, form radius .. tip."""
+    rb = gear.base_radius(side)  # type: ignore[arg-type]
 
     def roll(r: float) -> float:
         return math.sqrt(max(r * r - rb * rb, 0.0)) / rb
 
-    edges = np.linspace(roll(gear.form_radius_drive), roll(gear.tip_radius), n_profile + 1)
+    edges = np.linspace(roll(gear.form_radius(side)), roll(gear.tip_radius), n_profile + 1)  # type: ignore[arg-type]
     b = gear.face_width
-    return FlankGrid(rb, edges, np.linspace(-0.5 * b, 0.5 * b, n_axial + 1))
+    return FlankGrid(side, rb, edges, np.linspace(-0.5 * b, 0.5 * b, n_axial + 1))
 
 
 def _rotate(xy: np.ndarray, angle: float) -> np.ndarray:
@@ -119,13 +122,24 @@ def _rotate(xy: np.ndarray, angle: float) -> np.ndarray:
     return xy @ np.array([[c, s], [-s, c]])
 
 
+def _split_involute(gear: GearGeometry, grid: FlankGrid, r_form: float) -> list[np.ndarray]:
+    """Tooth 0's ``grid.side`` involute as curves from the tip down to ``r_form`` (m, where the
+    profile's fillet meets it), cut at the grid's load-shape kinks (:attr:`FlankGrid.radius_knots`)."""
+    edges = grid.radius_knots
+    radii = [np.linspace(hi, lo, _TILE_POINTS) for hi, lo in zip(edges[::-1][:-1], edges[::-1][1:])]
+    if r_form < edges[0] * (1.0 - 1e-9):
+        # the grid starts above the profile's form point: close the involute
+        radii.append(np.linspace(edges[0], r_form, _TILE_POINTS))
+    return [gear.flank(grid.side, r)[0] for r in radii]  # type: ignore[arg-type]
+
+
 @dataclass(frozen=True)
 class SectorSizes:
     """Target element sizes, m.
 
-    loaded_flank : drive involute of tooth 0
-    loaded_tooth : the rest of tooth 0 (coast side, tip, fillets, adjacent root)
-    measured : drive involutes of the other measured teeth
+    loaded_flank : both involutes of tooth 0
+    loaded_tooth : the rest of tooth 0 (tip, fillets, adjacent root)
+    measured : both involutes of the other measured teeth
     other : everything else on the teeth
     body : at the inner radius and on the toothless rim
     """
@@ -140,7 +154,7 @@ class SectorSizes:
 def sector_outline(
     gear: GearGeometry,
     profile: Profile,
-    grid: FlankGrid,
+    grids: dict[str, FlankGrid],
     teeth_each_side: int,
     measured: int,
     sizes: SectorSizes,
@@ -154,8 +168,10 @@ def sector_outline(
     teeth carry no load and barely stiffen the rim (one more tooth each side changes the
     centre compliance by < 0.1 %, see the README).
 
-    measured : teeth -measured..measured (other than 0) get the ``measured`` size on their
-        drive involute
+    grids : the :class:`FlankGrid` of each side ("drive", "coast"); tooth 0's involutes are
+        split at their tile edges
+    measured : teeth -measured..measured (other than 0) get the ``measured`` size on both
+        involutes
     Physical groups: ``drive_flank_<k>`` / ``coast_flank_<k>`` (k = tooth offset),
     ``drive_fillet``, ``coast_fillet``, ``tip``, ``root`` (between teeth), ``rim`` (the root
     circle where teeth are left out), ``bore``.
@@ -169,7 +185,6 @@ def sector_outline(
         raise ValueError(f"unexpected profile label order {names}")
     coast_root, coast_fillet, coast_inv, _, drive_inv, drive_fillet, drive_root = runs
     corner_d = gear.flank("drive", np.array([gear.tip_radius]))[0][0]
-    edges = grid.radius_knots
     curves: list[np.ndarray] = []
     kinds: list[str] = []
     groups: list[str] = []
@@ -196,19 +211,17 @@ def sector_outline(
             root_pts = np.vstack([root_tail, root_pts])
         add(root_pts, "arc", "root", sizes.loaded_tooth if near else sizes.other)
         add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", tooth_size)
-        add(rot(pts[np.r_[coast_fillet[-1], coast_inv]]), "spline", f"coast_flank_{k}", tooth_size)
+        size = sizes.measured if abs(k) <= measured else sizes.other
+        if loaded:
+            for piece in _split_involute(gear, grids["coast"], float(np.hypot(*pts[coast_fillet[-1]])))[::-1]:
+                add(piece[::-1], "spline", "coast_flank_0", sizes.loaded_flank)
+        else:
+            add(rot(pts[np.r_[coast_fillet[-1], coast_inv]]), "spline", f"coast_flank_{k}", size)
         add(rot(np.vstack([pts[coast_inv[-1]], corner_d])), "arc", "tip", tooth_size)
         if loaded:
-            for hi, lo in zip(edges[::-1][:-1], edges[::-1][1:]):
-                r = np.linspace(hi, lo, _TILE_POINTS)
-                add(gear.flank("drive", r)[0], "spline", "drive_flank_0", sizes.loaded_flank)
-            r_form = float(np.hypot(*pts[drive_inv[-1]]))
-            if r_form < edges[0] * (1.0 - 1e-9):
-                # the grid starts above the profile's form point: close the involute
-                r = np.linspace(edges[0], r_form, _TILE_POINTS)
-                add(gear.flank("drive", r)[0], "spline", "drive_flank_0", sizes.loaded_flank)
+            for piece in _split_involute(gear, grids["drive"], float(np.hypot(*pts[drive_inv[-1]]))):
+                add(piece, "spline", "drive_flank_0", sizes.loaded_flank)
         else:
-            size = sizes.measured if abs(k) <= measured else sizes.other
             add(rot(np.vstack([corner_d, pts[drive_inv]])), "spline", f"drive_flank_{k}", size)
         add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", tooth_size)
         root_tail = rot(pts[np.r_[drive_fillet[-1], drive_root]])

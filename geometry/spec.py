@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 
 @dataclass(frozen=True)
@@ -42,6 +42,15 @@ class GearSpec:
     rim_thickness: float
     density: float
 
+    def mirrored(self) -> "GearSpec":
+        """The same gear turned by pi about its tooth 0's centre line (x -> -x, z -> -z; a
+        rotation, so the hand is kept): drive and coast flank data swapped."""
+        return replace(
+            self, pressure_angle_drive=self.pressure_angle_coast, pressure_angle_coast=self.pressure_angle_drive,
+            tip_radius_coefficient_drive=self.tip_radius_coefficient_coast,
+            tip_radius_coefficient_coast=self.tip_radius_coefficient_drive,
+        )
+
 
 @dataclass(frozen=True)
 class PairSpec:
@@ -54,3 +63,8 @@ class PairSpec:
     pinion: GearSpec
     gear: GearSpec
     min_tip_thickness: float
+
+    def mirrored(self) -> "PairSpec":
+        """The pair turned by pi about its centre line: its coast flanks are the drive flanks
+        of this pair (tooth offsets and z reversed in each gear's frame, hands kept)."""
+        return replace(self, pinion=self.pinion.mirrored(), gear=self.gear.mirrored())

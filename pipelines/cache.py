@@ -268,6 +268,13 @@ def fetch(path: str | Path, kind: str, inputs: Mapping[str, Any], compute: Calla
     return arrays, "computed"
 
 
+def store(path: str | Path, kind: str, inputs: Mapping[str, Any], arrays: Mapping[str, Any]) -> None:
+    """Store ``arrays`` under ``(kind, inputs)`` unless an entry is there already (an entry
+    computed beside another one, e.g. the second flank of one FE solve)."""
+    with _Database(path) as conn:
+        _store(conn, make_key(kind, inputs), kind, canonical_json(dict(inputs)), _check_arrays(kind, arrays), replace=False)
+
+
 def _entry(row: tuple) -> Entry:
     key, kind, created, inputs, meta, nbytes = row
     return Entry(key, kind, created, json.loads(inputs), json.loads(meta), nbytes)

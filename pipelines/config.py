@@ -260,6 +260,16 @@ def read_toml(path: str | Path, what: str = "case") -> dict[str, Any]:
         raise CaseError(file, "file", "not a UTF-8 text file") from None
 
 
+def with_values(case: Case, section: str, **values: Any) -> Case:
+    """``case`` with keys of ``section`` set to ``values`` (file units), validated like the file."""
+    from pipelines.schema import SCHEMA, cross_check
+
+    data = {**case.raw, section: {**case.raw[section], **values}}
+    out = validate(data, SCHEMA, case.path)
+    cross_check(out)
+    return out
+
+
 def load_case(path: str | Path, overrides: list[str] | tuple[str, ...] = (), schema: Schema | None = None) -> Case:
     """Read, override (``section.key=value`` strings) and validate a case file."""
     from pipelines.schema import SCHEMA, cross_check

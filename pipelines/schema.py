@@ -32,7 +32,8 @@ MATERIAL = {
 }
 
 OPERATING = {
-    "pinion_torque_Nm": Field(float, "Nm", default=100.0, gt=0.0, doc="pinion (input) torque T_M"),
+    "pinion_torque_Nm": Field(float, "Nm", default=100.0, doc="pinion (input) torque T_M, its magnitude (> 0; the flank it loads is loaded_flank)"),
+    "loaded_flank": Field(str, default="drive", choices=("drive", "coast"), doc="flank pair the torque loads: drive, or coast (a reverse torque)"),
     "pinion_speed_rpm": Field(float, "rpm", default=10000.0, gt=0.0, doc="pinion speed n"),
 }
 
@@ -77,6 +78,12 @@ SCHEMA = {
 
 def cross_check(case: Case) -> None:
     """Checks that involve several keys (the geometry stage checks the rest)."""
+    torque = case.raw["operating"]["pinion_torque_Nm"]
+    if torque < 0.0:
+        raise CaseError(case.path, "operating.pinion_torque_Nm", f"must be > 0, got {torque!r}: a reverse torque is "
+                        'operating.loaded_flank = "coast" with the torque\'s magnitude, not a negative torque')
+    if not torque > 0.0:
+        raise CaseError(case.path, "operating.pinion_torque_Nm", f"must be > 0, got {torque!r}")
     r = case.raw["rack"]
     if r["dedendum_coefficient"] <= r["addendum_coefficient"]:
         raise CaseError(case.path, "rack.dedendum_coefficient", "must exceed rack.addendum_coefficient (no root clearance)")

@@ -1,8 +1,10 @@
 """``asymgear fem CASE [--json] [--solver NAME]``: FE tooth compliance of the pinion and the gear.
 
-Stage module: ``result(case, ctx)`` -> (pinion, gear) :class:`fem.compliance.Compliance`
-from the cache (computed on a miss); ``run_stage(case, ctx)`` writes
-``compliance_pinion.npz`` and ``compliance_gear.npz`` into ``ctx.stage_dir(case, "fem")``.
+Stage module: ``result(case, ctx, flank)`` -> (pinion, gear) :class:`fem.compliance.Compliance`
+of the drive or coast flank from the cache (computed on a miss: one FE solve gives both flanks,
+stored as one cache entry per flank); ``run_stage(case, ctx)`` writes
+``compliance_<gear>.npz`` (drive) and ``compliance_<gear>_coast.npz`` into
+``ctx.stage_dir(case, "fem")``.
 """
 
 from __future__ import annotations
@@ -12,10 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from fem.compliance import Compliance, FemRun, FemSettings, compliance
+from fem.compliance import FLANKS, Compliance, FemRun, FemSettings, compliance
 from fem.options import SOLVER_CHOICES
 from geometry import GearGeometry, build_pair
-from pipelines.cache import fetch
+from pipelines.cache import fetch, store
 from pipelines.commands import common
 from pipelines.config import Case, load_case
 from pipelines.io import atomic_write_npz
@@ -24,7 +26,7 @@ from pipelines.specs import pair_spec
 GEARS = ("pinion", "gear")
 #: Cache entry kind; bump the version when the FE method changes what it computes.
 KIND = "fem.compliance"
-METHOD_VERSION = 2
+METHOD_VERSION = 3
 #: Run statistics stored beside each compliance in the cache entry.
 _STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s")
 
@@ -39,11 +41,11 @@ def settings(case: Case) -> FemSettings:
     )
 
 
-def cache_inputs(case: Case) -> dict[str, Any]:
-    """Every case value that affects the compliance (the solver only changes the speed)."""
+def cache_inputs(case: Case, flank: str = "drive") -> dict[str, Any]:
+    """Every case value that affects the compliance of ``flank`` (the solver only changes the speed)."""
     fem_raw = {k: v for k, v in case.raw["fem"].items() if k != "solver"}
     sections = {name: case.raw[name] for name in ("pair", "rack", "material", "bodies", "geometry")}
-    return {"method": METHOD_VERSION, **sections, "fem": fem_raw}
+    return {"method": METHOD_VERSION, **sections, "fem": fem_raw, "flank": flank}
 
 
 def compute_body(case: Case, gear: GearGeometry) -> FemRun:
@@ -52,15 +54,20 @@ def compute_body(case: Case, gear: GearGeometry) -> FemRun:
     return compliance(gear, settings(case), m.youngs_modulus, m.poisson_ratio)
 
 
-def _compute(case: Case) -> dict[str, np.ndarray]:
+def _compute(case: Case, flank: str, ctx: common.StageContext) -> dict[str, np.ndarray]:
+    """Both bodies, both flanks; stores the other flank's entry and returns ``flank``'s."""
     pair = build_pair(pair_spec(case))
-    arrays: dict[str, np.ndarray] = {}
+    arrays: dict[str, dict[str, np.ndarray]] = {side: {} for side in FLANKS}
     for name in GEARS:
         run = compute_body(case, getattr(pair, name))
-        arrays.update({f"{name}.{k}": v for k, v in run.compliance.to_arrays().items()})
-        arrays.update({f"{name}.{k}": np.asarray(getattr(run, k)) for k in _STATS})
-        arrays[f"{name}.solver"] = np.str_(run.solver)
-    return arrays
+        for side, c in (("drive", run.compliance), ("coast", run.coast)):
+            arrays[side].update({f"{name}.{k}": v for k, v in c.to_arrays().items()})
+            arrays[side].update({f"{name}.{k}": np.asarray(getattr(run, k)) for k in _STATS})
+            arrays[side][f"{name}.solver"] = np.str_(run.solver)
+    for side in FLANKS:
+        if side != flank:
+            store(ctx.cache, KIND, cache_inputs(case, side), arrays[side])
+    return arrays[flank]
 
 
 def _split(arrays: dict[str, np.ndarray], name: str) -> dict[str, np.ndarray]:
@@ -68,13 +75,14 @@ def _split(arrays: dict[str, np.ndarray], name: str) -> dict[str, np.ndarray]:
     return {k[len(prefix):]: v for k, v in arrays.items() if k.startswith(prefix)}
 
 
-def _fetch(case: Case, ctx: common.StageContext) -> tuple[dict[str, np.ndarray], str]:
-    return fetch(ctx.cache, KIND, cache_inputs(case), lambda: _compute(case))
+def _fetch(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[dict[str, np.ndarray], str]:
+    return fetch(ctx.cache, KIND, cache_inputs(case, flank), lambda: _compute(case, flank, ctx))
 
 
-def result(case: Case, ctx: common.StageContext) -> tuple[Compliance, Compliance]:
-    """(pinion, gear) far-field compliance of ``case``, cached; raises InputError."""
-    arrays, _ = _fetch(case, ctx)
+def result(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[Compliance, Compliance]:
+    """(pinion, gear) far-field compliance of ``case`` on ``flank`` ("drive" | "coast"), in
+    each gear's own frame, cached; raises InputError."""
+    arrays, _ = _fetch(case, ctx, flank)
     return tuple(Compliance.from_arrays(_split(arrays, name)) for name in GEARS)  # type: ignore[return-value]
 
 
@@ -96,16 +104,27 @@ def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: floa
 
 
 def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
-    """Compliance of both bodies, written as ``compliance_<gear>.npz``; returns the summary."""
-    arrays, source = _fetch(case, ctx)
+    """Compliance of both bodies and flanks, written as ``compliance_<gear>.npz`` (drive) and
+    ``compliance_<gear>_coast.npz``; returns the summary (the coast flank under ``coast``)."""
     pair = build_pair(pair_spec(case))
     out = ctx.stage_dir(case, "fem")
-    summary: dict[str, Any] = {"source": source}
-    for name in GEARS:
-        part = _split(arrays, name)
-        c = Compliance.from_arrays(part)
-        atomic_write_npz(out / f"compliance_{name}.npz", c.to_arrays())
-        summary[name] = body_summary(c, part, getattr(pair, name).pitch_radius)
+    summary: dict[str, Any] = {}
+    for flank in FLANKS:
+        arrays, source = _fetch(case, ctx, flank)
+        part_summary: dict[str, Any] = {"source": source}
+        for name in GEARS:
+            part = _split(arrays, name)
+            c = Compliance.from_arrays(part)
+            suffix = "" if flank == "drive" else f"_{flank}"
+            atomic_write_npz(out / f"compliance_{name}{suffix}.npz", c.to_arrays())
+            part_summary[name] = body_summary(c, part, getattr(pair, name).pitch_radius)
+        if flank == "drive":
+            summary.update(part_summary)
+        else:
+            summary[flank] = {"source": source, **{
+                name: {k: part_summary[name][k] for k in ("load_points", "grid", "offsets", "pitch_point_compliance_m_per_N")}
+                for name in GEARS
+            }}
     return summary
 
 

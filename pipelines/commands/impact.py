@@ -17,7 +17,6 @@ from ltca import impact
 from ltca.impact import ImpactResult
 from pipelines import cache
 from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
@@ -38,8 +37,9 @@ def cache_inputs(case: Case) -> dict[str, Any]:
 
 
 def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, float]]:
-    """(I1, I2) kg m^2 of the gear solids ("solid") and of the paper's Eq. 4 disks ("disk")."""
-    pair = geometry_stage.result(case, ctx)
+    """(I1, I2) kg m^2 of the gear solids ("solid") and of the paper's Eq. 4 disks ("disk",
+    on the loaded flank's base radius)."""
+    pair = ltca_stage.loaded_pair(case)
     return {
         "solid": (pair.pinion.polar_inertia, pair.gear.polar_inertia),
         "disk": (pair.pinion.polar_inertia_disk, pair.gear.polar_inertia_disk),
@@ -47,7 +47,7 @@ def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, flo
 
 
 def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
-    pair = geometry_stage.result(case, ctx)
+    pair = ltca_stage.loaded_pair(case)  # the coast flank through the mirrored view (ltca.flanks)
     chosen = inertias(case, ctx)[case.impact.inertia]
     model, res = ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)
     return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen)
@@ -66,7 +66,7 @@ def result(case: Case, ctx: common.StageContext) -> ImpactResult:
 
 def summary(case: Case, ctx: common.StageContext, r: ImpactResult, source: str) -> dict[str, Any]:
     """The JSON of the command: the issue's keys, then the details, both inertias side by side."""
-    pair = geometry_stage.result(case, ctx)
+    pair = ltca_stage.loaded_pair(case)
     radii, beta_b = (pair.pinion.base_radius_drive, pair.gear.base_radius_drive), pair.pinion.base_helix_angle_drive
     beside = {}
     for name, inertia in inertias(case, ctx).items():
@@ -80,6 +80,7 @@ def summary(case: Case, ctx: common.StageContext, r: ImpactResult, source: str) 
         }
     return {
         "source": source,
+        "loaded_flank": case.operating.loaded_flank,
         "impact_velocity_m_per_s": r.impact_velocity,
         "impact_force_N": r.impact_force,
         "impact_duration_s": r.impact_duration,

@@ -17,6 +17,8 @@ from typing import Any
 import numpy as np
 
 from ltca.analysis import LTCAModel, analyse
+from geometry import PairGeometry, build_pair
+from ltca.flanks import loaded_view
 from ltca.fourier import PeriodicFit, fit_periodic
 from ltca.modifications import Modifications, Relief
 from ltca.plane import plane_of_action
@@ -26,9 +28,10 @@ from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
+from pipelines.specs import pair_spec
 
 #: Bump when the LTCA computes something different for the same inputs.
-ALGORITHM_VERSION = 2
+ALGORITHM_VERSION = 3
 #: [ltca] keys that do not change an LTCA (only the fit or which LTCAs are run).
 _FIT_KEYS = ("positions", "dense_positions", "harmonics")
 UM = 1e6
@@ -49,19 +52,29 @@ def modifications(case: Case) -> Modifications:
     )
 
 
-def compliances(case: Case, ctx: common.StageContext) -> tuple[Any, Any]:
-    """(pinion, gear) FE compliance of ``case`` from the fem stage (cached there)."""
+def compliances(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[Any, Any]:
+    """(pinion, gear) FE compliance of ``case``'s ``flank`` from the fem stage (cached there)."""
     from pipelines.commands import fem
 
-    return fem.result(case, ctx)
+    return fem.result(case, ctx, flank)
+
+
+def loaded_pair(case: Case) -> PairGeometry:
+    """The pair as the loaded flank sees it: the pair itself for the drive flank, the
+    mirrored pair (drive and coast data swapped, :mod:`ltca.flanks`) for the coast flank."""
+    spec = pair_spec(case)
+    return geometry_stage.result(case) if case.operating.loaded_flank == "drive" else build_pair(spec.mirrored())
 
 
 def model(case: Case, ctx: common.StageContext) -> LTCAModel:
-    """The LTCA model of ``case``: geometry, FE compliances, modifications, load."""
+    """The LTCA model of ``case`` on its loaded flank: geometry, FE compliances,
+    modifications, load (the coast flank through the mirrored view of :mod:`ltca.flanks`)."""
+    flank = case.operating.loaded_flank
     mods = modifications(case)  # bad [ltca] input fails before any FE work
-    pair = geometry_stage.result(case, ctx)
+    geometry_stage.result(case, ctx)  # the pair as designed must pass its checks
+    pinion, gear = compliances(case, ctx, flank)
+    pair, pinion, gear, mods = loaded_view(flank, pair_spec(case), pinion, gear, mods)
     plane = plane_of_action(pair)
-    pinion, gear = compliances(case, ctx)
     normal_force = case.operating.pinion_torque / (plane.pinion_base_radius * math.cos(plane.base_helix_angle))
     return LTCAModel(
         plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
@@ -76,6 +89,7 @@ def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
         "version": ALGORITHM_VERSION,
         "upstream": case.fingerprint("pair", "rack", "material", "bodies", "geometry", "fem"),
         "torque_Nm": case.raw["operating"]["pinion_torque_Nm"],
+        "loaded_flank": case.raw["operating"]["loaded_flank"],
         "ltca": ltca_keys,
         "positions": positions,
     }

@@ -18,9 +18,8 @@ from ltca.iso6336 import method_b
 from ltca.result import LTCAResult, StiffnessFit
 from pipelines import cache
 from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
-from pipelines.config import Case
+from pipelines.config import Case, with_values
 from pipelines.io import atomic_write_json
 
 
@@ -57,13 +56,15 @@ def fit_error(fit: StiffnessFit, dense: LTCAResult) -> dict[str, float]:
 
 
 def iso_comparison(case: Case, res: LTCAResult) -> dict[str, float]:
-    """ISO 6336-1 method B beside the LTCA: c' b against max K_s, c_gamma_alpha b against mean K_m."""
-    pair = geometry_stage.result(case)
+    """ISO 6336-1 method B beside the LTCA: c' b against max K_s, c_gamma_alpha b against mean K_m,
+    with the loaded flank's pressure angle, base helix angle and transverse contact ratio."""
+    pair = ltca_stage.loaded_pair(case)
     p = pair.pinion
     line_load = case.operating.pinion_torque / p.pitch_radius / p.face_width
+    alpha = case.rack.pressure_angle_drive if case.operating.loaded_flank == "drive" else case.rack.pressure_angle_coast
     iso = method_b(
         p.teeth, pair.gear.teeth, case.rack.pinion_profile_shift_coefficient, case.rack.gear_profile_shift_coefficient,
-        p.helix_angle, p.base_helix_angle_drive, case.rack.pressure_angle_drive, case.rack.dedendum_coefficient,
+        p.helix_angle, p.base_helix_angle_drive, alpha, case.rack.dedendum_coefficient,
         pair.transverse_contact_ratio["drive"], p.face_width, line_load,
     )
     mean = float(res.mesh_stiffness.mean())
@@ -78,6 +79,21 @@ def iso_comparison(case: Case, res: LTCAResult) -> dict[str, float]:
     }
 
 
+def coast_summary(case: Case, ctx: common.StageContext) -> dict[str, float]:
+    """K_m of the coast flanks (reverse torque of the same magnitude) beside a drive run; the
+    FE stage computes the coast grid with the drive one, so it is at hand."""
+    coast = with_values(case, "operating", loaded_flank="coast")
+    res = ltca_stage.result(coast, ctx)
+    k = res.mesh_stiffness
+    return {
+        "mean_N_per_m": float(k.mean()),
+        "peak_to_peak_N_per_m": float(np.ptp(k)),
+        "te_loaded_peak_to_peak_um": float(np.ptp(res.te_loaded)) * 1e6,
+        "transverse_contact_ratio": res.transverse_contact_ratio,
+        "ratio_mean_K_m_to_c_gamma_alpha": iso_comparison(coast, res)["ratio_mean_K_m_to_c_gamma_alpha"],
+    }
+
+
 def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     """Fit, dense-LTCA fit error, ISO comparison; writes the JSON and the figure."""
     fit, source = fetch(case, ctx)
@@ -88,6 +104,9 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     out["iso6336"] = iso_comparison(case, res)
     out["harmonics"] = fit.stiffness.harmonics
     out["transmission_error_fourier"] = {"mean": fit.transmission_error.mean, "cos": fit.transmission_error.cos, "sin": fit.transmission_error.sin}
+    out["loaded_flank"] = case.operating.loaded_flank
+    if case.operating.loaded_flank == "drive":
+        out["coast"] = coast_summary(case, ctx)
     folder = ctx.stage_dir(case, "stiffness")
     out["figures"] = ["mesh_stiffness.png"]
     figure, summary_file = folder / "mesh_stiffness.png", folder / "stiffness.json"

@@ -1,0 +1,55 @@
+"""The loaded flank: the drive flanks, or the coast flanks under a reverse torque.
+
+An asymmetric tooth turned by pi about its centre line (x -> -x, z -> -z in its own frame)
+is the tooth of the same gear with its drive and coast data swapped. That is a rotation,
+not a reflection, so the helix hands stay as they are; tooth offsets and axial positions
+change sign. The whole pair turned by pi about its centre line therefore meshes on its
+coast flanks exactly as the swapped pair meshes on its drive flanks. So the coast-side
+plane of action, contact lines, loaded TE, load sharing, K_m and the meshing-in impact are
+those of the drive-side code run on the mirrored view: the swapped pair geometry
+(:meth:`geometry.spec.PairSpec.mirrored`), the coast-flank FE compliances turned with it
+(:meth:`fem.Compliance.mirrored`) and the modifications seen in that frame (a helix slope
+changes sign with z; crowning, reliefs and pitch deviations do not).
+
+Conventions of the coast view (documented in docs/ltca.md):
+- the pinion drives through its coast flanks (a reversing drive: rotation and torque both
+  reversed). Frictionless quasi-static contact does not depend on the sense of rotation, so
+  K_m, TE and load sharing also hold for a braking torque at unchanged rotation, the mesh
+  phase then running the other way;
+- axial positions (``point_z``) of a coast result are in the mirrored frame (z -> -z);
+- the [ltca] modification keys describe the loaded flank.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+from geometry import PairGeometry, build_pair
+from geometry.errors import InputError
+from geometry.spec import PairSpec
+from ltca.modifications import Modifications
+
+FLANKS: tuple[str, ...] = ("drive", "coast")
+
+
+def mirrored_modifications(mods: Modifications) -> Modifications:
+    """``mods`` in the mirrored frame (z -> -z): the helix slope f z / b changes sign."""
+    return replace(mods, helix_slope=-mods.helix_slope)
+
+
+def loaded_view(flank: str, spec: PairSpec, pinion: Any, gear: Any, mods: Modifications) -> tuple[PairGeometry, Any, Any, Modifications]:
+    """(pair, pinion compliance, gear compliance, modifications) that the drive-side LTCA and
+    impact code take for the loaded ``flank`` (module docstring).
+
+    spec : the pair as designed; pinion, gear : that flank's compliance records
+    (``fem.Compliance``, in each gear's own frame); mods : the loaded flank's modifications
+    """
+    if flank not in FLANKS:
+        raise InputError("operating.loaded_flank", f"must be one of {', '.join(FLANKS)}, got {flank!r}")
+    if flank == "drive":
+        return build_pair(spec), pinion, gear, mods
+    for c in (pinion, gear):
+        if c.flank != "coast":
+            raise InputError("operating.loaded_flank", f"coast view needs the coast-flank compliance, got the {c.flank} flank's")
+    return build_pair(spec.mirrored()), pinion.mirrored(), gear.mirrored(), mirrored_modifications(mods)
