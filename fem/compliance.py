@@ -101,6 +101,20 @@ class FemSettings:
             raise InputError("fem.teeth_each_side", f"{2 * self.teeth_each_side + 1} teeth are more than half of {teeth}")
 
 
+def mirror_grid(axial: np.ndarray, offsets: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(offsets, matrix) of a grid compliance seen from the gear turned by pi about tooth 0's
+    centre line (:meth:`Compliance.mirrored`): offsets k -> -k (ascending again) and the axial
+    grid index iz -> nz - 1 - iz of every point (point i = ir nz + iz), which is z -> -z on
+    an axial grid symmetric about z = 0 (checked)."""
+    axial, offsets = np.asarray(axial, dtype=float), np.asarray(offsets)
+    if not np.allclose(axial, -axial[::-1], rtol=0.0, atol=1e-12 * max(float(np.ptp(axial)), 1e-300)):
+        raise ValueError("mirror_grid: the axial grid is not symmetric about z = 0")
+    nz = axial.size
+    order = np.arange(matrix.shape[1]).reshape(-1, nz)[:, ::-1].ravel()
+    flip = np.argsort(-offsets)
+    return -offsets[flip], matrix[flip][:, order][:, :, order]
+
+
 @dataclass(frozen=True)
 class Compliance:
     """FE far-field compliance of one gear body on the grid of one flank (docs/CONTRACTS.md).
@@ -156,16 +170,8 @@ class Compliance:
         flank that gear's coast flank): tooth offsets k -> -k, axial positions z -> -z.
         The grid's axial positions are symmetric (equal tiles over [-b/2, b/2]), so only the
         point order and the offsets change."""
-        nr, nz = len(self.radii), len(self.axial)
-        if not np.allclose(self.axial, -self.axial[::-1], rtol=0.0, atol=1e-12 * max(np.ptp(self.axial), 1e-300)):
-            raise ValueError("mirrored: the axial grid is not symmetric about z = 0")
-        order = np.arange(nr * nz).reshape(nr, nz)[:, ::-1].ravel()
-        flip = np.argsort(-self.offsets)
-        return Compliance(
-            gear=self.gear, flank="coast" if self.flank == "drive" else "drive", radii=self.radii,
-            roll_angles=self.roll_angles, axial=self.axial, offsets=-self.offsets[flip],
-            matrix=self.matrix[flip][:, order][:, :, order],
-        )
+        offsets, matrix = mirror_grid(self.axial, self.offsets, self.matrix)
+        return replace(self, flank="coast" if self.flank == "drive" else "drive", offsets=offsets, matrix=matrix)
 
     def diagonal(self) -> np.ndarray:
         """(nr, nz) m/N: point compliance of tooth 0 (matrix[offset 0] diagonal)."""

@@ -19,14 +19,15 @@ KEYS = {"impact_velocity_m_per_s", "impact_force_N", "impact_duration_s", "kinet
         "q_s_m_per_N", "q_q_m_per_N", "source"}
 
 
-def _synthetic(case, ctx):
+def _synthetic(case, ctx, flank="drive"):
     plane = plane_of_action(geometry_stage.result(case, ctx))
 
     def body(lo: float, hi: float):
         return exponential_compliance(np.linspace(lo, hi, 9), plane.face_width, 31, 2.8e10, 2e-3, 2.0, 0.2)
 
     pinion = body(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius)
-    return pinion, body(float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))
+    gear = body(float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))
+    return (pinion, gear) if flank == "drive" else (pinion.mirrored(), gear.mirrored())
 
 
 @pytest.fixture

@@ -25,14 +25,18 @@ KEYS = {"mean_N_per_m", "peak_to_peak_N_per_m", "positions_rad", "K_m_N_per_m", 
 
 @pytest.fixture()
 def synthetic_fem(monkeypatch: pytest.MonkeyPatch) -> None:
-    def fake(case, ctx):
-        plane = plane_of_action(geometry_stage.result(case))
-        b = plane.face_width
-        rolls = [(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
-                 (float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))]
-        return tuple(exponential_compliance(np.linspace(lo, hi, 7), b, 16, 2.8e10, 2e-3, 2.0, 0.2) for lo, hi in rolls)
+    monkeypatch.setattr(ltca_stage, "compliances", synthetic_compliances)
 
-    monkeypatch.setattr(ltca_stage, "compliances", fake)
+
+def synthetic_compliances(case, ctx, flank="drive"):
+    """Synthetic FE of the paper's symmetric pair, softer towards z = +b/2 (so the mirror of
+    the coast view matters): the coast flank's is the drive flank's seen in the mirror."""
+    plane = plane_of_action(geometry_stage.result(case))
+    b = plane.face_width
+    rolls = [(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
+             (float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))]
+    drive = tuple(exponential_compliance(np.linspace(lo, hi, 7), b, 16, 2.8e10, 2e-3, 2.0, 0.2, 0.3) for lo, hi in rolls)
+    return drive if flank == "drive" else tuple(c.mirrored() for c in drive)
 
 
 def _json(capsys: pytest.CaptureFixture, argv: list[str]) -> dict:
