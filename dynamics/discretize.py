@@ -7,9 +7,11 @@ per DOF
     X_i'' = -ks_i X_i - cs_i X_i' + mu_i (f0_i - g_i F_bar),
     F_bar = (kappa(tau) d + cm d') + fx(tau),     d = g . X + e0 - e(tau),
 
-with the backlash dead zone: for B > 0 each flank is a one-sided contact (drive flank
-for d >= 0, coast flank for d <= -B, no force in the gap, and the contact force, damping
+with the backlash dead zone: for B > 0 each flank is a one-sided contact (the loaded flank
+for d >= 0, the back flank for d_b = g_b . X + e_b <= -B with its own stiffness kappa_b and
+mesh vector g_b, dynamics.model; no force in the gap, and the contact force, damping
 included, never pulls); B = 0 is the bilateral linear mesh F_bar = kappa d + cm d'.
+The static load is f0 q(t) (the torque history, dynamics.model.TorqueHistory).
 
 The fixed-step grid repeats every mesh period. Its step follows from the highest natural
 frequency (at the largest mesh stiffness), the highest stiffness harmonic and the impact
@@ -26,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dynamics.model import System, fourier, harmonics, modes, state_matrix
+from dynamics.model import System, back_damping, fourier, harmonics, modes, state_matrix
 from geometry.errors import InputError
 
 
@@ -58,10 +60,15 @@ class Scaled:
     cm: float
     backlash: float
     e0: float
+    g_back: np.ndarray
+    cm_back: float
+    e0_back: float
+    history: tuple[float, float, float, float, float]
 
     def scalars(self) -> np.ndarray:
-        """(3,) array (cm, backlash, e0) for the compiled kernels."""
-        return np.array([self.cm, self.backlash, self.e0])
+        """(10,) array (cm, backlash, e0, cm_b, e_b, q_before, q_after, t_step, q_amplitude,
+        q_angular_frequency) for the compiled kernels (times scaled by w_n)."""
+        return np.array([self.cm, self.backlash, self.e0, self.cm_back, self.e0_back, *self.history])
 
 
 @dataclass(frozen=True)
@@ -87,8 +94,8 @@ class Discrete:
     """Everything the integrators need for one speed.
 
     scaled : Eq. (15) coefficients; grid : one period's steps
-    node : (4, S + 1) excitation at the nodes, rows (kappa, e, de/dt_bar, fx)
-    mid : (4, S) the same at the step midpoints
+    node : (5, S + 1) excitation at the nodes, rows (kappa, e, de/dt_bar, fx, kappa_b)
+    mid : (5, S) the same at the step midpoints
     mesh_frequency : Hz; impact_force : peak F_s used at this speed, N (0 without impact)
     pulse : (start, width) of the impact pulse in mesh periods, or None
     """
@@ -107,6 +114,7 @@ def scale(system: System, numerics: Numerics) -> Scaled:
     if not (math.isfinite(numerics.displacement_scale) and numerics.displacement_scale > 0.0):
         raise InputError("dynamics.displacement_scale_um", f"must be positive, got {numerics.displacement_scale!r}")
     b, w, m = numerics.displacement_scale, system.w_n, system.mass
+    h = system.pair.torque_history
     return Scaled(
         ks=system.support_stiffness / (m * w * w),
         cs=system.support_damping / (m * w),
@@ -116,6 +124,10 @@ def scale(system: System, numerics: Numerics) -> Scaled:
         cm=system.c_mesh * w / system.k_mean,
         backlash=system.pair.backlash / b,
         e0=system.offset / b,
+        g_back=system.g_back.copy(),
+        cm_back=back_damping(system) * w / system.k_mean,
+        e0_back=system.offset_back / b,
+        history=(h.before, h.after, h.at * w, h.amplitude, 2.0 * math.pi * h.frequency / w),
     )
 
 
@@ -156,11 +168,12 @@ def _rk4_gain(z: np.ndarray) -> np.ndarray:
     return np.abs(1.0 + z + z * z / 2.0 + z**3 / 6.0 + z**4 / 24.0)
 
 
-def check_step(system: System, k_values: np.ndarray, h: float) -> None:
+def check_step(system: System, k_values: np.ndarray, h: float, back: bool = False) -> None:
     """InputError unless RK4 with step ``h`` (s) is stable for the frozen linear system at
-    the smallest and largest mesh stiffness in ``k_values`` (N/m)."""
+    the smallest and largest mesh stiffness in ``k_values`` (N/m) (of the back flanks' mesh
+    when ``back``)."""
     for k in (float(np.min(k_values)), float(np.max(k_values))):
-        lam = np.linalg.eigvals(state_matrix(system, k))
+        lam = np.linalg.eigvals(state_matrix(system, k, back))
         gain = float(np.max(_rk4_gain(h * lam)))
         if not gain <= 1.0 + 1e-12:
             raise InputError(
@@ -170,11 +183,12 @@ def check_step(system: System, k_values: np.ndarray, h: float) -> None:
 
 
 def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, impact: tuple[float, float, float] | None) -> np.ndarray:
-    """(4, n) rows kappa, e_bar, de_bar/dt_bar, fx_bar at phases ``tau``."""
+    """(5, n) rows kappa, e_bar, de_bar/dt_bar, fx_bar, kappa_b at phases ``tau``."""
     p = system.pair
     k = fourier(p.stiffness, tau)
-    out = np.zeros((4, tau.size))
+    out = np.zeros((5, tau.size))
     out[0] = k / system.k_mean
+    out[4] = out[0] if p.back is None else fourier(p.back.stiffness, tau) / system.k_mean
     if p.transmission_error is not None:
         w, cb = system.static_load, math.cos(p.base_helix_angle)
         e = cb * fourier(p.transmission_error, tau) - w / k
@@ -188,7 +202,7 @@ def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, impact
 
 
 def excitation_at(d: Discrete, system: System, tau: np.ndarray, numerics: Numerics) -> np.ndarray:
-    """(4, n) excitation rows of :class:`Discrete` ``d`` at arbitrary phases (reference solver)."""
+    """(5, n) excitation rows of :class:`Discrete` ``d`` at arbitrary phases (reference solver)."""
     imp = None if d.pulse is None else (d.impact_force, *d.pulse)
     return _excitation(system, np.asarray(tau, dtype=float), d.mesh_frequency, numerics.displacement_scale, imp)
 
@@ -225,12 +239,20 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
     if not np.all(k_probe > 0.0):
         raise InputError("stiffness", f"mesh stiffness must stay positive over the period (min {k_probe.min():.3e} N/m)")
     f_top = float(modes(system, float(k_probe.max()))[0][-1])
+    k_back = None
+    if p.back is not None and p.backlash > 0.0:
+        k_back = fourier(p.back.stiffness, probe)
+        if not np.all(k_back > 0.0):
+            raise InputError("back.stiffness", f"back mesh stiffness must stay positive over the period (min {k_back.min():.3e} N/m)")
+        f_top = max(f_top, float(modes(system, float(k_back.max()), back=True)[0][-1]))
     h_max = min(h_max, system.w_n / (f_top * numerics.steps_per_natural_period))
     grid = period_grid(period, h_max, breaks)
     b = numerics.displacement_scale
     node = _excitation(system, grid.tau, f_mesh, b, imp)
     mid = _excitation(system, grid.tau_mid, f_mesh, b, imp)
     check_step(system, node[0] * system.k_mean, float(grid.h.max()) / system.w_n)
+    if k_back is not None:
+        check_step(system, node[4] * system.k_mean, float(grid.h.max()) / system.w_n, back=True)
     return Discrete(
         scaled=scale(system, numerics),
         grid=grid,

@@ -24,30 +24,37 @@ STATS: tuple[str, ...] = ("y_min", "y_max", "y_int", "y2_int", "F_max", "F_int",
 
 
 @numba.njit(cache=True, inline="always")
-def accel(x, v, kap, e, de, fx, ks, cs, mu, g, f0, scal, a):
-    """Write the scaled accelerations of (x, v) into ``a``; return the scaled mesh force.
+def accel(x, v, t, kap, e, de, fx, kapb, ks, cs, mu, g, gb, f0, scal, a):
+    """Write the scaled accelerations of (x, v) at scaled time ``t`` into ``a``; return the
+    scaled mesh force (loaded flanks positive, back flanks negative).
 
-    kap, e, de, fx : excitation at this time (stiffness ratio, TE, its rate, impact force)
-    ks, cs, mu, g, f0 : (n,) coefficients; scal : (cm, backlash, e0)
+    kap, e, de, fx, kapb : excitation at this time (stiffness ratio, TE, its rate, impact
+    force, back-flank stiffness ratio); ks, cs, mu, g, gb, f0 : (n,) coefficients (g_b the
+    back flanks' mesh vector); scal : :meth:`dynamics.discretize.Scaled.scalars`
     """
-    cm, gap, e0 = scal[0], scal[1], scal[2]
+    cm, gap, e0, cmb, e0b = scal[0], scal[1], scal[2], scal[3], scal[4]
+    q = (scal[5] if t < scal[7] else scal[6]) + scal[8] * np.sin(scal[9] * t)
     d = e0 - e
     dd = -de
     for i in range(x.size):
         d += g[i] * x[i]
         dd += g[i] * v[i]
+    back = 0.0
     if gap == 0.0:
         force = kap * d + cm * dd
-    elif d >= 0.0:
-        force = max(kap * d + cm * dd, 0.0)
-    elif d <= -gap:
-        force = min(kap * (d + gap) + cm * dd, 0.0)
     else:
-        force = 0.0
+        force = max(kap * d + cm * dd, 0.0) if d >= 0.0 else 0.0
+        yb = e0b
+        dyb = 0.0
+        for i in range(x.size):
+            yb += gb[i] * x[i]
+            dyb += gb[i] * v[i]
+        if yb <= -gap:
+            back = min(kapb * (yb + gap) + cmb * dyb, 0.0)
     force += fx
     for i in range(x.size):
-        a[i] = -ks[i] * x[i] - cs[i] * v[i] + mu[i] * (f0[i] - g[i] * force)
-    return force
+        a[i] = -ks[i] * x[i] - cs[i] * v[i] + mu[i] * (q * f0[i] - g[i] * force - gb[i] * back)
+    return force + back
 
 
 @numba.njit(cache=True, inline="always")
@@ -112,10 +119,10 @@ def _new_row(stats, k):
 
 
 @numba.njit(cache=True)
-def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poincare, stats, hist):
-    """Integrate ``n_periods`` mesh periods from (x, v) in place.
+def run(x, v, ks, cs, mu, g, gb, f0, scal, h, node, mid, n_periods, hist_from, poincare, stats, hist):
+    """Integrate ``n_periods`` mesh periods from (x, v) at scaled time 0 in place.
 
-    h : (S,) steps; node : (4, S + 1) and mid : (4, S) excitation tables
+    h : (S,) steps; node : (5, S + 1) and mid : (5, S) excitation tables
     poincare : (n_periods, 2) out, (y, y') at each period start
     stats : (n_periods, 7) out, :data:`STATS` per period
     hist : ((n_periods - hist_from) * S + 1, 3) out, (y, y', F) at every node from period
@@ -135,10 +142,11 @@ def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poinc
     f_prev = 0.0
     row_prev = -1
     k = 0
+    t = 0.0
     for p in range(n_periods + 1):
         last = p == n_periods
         for j in range(1 if last else steps):
-            f1 = accel(x, v, node[0, j], node[1, j], node[2, j], node[3, j], ks, cs, mu, g, f0, scal, a1)
+            f1 = accel(x, v, t, node[0, j], node[1, j], node[2, j], node[3, j], node[4, j], ks, cs, mu, g, gb, f0, scal, a1)
             y = e0
             dy = 0.0
             for i in range(n):
@@ -163,27 +171,28 @@ def run(x, v, ks, cs, mu, g, f0, scal, h, node, mid, n_periods, hist_from, poinc
             for i in range(n):
                 xs[i] = x[i] + half * v[i]
                 vs[i] = v[i] + half * a1[i]
-            accel(xs, vs, mid[0, j], mid[1, j], mid[2, j], mid[3, j], ks, cs, mu, g, f0, scal, a2)
+            accel(xs, vs, t + half, mid[0, j], mid[1, j], mid[2, j], mid[3, j], mid[4, j], ks, cs, mu, g, gb, f0, scal, a2)
             for i in range(n):
                 xs[i] = x[i] + half * (v[i] + half * a1[i])
                 vs[i] = v[i] + half * a2[i]
-            accel(xs, vs, mid[0, j], mid[1, j], mid[2, j], mid[3, j], ks, cs, mu, g, f0, scal, a3)
+            accel(xs, vs, t + half, mid[0, j], mid[1, j], mid[2, j], mid[3, j], mid[4, j], ks, cs, mu, g, gb, f0, scal, a3)
             for i in range(n):
                 xs[i] = x[i] + hj * (v[i] + half * a2[i])
                 vs[i] = v[i] + hj * a3[i]
-            accel(xs, vs, node[0, j + 1], node[1, j + 1], node[2, j + 1], node[3, j + 1], ks, cs, mu, g, f0, scal, a4)
+            accel(xs, vs, t + hj, node[0, j + 1], node[1, j + 1], node[2, j + 1], node[3, j + 1], node[4, j + 1], ks, cs, mu, g, gb, f0, scal, a4)
             sixth = hj / 6.0
             for i in range(n):
                 x[i] += hj * (v[i] + sixth * (a1[i] + a2[i] + a3[i]))
                 v[i] += sixth * (a1[i] + 2.0 * (a2[i] + a3[i]) + a4[i])
+            t += hj
 
 
 @numba.njit(cache=True, parallel=True)
-def run_batch(x0, v0, ks, cs, mu, g, f0, scal, steps, h, node, mid, n_periods, poincare, stats, threads):
+def run_batch(x0, v0, ks, cs, mu, g, gb, f0, scal, steps, h, node, mid, n_periods, poincare, stats, threads):
     """:func:`run` for m parameter sets (speeds) at once, in parallel (prange).
 
-    steps : (m,) steps per period of each set; h : (m, S_max); node : (m, 4, S_max + 1);
-    mid : (m, 4, S_max), padded; poincare : (m, n_periods, 2) out; stats : (m, n_periods, 7) out
+    steps : (m,) steps per period of each set; h : (m, S_max); node : (m, 5, S_max + 1);
+    mid : (m, 5, S_max), padded; poincare : (m, n_periods, 2) out; stats : (m, n_periods, 7) out
     threads : number of workers; set i goes to worker i % threads (round robin), which
         balances a sweep whose cost per set varies smoothly (steps per period ~ 1 / speed)
     """
@@ -194,7 +203,7 @@ def run_batch(x0, v0, ks, cs, mu, g, f0, scal, steps, h, node, mid, n_periods, p
             x = x0.copy()
             v = v0.copy()
             empty = np.empty((0, 3))
-            run(x, v, ks, cs, mu, g, f0, scal, h[i, :s], node[i, :, : s + 1], mid[i, :, :s], n_periods, n_periods, poincare[i], stats[i], empty)
+            run(x, v, ks, cs, mu, g, gb, f0, scal, h[i, :s], node[i, :, : s + 1], mid[i, :, :s], n_periods, n_periods, poincare[i], stats[i], empty)
 
 
 @numba.njit(cache=True)

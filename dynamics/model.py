@@ -24,7 +24,21 @@ and the steady output torque ``T_L = T_M r_b2 / r_b1``. The 7 DOF are
 
     M X'' + C_s X' + K_s X + g F = f0,     delta_12 = g . X + e_0,
 
-``g = (n, -n, cos(beta_b))``, ``F`` the normal mesh force (N), ``f0 = (0,...,0, T_M / r_b1)``.
+``g = (n, -n, cos(beta_b))``, ``F`` the normal mesh force (N), ``f0 = (0,...,0, T_M / r_b1)``
+(times the torque history q(t), :class:`TorqueHistory`).
+
+Back side (backlash B > 0 and a :class:`BackMesh`): the flanks behind the loaded ones touch
+along their own line of action. Its normal is that of the loaded side turned by pi about the
+centre line (x and z components reversed) with the back flanks' own base helix angle and
+working transverse pressure angle, ``n_b = (-cos(beta_bb) cos(zeta_b), cos(beta_bb) sin(zeta_b),
+-s sin(beta_bb))``: the force of the pinion on the gear still separates them (+y). Base radii
+of both flanks are in the ratio z1 : z2, so the back flanks' rotation term is
+``cos(beta_bb) rho p`` with ``rho = r_bb1 / r_b1``. The back contact closes when
+
+    y_b = g_b . X + e_b <= -B,     g_b = (-n_b, n_b, cos(beta_bb) rho),   e_b = -n_b . (Delta_1 - Delta_2),
+
+and pushes with ``F_b = k_b(tau) (y_b + B) + c_b y_b' <= 0`` (generalized force ``-g_b F_b``,
+the form of the loaded side's, so ``g_b = g``, ``k_b = k`` is the old one-normal dead zone).
 Support damping: ``c = 2 xi sqrt(k M)`` per support; mesh damping: Eq. (14),
 ``c_m = 2 xi_12 sqrt(k_mean m_e)`` (``1/m_red1 + 1/m_red2 = 1/m_e``).
 """
@@ -73,6 +87,43 @@ class Impact:
 
 
 @dataclass(frozen=True)
+class BackMesh:
+    """The mesh of the flanks behind the loaded ones (module docstring), SI.
+
+    stiffness : k_b(tau), N/m (PeriodicCoefficients), on the loaded side's mesh phase
+    base_radius : (r_bb1, r_bb2) m; base_helix_angle : beta_bb, rad
+    line_of_action_angle : zeta_b, rad, the back flanks' working transverse pressure angle
+    """
+
+    stiffness: PeriodicCoefficients
+    base_radius: tuple[float, float]
+    base_helix_angle: float
+    line_of_action_angle: float
+
+
+@dataclass(frozen=True)
+class TorqueHistory:
+    """Pinion torque over time as a multiple of ``GearPair.torque``:
+    ``q(t) = (before if t < at else after) + amplitude sin(2 pi frequency t)``.
+
+    constant: before = after (1, or -1 for a reversed torque), amplitude 0; step reversal at
+    ``at`` s: before 1, after < 0; sinusoidal: before = after = 1 (the mean), amplitude and
+    frequency (Hz). The output torque follows in ratio (no net acceleration of the pair).
+    """
+
+    before: float = 1.0
+    after: float = 1.0
+    at: float = 0.0
+    amplitude: float = 0.0
+    frequency: float = 0.0
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        """q at times ``t`` (s)."""
+        t = np.asarray(t, dtype=float)
+        return np.where(t < self.at, self.before, self.after) + self.amplitude * np.sin(2.0 * math.pi * self.frequency * t)
+
+
+@dataclass(frozen=True)
 class GearPair:
     """Inputs of the 8-DOF model, SI.
 
@@ -89,6 +140,9 @@ class GearPair:
     backlash : total normal backlash B, m (0: the teeth never separate)
     installation_error : (6,) m, (Delta x1, Delta y1, Delta z1, Delta x2, Delta y2, Delta z2)
     impact : the meshing-in pulse or None
+    back : the back flanks' mesh or None (then a backlash contact behind the loaded flanks
+        uses the loaded side's normal and stiffness)
+    torque_history : q(t), the torque as a multiple of ``torque``
     """
 
     pinion_teeth: int
@@ -107,6 +161,8 @@ class GearPair:
     backlash: float = 0.0
     installation_error: tuple[float, ...] = (0.0,) * 6
     impact: Impact | None = None
+    back: BackMesh | None = None
+    torque_history: TorqueHistory = TorqueHistory()
 
 
 @dataclass(frozen=True)
@@ -121,6 +177,8 @@ class System:
     k_mean : mean mesh stiffness, N/m; c_mesh : mesh damping, N s/m
     m_e : equivalent mass on the line of action, kg; w_n = sqrt(k_mean / m_e), rad/s
     static_load : normal load W = T_M / (r_b1 cos beta_b), N
+    g_back : (7,) back-side mesh vector g_b; offset_back : e_b, m; k_back_mean : N/m
+        (g, offset and k_mean when there is no BackMesh)
     """
 
     pair: GearPair = field(repr=False)
@@ -136,6 +194,9 @@ class System:
     m_e: float
     w_n: float
     static_load: float
+    g_back: np.ndarray
+    offset_back: float
+    k_back_mean: float
 
 
 def fourier(fit: PeriodicCoefficients, tau: np.ndarray, order: int = 0) -> np.ndarray:
@@ -198,6 +259,17 @@ def check(pair: GearPair) -> None:
         raise InputError("dynamics.backlash_um", f"must be >= 0, got {pair.backlash!r}")
     if len(pair.installation_error) != 6 or not all(math.isfinite(v) for v in pair.installation_error):
         raise InputError("dynamics.installation_error_um", "expected 6 finite values")
+    if pair.back is not None:
+        b = pair.back
+        _check_fit("back.stiffness", b.stiffness)
+        _positive("back.stiffness.mean", float(b.stiffness.mean))
+        for i, who in enumerate(("pinion", "gear")):
+            _positive(f"back.{who}.base_radius", b.base_radius[i])
+        if not 0.0 <= b.base_helix_angle < math.pi / 2:
+            raise InputError("back.base_helix_angle", f"must be in [0, pi/2), got {b.base_helix_angle!r}")
+    h = pair.torque_history
+    if not all(math.isfinite(v) for v in (h.before, h.after, h.at, h.amplitude, h.frequency)) or h.frequency < 0.0:
+        raise InputError("dynamics.torque_history", "history values must be finite and the frequency >= 0")
     if pair.impact is not None:
         imp = pair.impact
         _positive("impact.impact_duration", imp.duration)
@@ -224,6 +296,15 @@ def reduce(pair: GearPair) -> System:
     load[6] = pair.torque / r1
     err = np.asarray(pair.installation_error, dtype=float)
     k_mean = float(pair.stiffness.mean)
+    g_back, offset_back, k_back = g, float(normal @ (err[:3] - err[3:])), k_mean
+    if pair.back is not None:
+        b = pair.back
+        cbb, sbb = math.cos(b.base_helix_angle), math.sin(b.base_helix_angle)
+        zb = b.line_of_action_angle
+        n_b = np.array([-cbb * math.cos(zb), cbb * math.sin(zb), -pair.axial_sign * sbb])
+        g_back = np.concatenate([-n_b, n_b, [cbb * b.base_radius[0] / r1]])
+        offset_back = float(-n_b @ (err[:3] - err[3:]))
+        k_back = float(b.stiffness.mean)
     return System(
         pair=pair,
         mass=mass,
@@ -238,43 +319,62 @@ def reduce(pair: GearPair) -> System:
         m_e=m_e,
         w_n=math.sqrt(k_mean / m_e),
         static_load=pair.torque / (r1 * cb),
+        g_back=g_back,
+        offset_back=offset_back,
+        k_back_mean=k_back,
     )
 
 
-def stiffness_matrix(system: System, k_mesh: float) -> np.ndarray:
-    """(7, 7) stiffness matrix for mesh stiffness ``k_mesh`` (N/m), N/m."""
-    return np.diag(system.support_stiffness) + k_mesh * np.outer(system.g, system.g)
+def stiffness_matrix(system: System, k_mesh: float, back: bool = False) -> np.ndarray:
+    """(7, 7) stiffness matrix for mesh stiffness ``k_mesh`` (N/m) on the loaded flanks (or,
+    ``back``, on the back flanks), N/m."""
+    g = system.g_back if back else system.g
+    return np.diag(system.support_stiffness) + k_mesh * np.outer(g, g)
 
 
-def damping_matrix(system: System) -> np.ndarray:
-    """(7, 7) damping matrix, N s/m."""
-    return np.diag(system.support_damping) + system.c_mesh * np.outer(system.g, system.g)
+def back_damping(system: System) -> float:
+    """Mesh damping of the back flanks, N s/m: Eq. (14) with their mean stiffness."""
+    return system.c_mesh * math.sqrt(system.k_back_mean / system.k_mean)
 
 
-def modes(system: System, k_mesh: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+def damping_matrix(system: System, back: bool = False) -> np.ndarray:
+    """(7, 7) damping matrix (mesh on the loaded or, ``back``, the back flanks), N s/m."""
+    g, c = (system.g_back, back_damping(system)) if back else (system.g, system.c_mesh)
+    return np.diag(system.support_damping) + c * np.outer(g, g)
+
+
+def modes(system: System, k_mesh: float | None = None, back: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Undamped natural frequencies (7,) Hz, ascending, and mode shapes (7, 7) (columns,
     mass-normalized, kg^-1/2) of the system with mesh stiffness ``k_mesh`` (N/m; default
-    the mean)."""
-    k = system.k_mean if k_mesh is None else k_mesh
+    the mean) on the loaded flanks (or, ``back``, on the back flanks)."""
+    k = (system.k_back_mean if back else system.k_mean) if k_mesh is None else k_mesh
     s = 1.0 / np.sqrt(system.mass)
-    w2, v = np.linalg.eigh(s[:, None] * stiffness_matrix(system, k) * s[None, :])
+    w2, v = np.linalg.eigh(s[:, None] * stiffness_matrix(system, k, back) * s[None, :])
     return np.sqrt(np.clip(w2, 0.0, None)) / (2.0 * math.pi), s[:, None] * v
 
 
 def static_state(system: System, k_mesh: float | None = None) -> np.ndarray:
-    """Static displacement X (7,) m under the load f0 with constant mesh stiffness."""
+    """Static displacement X (7,) m under the load q(0) f0 with constant mesh stiffness: on
+    the loaded flanks, or on the back flanks (mean back stiffness) when q(0) < 0 and B > 0."""
+    q = float(system.pair.torque_history(0.0))
+    load = q * system.load
+    if q < 0.0 and system.pair.backlash > 0.0:
+        kb = system.k_back_mean
+        kmat = np.diag(system.support_stiffness) + kb * np.outer(system.g_back, system.g_back)
+        return np.linalg.solve(kmat, load - kb * (system.offset_back + system.pair.backlash) * system.g_back)
     k = system.k_mean if k_mesh is None else k_mesh
-    rhs = system.load - k * system.offset * system.g
+    rhs = load - k * system.offset * system.g
     return np.linalg.solve(stiffness_matrix(system, k), rhs)
 
 
-def state_matrix(system: System, k_mesh: float) -> np.ndarray:
-    """(14, 14) first-order matrix of the linear system (X, X') with mesh stiffness k_mesh, 1/s."""
+def state_matrix(system: System, k_mesh: float, back: bool = False) -> np.ndarray:
+    """(14, 14) first-order matrix of the linear system (X, X') with mesh stiffness k_mesh on
+    the loaded flanks (or, ``back``, on the back flanks), 1/s."""
     minv = 1.0 / system.mass
     a = np.zeros((14, 14))
     a[:7, 7:] = np.eye(7)
-    a[7:, :7] = -minv[:, None] * stiffness_matrix(system, k_mesh)
-    a[7:, 7:] = -minv[:, None] * damping_matrix(system)
+    a[7:, :7] = -minv[:, None] * stiffness_matrix(system, k_mesh, back)
+    a[7:, 7:] = -minv[:, None] * damping_matrix(system, back)
     return a
 
 
@@ -308,6 +408,22 @@ def model_parameters(system: System) -> dict[str, object]:
         "installation_error_m": list(p.installation_error),
         "mesh_offset_m": system.offset,
         "transmission_error_excitation": p.transmission_error is not None,
+        "back_mesh": None
+        if p.back is None
+        else {
+            "stiffness_mean_N_per_m": system.k_back_mean,
+            "stiffness_cos_N_per_m": np.asarray(p.back.stiffness.cos, dtype=float).tolist(),
+            "stiffness_sin_N_per_m": np.asarray(p.back.stiffness.sin, dtype=float).tolist(),
+            "base_radius_m": list(p.back.base_radius),
+            "base_helix_angle_rad": p.back.base_helix_angle,
+            "line_of_action_angle_rad": p.back.line_of_action_angle,
+            "mesh_vector": system.g_back.tolist(),
+            "mesh_damping_N_s_per_m": back_damping(system),
+        },
+        "torque_history": {
+            "before": p.torque_history.before, "after": p.torque_history.after, "at_s": p.torque_history.at,
+            "amplitude": p.torque_history.amplitude, "frequency_Hz": p.torque_history.frequency,
+        },
         "impact": None
         if p.impact is None
         else {

@@ -26,11 +26,16 @@ def test_constant_stiffness_steady_force_is_static_normal_load() -> None:
     assert np.allclose(steady, w, rtol=1e-9)
 
 
+def _scalars(cm: float) -> np.ndarray:
+    """Kernel scalars of a bilateral mesh with damping ``cm`` and a constant unit torque."""
+    return np.array([cm, 0.0, 0.0, cm, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+
+
 def _sdof(zeta: float, omega: float, f0: float, amp: float, h_max: float, periods: int):
     """x'' + 2 zeta x' + x = f0 - amp cos(omega t) through the gear kernel with one DOF."""
     grid = period_grid(2 * math.pi / omega, h_max, [])
-    node = np.zeros((4, grid.tau.size))
-    mid = np.zeros((4, grid.tau_mid.size))
+    node = np.zeros((5, grid.tau.size))
+    mid = np.zeros((5, grid.tau_mid.size))
     node[0], mid[0] = 1.0, 1.0
     node[3], mid[3] = amp * np.cos(2 * math.pi * grid.tau), amp * np.cos(2 * math.pi * grid.tau_mid)
     one = np.ones(1)
@@ -38,7 +43,7 @@ def _sdof(zeta: float, omega: float, f0: float, amp: float, h_max: float, period
     poincare = np.empty((periods, 2))
     stats = np.empty((periods, 7))
     hist = np.empty((periods * grid.steps + 1, 3))
-    integrate.run(x, v, np.zeros(1), np.zeros(1), one, one, np.array([f0]), np.array([2 * zeta, 0.0, 0.0]),
+    integrate.run(x, v, np.zeros(1), np.zeros(1), one, one, one, np.array([f0]), _scalars(2 * zeta),
                   grid.h, node, mid, periods, 0, poincare, stats, hist)
     t = np.concatenate([p * grid.period + grid.tau[:-1] * grid.period for p in range(periods)] + [[periods * grid.period]])
     return t, hist, stats
@@ -76,15 +81,15 @@ def _hill_growth(zeta: float, eps: float, omega: float, n: int = 30) -> float:
 def _rk4_growth(zeta: float, eps: float, omega: float) -> float:
     """The same from the monodromy matrix of the gear kernel (one DOF)."""
     grid = period_grid(2 * math.pi / omega, 0.01, [])
-    node = np.zeros((4, grid.tau.size))
-    mid = np.zeros((4, grid.tau_mid.size))
+    node = np.zeros((5, grid.tau.size))
+    mid = np.zeros((5, grid.tau_mid.size))
     node[0] = 1 + eps * np.cos(2 * math.pi * grid.tau)
     mid[0] = 1 + eps * np.cos(2 * math.pi * grid.tau_mid)
     one = np.ones(1)
     mono = np.empty((2, 2))
     for col, (x0, v0) in enumerate(((1.0, 0.0), (0.0, 1.0))):
         x, v = np.array([x0]), np.array([v0])
-        integrate.run(x, v, np.zeros(1), np.zeros(1), one, one, np.zeros(1), np.array([2 * zeta, 0.0, 0.0]),
+        integrate.run(x, v, np.zeros(1), np.zeros(1), one, one, one, np.zeros(1), _scalars(2 * zeta),
                       grid.h, node, mid, 1, 1, np.empty((1, 2)), np.empty((1, 7)), np.empty((0, 3)))
         mono[:, col] = x[0], v[0]
     return float(np.log(np.abs(np.linalg.eigvals(mono)).max()) / grid.period)
@@ -118,7 +123,7 @@ def _energy_history(damping: float) -> tuple[np.ndarray, float]:
     x, v = np.zeros(7), np.zeros(7)  # unloaded start: large oscillation about the static state
     energies = [_energy(system, x * b, v * b * w)]
     for _ in range(10):
-        integrate.run(x, v, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), d.grid.h, d.node, d.mid, 4, 4,
+        integrate.run(x, v, s.ks, s.cs, s.mu, s.g, s.g_back, s.f0, s.scalars(), d.grid.h, d.node, d.mid, 4, 4,
                       np.empty((4, 2)), np.empty((4, 7)), np.empty((0, 3)))
         energies.append(_energy(system, x * b, v * b * w))
     static = np.linalg.solve(stiffness_matrix(system, system.k_mean), system.load)
