@@ -31,6 +31,8 @@ def accel(x, v, t, kap, e, de, fx, kapb, ks, cs, mu, g, gb, f0, scal, a):
     kap, e, de, fx, kapb : excitation at this time (stiffness ratio, TE, its rate, impact
     force, back-flank stiffness ratio); ks, cs, mu, g, gb, f0 : (n,) coefficients (g_b the
     back flanks' mesh vector); scal : :meth:`dynamics.discretize.Scaled.scalars`
+    The impact pulse pushes on the flanks that carry the torque: the back flanks while
+    q(t) < 0 (with backlash), the loaded ones otherwise.
     """
     cm, gap, e0, cmb, e0b = scal[0], scal[1], scal[2], scal[3], scal[4]
     q = (scal[5] if t < scal[7] else scal[6]) + scal[8] * np.sin(scal[9] * t)
@@ -51,7 +53,10 @@ def accel(x, v, t, kap, e, de, fx, kapb, ks, cs, mu, g, gb, f0, scal, a):
             dyb += gb[i] * v[i]
         if yb <= -gap:
             back = min(kapb * (yb + gap) + cmb * dyb, 0.0)
-    force += fx
+    if q >= 0.0 or gap == 0.0:  # the meshing-in pulse acts on the flanks that carry the torque
+        force += fx
+    else:
+        back -= fx
     for i in range(x.size):
         a[i] = -ks[i] * x[i] - cs[i] * v[i] + mu[i] * (q * f0[i] - g[i] * force - gb[i] * back)
     return force + back
