@@ -1,9 +1,11 @@
 """``asymgear dynamics CASE``: the 8-DOF (7 after eliminating the rigid-body mode) response.
 
 Inputs: masses and polar inertias of the gear solids, base radii, base helix angle and the
-working pressure angle from ``geometry``; the mesh stiffness (and loaded TE) fit from the
-stiffness stage; the meshing-in impact from the impact stage; supports from [supports];
-everything else from [dynamics].
+working pressure angle of the loaded flank (``[operating] loaded_flank``, the coast flank
+through the mirrored pair of ``ltca.flanks``); the mesh stiffness (and loaded TE) fit from the
+stiffness stage; the meshing-in impact from the impact stage; with backlash, the other
+flank's stiffness fit and line of action for the back contact; supports from [supports];
+everything else (the torque history too) from [dynamics].
 """
 
 from __future__ import annotations
@@ -20,13 +22,15 @@ from matplotlib.figure import Figure
 
 from dynamics import analysis, plots
 from dynamics.discretize import Numerics
-from dynamics.model import DOF_NAMES, GearPair, Impact, System, model_parameters, modes, reduce
+from dynamics.model import DOF_NAMES, BackMesh, GearPair, Impact, System, TorqueHistory, model_parameters, modes, reduce
+from geometry.errors import InputError
+from ltca.fourier import PeriodicFit
 from dynamics.simulate import Response, simulate
 from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
+from pipelines.commands import ltca as ltca_stage
 from pipelines.commands import impact as impact_stage
 from pipelines.commands import stiffness as stiffness_stage
-from pipelines.config import Case
+from pipelines.config import Case, with_values
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
 
 #: Mesh harmonics labelled in the spectrum and listed in the summary.
@@ -35,10 +39,52 @@ HARMONICS = 6
 SPECTRUM_SAMPLES = 64
 
 
+def torque_history(case: Case) -> TorqueHistory:
+    """q(t) of ``[dynamics] torque_history``; keys of another history, or a reversal without
+    backlash, are an InputError."""
+    d = case.dynamics
+    kind = d.torque_history
+    used = {"step": ("torque_step_time_s", "torque_after_step_ratio"), "sine": ("torque_amplitude_Nm", "torque_frequency_Hz")}
+    defaults = {"torque_step_time_s": 0.0, "torque_after_step_ratio": -1.0, "torque_amplitude_Nm": 0.0, "torque_frequency_Hz": 0.0}
+    for key, default in defaults.items():
+        if case.raw["dynamics"][key] != default and key not in used.get(kind, ()):
+            raise InputError(f"dynamics.{key}", f'is not used by dynamics.torque_history = "{kind}"')
+    if kind == "constant":
+        history = TorqueHistory()
+    elif kind == "step":
+        history = TorqueHistory(1.0, d.torque_after_step_ratio, at=d.torque_step_time)
+    else:
+        if not d.torque_frequency > 0.0:
+            raise InputError("dynamics.torque_frequency_Hz", 'must be > 0 for dynamics.torque_history = "sine"')
+        history = TorqueHistory(amplitude=d.torque_amplitude / case.operating.pinion_torque, frequency=d.torque_frequency)
+    reverses = min(history.before, history.after) - abs(history.amplitude) < 0.0
+    if reverses and d.backlash == 0.0:
+        raise InputError("dynamics.backlash_um", "a torque history that reverses the torque needs backlash > 0 (the back-flank contact)")
+    return history
+
+
+def back_mesh(case: Case, ctx: common.StageContext) -> BackMesh:
+    """The mesh of the other flank pair (behind the loaded one): its stiffness fit and line of
+    action. At unchanged rotation its contact runs the other way along its path (from the
+    pinion tip to the root for the coast flanks), so its phase is reversed: k_b(tau) = K(-tau);
+    the two patterns are taken in phase at tau = 0."""
+    other = with_values(case, "operating", loaded_flank="coast" if case.operating.loaded_flank == "drive" else "drive")
+    fit = stiffness_stage.result(other, ctx).stiffness
+    geo = ltca_stage.loaded_pair(other)
+    return BackMesh(
+        stiffness=PeriodicFit(fit.mean, fit.cos, -np.asarray(fit.sin)),
+        base_radius=(geo.pinion.base_radius_drive, geo.gear.base_radius_drive),
+        base_helix_angle=geo.pinion.base_helix_angle_drive,
+        line_of_action_angle=geo.working_pressure_angle("drive"),
+    )
+
+
 def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
     """The model inputs of ``case`` (SI). Masses and inertias are those of the gear solids
-    (geometry: teeth + body - bore); the Eq. 4 disk is not used."""
-    geo = geometry_stage.result(case, ctx)
+    (geometry: teeth + body - bore); the Eq. 4 disk is not used. The loaded flank's pair
+    view gives the base radii, base helix angle and line of action."""
+    history = torque_history(case)
+    geo = ltca_stage.loaded_pair(case)
     fit = stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
     imp = None
@@ -65,6 +111,8 @@ def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
         backlash=dyn.backlash,
         installation_error=(*dyn.pinion_installation_error, *dyn.gear_installation_error),
         impact=imp,
+        back=back_mesh(case, ctx) if dyn.backlash > 0.0 else None,
+        torque_history=history,
     )
 
 

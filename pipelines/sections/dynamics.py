@@ -18,5 +18,10 @@ SECTION: dict[str, Field] = {
     "steps_per_harmonic": Field(int, default=8, ge=2, doc="RK4 steps per period of the highest stiffness harmonic"),
     "settling_tolerance": Field(float, default=1e-6, gt=0.0, lt=1.0, doc="settling band, fraction of the steady peak-to-peak displacement"),
     "periodicity_tolerance": Field(float, default=1e-3, gt=0.0, lt=1.0, doc="period-n test tolerance, fraction of the steady peak-to-peak"),
+    "torque_history": Field(str, default="constant", choices=("constant", "step", "sine"), doc="pinion torque over time: constant; step (reversal) at torque_step_time_s; sine about the mean with torque_amplitude_Nm"),
+    "torque_step_time_s": Field(float, "s", default=0.0, ge=0.0, doc="step history: time of the step"),
+    "torque_after_step_ratio": Field(float, default=-1.0, doc="step history: torque after the step as a multiple of operating.pinion_torque_Nm (< 0: reversed onto the back flanks)"),
+    "torque_amplitude_Nm": Field(float, "Nm", default=0.0, ge=0.0, doc="sine history: torque amplitude about operating.pinion_torque_Nm"),
+    "torque_frequency_Hz": Field(float, "Hz", default=0.0, ge=0.0, doc="sine history: torque frequency"),
     "history_periods": Field(int, default=20, ge=1, doc="mesh periods shown in the time-history and load figures"),
 }
