@@ -402,6 +402,37 @@ def fig_6(cases: dict[float, Any], ctx: Any) -> str:
     return section(title, fig, table(rows), notes)
 
 
+def flanks(cases: dict[float, Any], ctx: Any) -> str:
+    """Both flanks: the drive and the coast flanks side by side (reverse torque of the same size)."""
+    import json
+
+    import numpy as np
+
+    rows = []
+    for a, case in sorted(cases.items()):
+        st = json.loads((ctx.stage_dir(case, "stiffness") / "stiffness.json").read_text(encoding="utf-8"))
+        c = st.get("coast")
+        if c is None:
+            continue
+        te_pp = float(np.ptp(st["te_loaded_um"]))
+        rows.append([
+            _label(case), f"{st['transverse_contact_ratio']:.3f}", f"{c['transverse_contact_ratio']:.3f}",
+            f"{st['mean_N_per_m']:.3g}", f"{c['mean_N_per_m']:.3g}", f"{c['mean_N_per_m'] / st['mean_N_per_m']:.3f}",
+            f"{st['peak_to_peak_N_per_m']:.3g}", f"{c['peak_to_peak_N_per_m']:.3g}",
+            f"{te_pp:.3f}", f"{c['te_loaded_peak_to_peak_um']:.3f}",
+            f"{st['iso6336']['ratio_mean_K_m_to_c_gamma_alpha']:.2f}", f"{c['ratio_mean_K_m_to_c_gamma_alpha']:.2f}",
+        ])
+    header = ["case", "eps_alpha drive", "coast", "mean K_m drive (N/m)", "coast", "coast / drive",
+              "K_m p-p drive (N/m)", "coast", "TE p-p drive (um)", "coast", "LTCA/ISO drive", "coast"]
+    notes = [
+        "The coast flanks carry a reverse torque of the same magnitude (engine braking, a reversing drive, the back "
+        "side of a rattling mesh); the paper studies the drive side only. Coast = the drive-side analysis of the pair "
+        "turned by pi about its centre line (docs/ltca.md).",
+        "ISO 6336-1 method B with the coast pressure angle, base helix angle and contact ratio.",
+    ]
+    return section("Both flanks: drive and coast side by side", None, plain_table(header, rows), notes)
+
+
 @dataclass(frozen=True)
 class Motion:
     """A steady response read back from the dynamics stage's files (SI).
@@ -556,6 +587,7 @@ PAPER_SECTIONS: tuple[tuple[Callable[[dict[float, Any], Any], str], tuple[str, .
     (fig_3, ("ltca", "stiffness")),
     (fig_4_5, ("dynamics",)),
     (fig_6, ("ltca", "stiffness")),
+    (flanks, ("stiffness",)),
     (fig_7_9, ("dynamics",)),
     (fig_10, ("impact", "dynamics")),
     (fig_11_14, ("dynamics",)),

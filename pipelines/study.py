@@ -277,10 +277,11 @@ def by_series(rows: Sequence[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]
 
 
 def geometry_metrics(case: Case, pair: Any) -> dict[str, float]:
-    """Contact ratios (drive flank) and the smaller transverse tip land of a PairGeometry (m)."""
+    """Contact ratios (of the loaded flank) and the smaller transverse tip land of a PairGeometry (m)."""
+    flank = case.raw["operating"]["loaded_flank"]
     return {
-        "transverse_contact_ratio": float(pair.transverse_contact_ratio["drive"]),
-        "total_contact_ratio": float(pair.total_contact_ratio["drive"]),
+        "transverse_contact_ratio": float(pair.transverse_contact_ratio[flank]),
+        "total_contact_ratio": float(pair.total_contact_ratio[flank]),
         "overlap_ratio": float(pair.overlap_ratio),
         "tip_thickness": float(min(pair.pinion.tip_thickness, pair.gear.tip_thickness)),
     }
