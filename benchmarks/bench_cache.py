@@ -55,15 +55,12 @@ _FILL = """
 import sys
 import numpy as np
 from ltca.plane import plane_of_action
-from ltca.synthetic import exponential_compliance
+from ltca.synthetic import pair_compliances
 from pipelines.commands import common, geometry as geometry_stage, ltca as ltca_stage, stiffness
 from pipelines.config import load_case
 
-def synthetic(case, ctx):
-    plane = plane_of_action(geometry_stage.result(case, ctx))
-    body = lambda lo, hi: exponential_compliance(np.linspace(lo, hi, 9), plane.face_width, 31, 2.8e10, 2e-3, 2.0, 0.2)
-    return (body(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
-            body(float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start))))
+def synthetic(case, ctx, flank="drive"):
+    return pair_compliances(plane_of_action(geometry_stage.result(case, ctx)), flank)
 
 if sys.argv[3] == "synthetic":
     ltca_stage.compliances = synthetic

@@ -25,7 +25,7 @@ from geometry.errors import InputError  # noqa: E402
 from timing import median_time  # noqa: E402
 from ltca import impact  # noqa: E402
 from ltca.plane import plane_of_action  # noqa: E402
-from ltca.synthetic import exponential_compliance  # noqa: E402
+from ltca.synthetic import pair_compliances  # noqa: E402
 from pipelines.commands import common  # noqa: E402
 from pipelines.commands import geometry as geometry_stage  # noqa: E402
 from pipelines.commands import ltca as ltca_stage  # noqa: E402
@@ -35,15 +35,9 @@ CASES = ["paper_symmetric_20", "paper_asymmetric_25", "paper_asymmetric_30", "pa
 PAPER_PEAK_N = {"paper_asymmetric_30": 713.41, "paper_asymmetric_35": 537.22, "paper_asymmetric_40": 1481.67}
 
 
-def synthetic(case, ctx):
+def synthetic(case, ctx, flank="drive"):
     """ltca.synthetic compliance on the case's flank grid (stands in for the FE)."""
-    plane = plane_of_action(geometry_stage.result(case, ctx))
-
-    def body(lo: float, hi: float):
-        return exponential_compliance(np.linspace(lo, hi, 9), plane.face_width, 31, 2.8e10, 2e-3, 2.0, 0.2)
-
-    return (body(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
-            body(float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start))))
+    return pair_compliances(plane_of_action(geometry_stage.result(case, ctx)), flank)
 
 
 def _impact(case, ctx, positions: int) -> impact.ImpactResult:

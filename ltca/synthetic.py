@@ -16,6 +16,7 @@ positive definite kernels; neighbour <= 1/2 keeps the tooth sequence so).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -65,3 +66,22 @@ def exponential_compliance(
     if neighbour == 0.0:
         return SyntheticCompliance(roll, axial, np.array([0]), base[None])
     return SyntheticCompliance(roll, axial, np.array([-1, 0, 1]), np.stack([neighbour * base, base, neighbour * base]))
+
+
+def pair_compliances(
+    plane: Any, flank: str = "drive", roll_points: int = 9, axial_points: int = 31, tilt: float = 0.0
+) -> tuple[SyntheticCompliance, SyntheticCompliance]:
+    """(pinion, gear) synthetic compliances over a plane of action's zone (k = 2.8e10 Pa,
+    lambda = 2 mm, tip growth 2, neighbour 0.2, ``tilt``), standing in for the FE of a
+    symmetric pair: for ``flank = "coast"`` the drive flank's seen in the mirror (ltca.flanks),
+    which is what a symmetric tooth's coast flank is.
+
+    plane : ltca.plane.PlaneOfAction of the pair
+    """
+    rolls = [(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
+             (float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))]
+    drive = tuple(
+        exponential_compliance(np.linspace(lo, hi, roll_points), plane.face_width, axial_points, 2.8e10, 2e-3, 2.0, 0.2, tilt)
+        for lo, hi in rolls
+    )
+    return drive if flank == "drive" else (drive[0].mirrored(), drive[1].mirrored())  # type: ignore[return-value]

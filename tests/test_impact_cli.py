@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ltca.plane import plane_of_action
-from ltca.synthetic import exponential_compliance
+from ltca.synthetic import pair_compliances
 from pipelines.cli import main
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
@@ -20,14 +20,7 @@ KEYS = {"impact_velocity_m_per_s", "impact_force_N", "impact_duration_s", "kinet
 
 
 def _synthetic(case, ctx, flank="drive"):
-    plane = plane_of_action(geometry_stage.result(case, ctx))
-
-    def body(lo: float, hi: float):
-        return exponential_compliance(np.linspace(lo, hi, 9), plane.face_width, 31, 2.8e10, 2e-3, 2.0, 0.2)
-
-    pinion = body(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius)
-    gear = body(float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))
-    return (pinion, gear) if flank == "drive" else (pinion.mirrored(), gear.mirrored())
+    return pair_compliances(plane_of_action(geometry_stage.result(case, ctx)), flank)
 
 
 @pytest.fixture

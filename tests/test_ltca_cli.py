@@ -10,7 +10,7 @@ import pytest
 
 from ltca.plane import plane_of_action
 from ltca.result import StiffnessFit
-from ltca.synthetic import exponential_compliance
+from ltca.synthetic import pair_compliances
 from pipelines import cli
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
@@ -31,12 +31,7 @@ def synthetic_fem(monkeypatch: pytest.MonkeyPatch) -> None:
 def synthetic_compliances(case, ctx, flank="drive"):
     """Synthetic FE of the paper's symmetric pair, softer towards z = +b/2 (so the mirror of
     the coast view matters): the coast flank's is the drive flank's seen in the mirror."""
-    plane = plane_of_action(geometry_stage.result(case))
-    b = plane.face_width
-    rolls = [(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
-             (float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))]
-    drive = tuple(exponential_compliance(np.linspace(lo, hi, 7), b, 16, 2.8e10, 2e-3, 2.0, 0.2, 0.3) for lo, hi in rolls)
-    return drive if flank == "drive" else tuple(c.mirrored() for c in drive)
+    return pair_compliances(plane_of_action(geometry_stage.result(case)), flank, 7, 16, tilt=0.3)
 
 
 def _json(capsys: pytest.CaptureFixture, argv: list[str]) -> dict:
