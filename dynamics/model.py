@@ -9,9 +9,10 @@ The normal of the contact (the direction of the force of the pinion on the gear)
 
     n = (cos(beta_b) cos(zeta), cos(beta_b) sin(zeta), s sin(beta_b)),
 
-with the *base* helix angle ``beta_b`` (DESIGN.md, not the reference helix angle of
+with the *base* helix angle ``beta_b`` (docs/decisions.md, not the reference helix angle of
 Eqs. 11-13), ``zeta`` the angle of the transverse line of action from +x and ``s`` = +1 for a
-right-hand pinion, -1 for a left-hand one. Eq. (11) in this frame:
+right-hand pinion, -1 for a left-hand one (ISO 1122 hands: n is then the outward normal of
+the pinion's drive flank helicoid, tests/test_mesh_geometry.py). Eq. (11) in this frame:
 
     delta_12 = cos(beta_b) (r_b1 phi_1 - r_b2 phi_2) + n . (u_1 - u_2 + Delta_1 - Delta_2),
 
@@ -51,6 +52,7 @@ from typing import Protocol
 
 import numpy as np
 
+from dynamics.impact import MeshingInImpact
 from geometry.errors import InputError
 
 DOF_NAMES: tuple[str, ...] = ("x1", "y1", "z1", "x2", "y2", "z2", "p")
@@ -63,27 +65,6 @@ class PeriodicCoefficients(Protocol):
     mean: float
     cos: np.ndarray
     sin: np.ndarray
-
-
-@dataclass(frozen=True)
-class Impact:
-    """Meshing-in impact pulse: a half sine once per mesh period (Eq. 9 amplitude).
-
-    force : peak impact force F_s at ``speed``, N
-    duration : pulse length, s (half period of the equivalent mass on the contact compliance)
-    tau : mesh phase of the meshing-in instant, mesh periods in [0, 1)
-    speed : pinion speed at which ``force`` holds, rad/s; F_s scales with the impact
-        velocity of Eq. (9), i.e. linearly with the speed
-    """
-
-    force: float
-    duration: float
-    tau: float
-    speed: float
-
-    def force_at(self, speed: float) -> float:
-        """Peak impact force at pinion speed ``speed`` (rad/s), N."""
-        return self.force * speed / self.speed
 
 
 @dataclass(frozen=True)
@@ -133,13 +114,17 @@ class GearPair:
     support_stiffness : (6,) N/m for (x1, y1, z1, x2, y2, z2)
     support_damping_ratio : xi of every support; mesh_damping_ratio : xi_12 of Eq. (14)
     torque : pinion torque T_M, N m
-    stiffness : mesh stiffness k(tau), N/m (PeriodicCoefficients)
+    stiffness : mesh stiffness K_m(tau) = F_n / delta_n, N/m (PeriodicCoefficients; the LTCA's
+        secant): the static deflection W / K_m the mesh is linearised about
     transmission_error : loaded static TE T_L (m along the transverse line of action, as
-        ltca gives it) or None; when given, its unloaded part along the normal,
-        e(tau) = cos(beta_b) T_L(tau) - W / k(tau), excites the mesh
+        ltca gives it) or None; when given, the static deflection is cos(beta_b) T_L(tau) instead
+    tangent_stiffness : dF_n / d delta_n at the operating load, N/m, or None (= stiffness).
+        The mesh law is F = k_t (delta_12 - e) + c_m d/dt (delta_12 - e) with
+        e(tau) = delta_static(tau) - W / k_t(tau), so the quasi-static response is delta_static
+        with the load W, and small motions about it see k_t
     backlash : total normal backlash B, m (0: the teeth never separate)
     installation_error : (6,) m, (Delta x1, Delta y1, Delta z1, Delta x2, Delta y2, Delta z2)
-    impact : the meshing-in pulse or None
+    impact : the meshing-in impact model (dynamics.impact) or None
     back : the back flanks' mesh or None (then a backlash contact behind the loaded flanks
         uses the loaded side's normal and stiffness)
     torque_history : q(t), the torque as a multiple of ``torque``
@@ -158,11 +143,17 @@ class GearPair:
     torque: float
     stiffness: PeriodicCoefficients
     transmission_error: PeriodicCoefficients | None = None
+    tangent_stiffness: PeriodicCoefficients | None = None
     backlash: float = 0.0
     installation_error: tuple[float, ...] = (0.0,) * 6
-    impact: Impact | None = None
+    impact: MeshingInImpact | None = None
     back: BackMesh | None = None
     torque_history: TorqueHistory = TorqueHistory()
+
+
+def mesh_stiffness(pair: GearPair) -> PeriodicCoefficients:
+    """The stiffness the motion sees: the tangent when given, else K_m."""
+    return pair.stiffness if pair.tangent_stiffness is None else pair.tangent_stiffness
 
 
 @dataclass(frozen=True)
@@ -174,7 +165,7 @@ class System:
     load : (7,) static load f0, N
     offset : e_0 = n . (Delta_1 - Delta_2), m
     normal : (3,) contact normal n
-    k_mean : mean mesh stiffness, N/m; c_mesh : mesh damping, N s/m
+    k_mean : mean of the stiffness the motion sees (:func:`mesh_stiffness`), N/m; c_mesh : mesh damping, N s/m
     m_e : equivalent mass on the line of action, kg; w_n = sqrt(k_mean / m_e), rad/s
     static_load : normal load W = T_M / (r_b1 cos beta_b), N
     g_back : (7,) back-side mesh vector g_b; offset_back : e_b, m; k_back_mean : N/m
@@ -255,6 +246,9 @@ def check(pair: GearPair) -> None:
     _positive("stiffness.mean", float(pair.stiffness.mean))
     if pair.transmission_error is not None:
         _check_fit("transmission_error", pair.transmission_error)
+    if pair.tangent_stiffness is not None:
+        _check_fit("tangent_stiffness", pair.tangent_stiffness)
+        _positive("tangent_stiffness.mean", float(pair.tangent_stiffness.mean))
     if not (math.isfinite(pair.backlash) and pair.backlash >= 0.0):
         raise InputError("dynamics.backlash_um", f"must be >= 0, got {pair.backlash!r}")
     if len(pair.installation_error) != 6 or not all(math.isfinite(v) for v in pair.installation_error):
@@ -271,13 +265,7 @@ def check(pair: GearPair) -> None:
     if not all(math.isfinite(v) for v in (h.before, h.after, h.at, h.amplitude, h.frequency)) or h.frequency < 0.0:
         raise InputError("dynamics.torque_history", "history values must be finite and the frequency >= 0")
     if pair.impact is not None:
-        imp = pair.impact
-        _positive("impact.impact_duration", imp.duration)
-        _positive("impact.speed", imp.speed)
-        if not (math.isfinite(imp.force) and imp.force >= 0.0):
-            raise InputError("impact.impact_force", f"must be >= 0 and finite, got {imp.force!r}")
-        if not (math.isfinite(imp.tau) and 0.0 <= imp.tau < 1.0):
-            raise InputError("impact.tau", f"must be in [0, 1), got {imp.tau!r}")
+        pair.impact.check()
 
 
 def reduce(pair: GearPair) -> System:
@@ -295,7 +283,7 @@ def reduce(pair: GearPair) -> System:
     load = np.zeros(7)
     load[6] = pair.torque / r1
     err = np.asarray(pair.installation_error, dtype=float)
-    k_mean = float(pair.stiffness.mean)
+    k_mean = float(mesh_stiffness(pair).mean)
     g_back, offset_back, k_back = g, float(normal @ (err[:3] - err[3:])), k_mean
     if pair.back is not None:
         b = pair.back
@@ -353,6 +341,11 @@ def modes(system: System, k_mesh: float | None = None, back: bool = False) -> tu
     return np.sqrt(np.clip(w2, 0.0, None)) / (2.0 * math.pi), s[:, None] * v
 
 
+def resonance_speeds(system: System, frequencies: np.ndarray) -> np.ndarray:
+    """Pinion speeds (rad/s) at which the mesh frequency z1 Omega / 2 pi equals ``frequencies`` (Hz)."""
+    return 2.0 * math.pi * np.asarray(frequencies, dtype=float) / system.pair.pinion_teeth
+
+
 def static_state(system: System, k_mesh: float | None = None) -> np.ndarray:
     """Static displacement X (7,) m under the load q(0) f0 with constant mesh stiffness: on
     the loaded flanks, or on the back flanks (mean back stiffness) when q(0) < 0 and B > 0."""
@@ -395,9 +388,12 @@ def model_parameters(system: System) -> dict[str, object]:
         "support_stiffness_N_per_m": dict(zip(DOF_NAMES[:6], p.support_stiffness)),
         "support_damping_N_s_per_m": dict(zip(DOF_NAMES[:6], system.support_damping[:6].tolist())),
         "support_damping_ratio": p.support_damping_ratio,
-        "mesh_stiffness_mean_N_per_m": system.k_mean,
+        "mesh_stiffness_mean_N_per_m": float(p.stiffness.mean),
         "mesh_stiffness_cos_N_per_m": np.asarray(p.stiffness.cos, dtype=float).tolist(),
         "mesh_stiffness_sin_N_per_m": np.asarray(p.stiffness.sin, dtype=float).tolist(),
+        "tangent_mesh_stiffness_mean_N_per_m": system.k_mean,
+        "tangent_mesh_stiffness_cos_N_per_m": np.asarray(mesh_stiffness(p).cos, dtype=float).tolist(),
+        "tangent_mesh_stiffness_sin_N_per_m": np.asarray(mesh_stiffness(p).sin, dtype=float).tolist(),
         "mesh_damping_ratio": p.mesh_damping_ratio,
         "mesh_damping_N_s_per_m": system.c_mesh,
         "equivalent_mass_kg": system.m_e,
@@ -424,13 +420,5 @@ def model_parameters(system: System) -> dict[str, object]:
             "before": p.torque_history.before, "after": p.torque_history.after, "at_s": p.torque_history.at,
             "amplitude": p.torque_history.amplitude, "frequency_Hz": p.torque_history.frequency,
         },
-        "impact": None
-        if p.impact is None
-        else {
-            "force_N": p.impact.force,
-            "duration_s": p.impact.duration,
-            "tau": p.impact.tau,
-            "reference_speed_rad_per_s": p.impact.speed,
-            "shape": "half sine",
-        },
+        "impact": None if p.impact is None else p.impact.record(),
     }
