@@ -54,7 +54,7 @@ def test_symmetric_pair_coast_equals_drive_through_the_chain(run) -> None:
     imp_d, imp_c = run("impact", CASE), run("impact", CASE, *coast)
     for key in ("impact_force_N", "impact_duration_s", "impact_velocity_m_per_s", "q_s_m_per_N", "theta_deg"):
         assert imp_c[key] == pytest.approx(imp_d[key], rel=1e-6)
-    dyn = ["--periods", "40"]
+    dyn = ["--periods", "120"]
     dyn_d, dyn_c = run("dynamics", CASE, *dyn), run("dynamics", CASE, *dyn, *coast)
     for key in ("displacement_pp_um", "dynamic_load_max_N", "dynamic_load_mean_N"):
         assert dyn_c[key] == pytest.approx(dyn_d[key], rel=1e-6)
@@ -74,12 +74,12 @@ def test_the_mirror_matters_on_an_unsymmetric_compliance(run, monkeypatch: pytes
 
 
 def test_dynamics_with_backlash_has_a_back_mesh_and_a_torque_history(run) -> None:
-    out = run("dynamics", CASE, "--periods", "40", "--set", "dynamics.backlash_um=10",
+    out = run("dynamics", CASE, "--periods", "120", "--set", "dynamics.backlash_um=10",
               "--set", 'dynamics.torque_history="step"', "--set", "dynamics.torque_step_time_s=0.004")
     back, hist = out["model"]["back_mesh"], out["model"]["torque_history"]
     assert back["stiffness_mean_N_per_m"] > 0 and len(back["mesh_vector"]) == 7
     assert hist == {"before": 1.0, "after": -1.0, "at_s": 0.004, "amplitude": 0.0, "frequency_Hz": 0.0}
-    # after the reversal (4 ms of 9 ms) the back flanks carry the torque: the steady mean load is -W
+    # after the reversal (4 ms of 28 ms) the back flanks carry the torque: the steady mean load is -W
     assert out["dynamic_load_max_N"] < 0
     assert out["dynamic_load_mean_N"] == pytest.approx(-out["model"]["static_normal_load_N"], rel=0.02)
 
