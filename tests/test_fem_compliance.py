@@ -99,7 +99,7 @@ def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
     settings = FemSettings(**{**SMALL.__dict__, "refinement": 0.8})
     fine = compliance(pinion, settings, E, NU)
     assert fine.dofs > 1.3 * small_run.dofs
-    near = [fc._near_field(pinion, sector_mesh(pinion, s)[1], E, NU) for s in (SMALL, settings)]
+    near = [fc._near_field(pinion, sector_mesh(pinion, s)[1]["drive"], E, NU) for s in (SMALL, settings)]
     np.testing.assert_array_equal(near[0], near[1])
     k0 = list(fine.compliance.offsets).index(0)
     raw = [r.compliance.matrix[k0] + n for r, n in zip((small_run, fine), near)]
