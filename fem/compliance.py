@@ -46,13 +46,16 @@ from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
 from fem.sector import FlankGrid, SectorSizes, flank_grid, sector_outline
 
 from fem.static import solve_fixed
+from fem.stress import StressInfluence, fillet_stress
 from geometry import GearGeometry
 from geometry.errors import InputError
 
 
 
 #: Element sizes at refinement 1, in normal modules (see :class:`fem.sector.SectorSizes`).
-SIZES_IN_MODULE = {"loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "body": 3.0}
+SIZES_IN_MODULE = {
+    "loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "body": 3.0, "fillet": 0.15,
+}
 #: Body element size at refinement 1 is at least this fraction of the body depth r_f - r_i.
 BODY_SIZE_IN_DEPTH = 0.3
 #: Axial element length at refinement 1, in normal modules (layers are whole per tile).
@@ -190,13 +193,15 @@ class FemRun:
     """A computed compliance and what it took.
 
     compliance : the drive-flank result; coast : the coast-flank result
+    stress : the fillet stress per unit drive-flank load (:mod:`fem.stress`)
     body : the mesh; grid : the drive-flank grid (``grids`` has both)
     dofs, elements : model size; solver : backend used
-    mesh_s, assemble_s, factor_s, solve_s : wall seconds of each phase
+    mesh_s, assemble_s, factor_s, solve_s, stress_s : wall seconds of each phase
     """
 
     compliance: Compliance
     coast: Compliance
+    stress: StressInfluence
     body: BodyMesh
     grids: dict[str, FlankGrid]
     dofs: int
@@ -206,6 +211,7 @@ class FemRun:
     assemble_s: float
     factor_s: float
     solve_s: float
+    stress_s: float
 
 
     @property
@@ -390,10 +396,14 @@ def compliance(
             offsets=offsets, matrix=matrix,
         )
     t4 = time.perf_counter()
+    drive_block = sol.displacement[:, : measures["drive"][centre].shape[1]]
+    stress = fillet_stress(gear.name, basis, body, drive_block, gear.teeth, gear.twist_rate,
+                           settings.max_offset, youngs_modulus, poisson_ratio)
+    t5 = time.perf_counter()
     return FemRun(
-        compliance=result["drive"], coast=result["coast"], body=body, grids=grids, dofs=int(basis.N),
+        compliance=result["drive"], coast=result["coast"], stress=stress, body=body, grids=grids, dofs=int(basis.N),
         elements=int(body.mesh.t.shape[1]), solver=sol.solver, mesh_s=t1 - t0,
-        assemble_s=t4 - t1 - sol.factor_s - sol.solve_s, factor_s=sol.factor_s, solve_s=sol.solve_s,
+        assemble_s=t4 - t1 - sol.factor_s - sol.solve_s, factor_s=sol.factor_s, solve_s=sol.solve_s, stress_s=t5 - t4,
     )
 
 

@@ -2,9 +2,10 @@
 
 Stage module: ``result(case, ctx, flank)`` -> (pinion, gear) :class:`fem.compliance.Compliance`
 of the drive or coast flank from the cache (computed on a miss: one FE solve gives both flanks,
-stored as one cache entry per flank); ``run_stage(case, ctx)`` writes
-``compliance_<gear>.npz`` (drive) and ``compliance_<gear>_coast.npz`` into
-``ctx.stage_dir(case, "fem")``.
+stored as one cache entry per flank), ``stress_result(case, ctx)`` -> (pinion, gear)
+:class:`fem.stress.StressInfluence` of the drive-flank loads from the drive entry;
+``run_stage(case, ctx)`` writes ``compliance_<gear>.npz`` (drive) and
+``compliance_<gear>_coast.npz`` into ``ctx.stage_dir(case, "fem")``.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 
 from fem.compliance import FLANKS, Compliance, FemRun, FemSettings, compliance
 from fem.options import SOLVER_CHOICES
+from fem.stress import StressInfluence
 from geometry import GearGeometry, build_pair
 from pipelines.cache import fetch, store
 from pipelines.commands import common
@@ -28,7 +30,9 @@ GEARS = ("pinion", "gear")
 KIND = "fem.compliance"
 METHOD_VERSION = 3
 #: Run statistics stored beside each compliance in the cache entry.
-_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s")
+_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s", "stress_s")
+#: Prefix of the fillet stress influence arrays in the cache entry.
+STRESS = "stress."
 
 
 def settings(case: Case) -> FemSettings:
@@ -64,6 +68,7 @@ def _compute(case: Case, flank: str, ctx: common.StageContext) -> dict[str, np.n
             arrays[side].update({f"{name}.{k}": v for k, v in c.to_arrays().items()})
             arrays[side].update({f"{name}.{k}": np.asarray(getattr(run, k)) for k in _STATS})
             arrays[side][f"{name}.solver"] = np.str_(run.solver)
+        arrays["drive"].update({f"{name}.{STRESS}{k}": v for k, v in run.stress.to_arrays().items()})
     for side in FLANKS:
         if side != flank:
             store(ctx.cache, KIND, cache_inputs(case, side), arrays[side])
@@ -86,6 +91,12 @@ def result(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[
     return tuple(Compliance.from_arrays(_split(arrays, name)) for name in GEARS)  # type: ignore[return-value]
 
 
+def stress_result(case: Case, ctx: common.StageContext) -> tuple[StressInfluence, StressInfluence]:
+    """(pinion, gear) fillet stress influence of ``case`` (the FE cache entry); raises InputError."""
+    arrays, _ = _fetch(case, ctx)
+    return tuple(StressInfluence.from_arrays(_split(_split(arrays, name), STRESS[:-1])) for name in GEARS)  # type: ignore[return-value]
+
+
 def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: float) -> dict[str, Any]:
     """JSON summary of one body (keys of issue 3)."""
     return {
@@ -96,6 +107,7 @@ def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: floa
         "assemble_s": float(stats["assemble_s"]),
         "factor_s": float(stats["factor_s"]),
         "solve_s": float(stats["solve_s"]),
+        "stress_s": float(stats["stress_s"]),
         "load_points": int(c.matrix.shape[1]),
         "grid": [len(c.radii), len(c.axial)],
         "offsets": c.offsets.tolist(),

@@ -22,7 +22,7 @@ from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
 
 #: Bump when ltca/impact.py computes something different for the same inputs.
-ALGORITHM_VERSION = 3
+ALGORITHM_VERSION = 4
 UM = 1e6
 
 
@@ -50,7 +50,13 @@ def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
     pair = ltca_stage.loaded_pair(case)  # the coast flank through the mirrored view (ltca.flanks)
     chosen = inertias(case, ctx)[case.impact.inertia]
     model, res = ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)
-    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, case.impact.model)
+    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, pulse_model(case))
+
+
+def pulse_model(case: Case) -> str:
+    """The pulse the impact stage computes: [impact] model, the bounded one for "contact"
+    (which adds no pulse in the dynamics; the stage reports the bounded pulse beside it)."""
+    return case.impact.model if case.impact.model in impact.MODELS else "bounded"
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
