@@ -51,21 +51,21 @@ SMALL = ["fem.refinement=0.5", "fem.profile_points=6", "fem.axial_points=4", "fe
 
 def _fe(gear, settings: FemSettings, fillet: float, e: float, nu: float):
     """(FemRun, wall seconds) with the fillet element size ``fillet`` (in normal modules)."""
-    old = fc.SIZES_IN_MODULE["fillet"]
-    fc.SIZES_IN_MODULE["fillet"] = fillet
+    old = fc.SIZES_IN_MODULE["stress_fillet"]
+    fc.SIZES_IN_MODULE["stress_fillet"] = fillet
     try:
         t0 = time.perf_counter()
         run = compliance(gear, settings, e, nu)
         return run, time.perf_counter() - t0
     finally:
-        fc.SIZES_IN_MODULE["fillet"] = old
+        fc.SIZES_IN_MODULE["stress_fillet"] = old
 
 
 def overhead(case_path: Path, overrides: list[str]) -> None:
     case = load_case(case_path, overrides)
     gear = build_pair(pair_spec(case)).pinion
     s, m = case_settings(case), case.material
-    new, t_new = _fe(gear, s, fc.SIZES_IN_MODULE["fillet"], m.youngs_modulus, m.poisson_ratio)
+    new, t_new = _fe(gear, s, fc.SIZES_IN_MODULE["stress_fillet"], m.youngs_modulus, m.poisson_ratio)
     base, t_base = _fe(gear, s, fc.SIZES_IN_MODULE["loaded_tooth"], m.youngs_modulus, m.poisson_ratio)
     t_base -= base.stress_s
     print(f"FE stage, {case.name} pinion, {' '.join(overrides) or 'default mesh'} ({new.solver})")
@@ -113,7 +113,7 @@ def convergence(case_path: Path) -> None:
     values, dofs = [], []
     for r in levels:
         s = FemSettings(**{**base.__dict__, "refinement": r})
-        run, _ = _fe(gear, s, fc.SIZES_IN_MODULE["fillet"], m.youngs_modulus, m.poisson_ratio)
+        run, _ = _fe(gear, s, fc.SIZES_IN_MODULE["stress_fillet"], m.youngs_modulus, m.poisson_ratio)
         values.append(_fillet_extremes(run))
         dofs.append(run.dofs)
     v = np.array(values)

@@ -4,13 +4,13 @@ Method (the split of Andersson & Vedmar, J. Sound Vib. 260 (2003), in the spirit
 Vijayakar's FE far field + analytic near field):
 
 1. The body is meshed as the full ring from its inner radius to the root circle carrying
-   teeth -m..m (:mod:`fem.sector`, :mod:`fem.mesh`) and clamped at the bore
+   teeth -m..m (:mod:`fem.ring`, :mod:`fem.mesh`) and clamped at the bore
    (``support = "bore"``; ``"bore_shoulder"`` frees the axial motion of the bore except at
    one face end). No cut faces: a 5-tooth sector with free cuts made the paper's gear
    16 times too compliant.
 2. Load j is an inward pressure of total force 1 N on tooth 0's flank around grid
    point j: uniform across its profile tile, a hat in z from the previous to the next grid
-   point (:class:`fem.sector.FlankGrid`). Mesh nodes lie on the tile edges and layer
+   point (:class:`fem.ring.FlankGrid`). Mesh nodes lie on the tile edges and layer
    boundaries at every grid z, so the loads integrate exactly. The displacement is measured
    with the same weights (mean inward normal displacement under load shape i of tooth k),
    hence ``G_FE[k] = W_k^T K^-1 W_0``, and ``G_FE[0]`` is symmetric (Maxwell-Betti) to
@@ -33,28 +33,32 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, replace
+from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
 from skfem import Basis
 
 from fem.elasticity import stiffness, vector_basis
-from fem.halfspace import patch_compliance
+from fem.halfspace import shape_pair_compliance
 from fem.loads import SurfaceQuadrature, surface_quadrature
+from fem.memory import peak_rss_mb, reset_peak
 from fem.mesh import BodyMesh, mesh_solid
 from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
-from fem.sector import FlankGrid, SectorSizes, flank_grid, sector_outline
+from fem.quality import folded_elements
+from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
-from fem.static import solve_fixed
-from fem.stress import StressInfluence, fillet_stress
+from fem.static import FixedFactor
+from fem.stress import StressInfluence, fillet_recovery
 from geometry import GearGeometry
 from geometry.errors import InputError
 
 
 
-#: Element sizes at refinement 1, in normal modules (see :class:`fem.sector.SectorSizes`).
+#: Element sizes at refinement 1, in normal modules (see :class:`fem.ring.RingSizes`).
 SIZES_IN_MODULE = {
-    "loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "body": 3.0, "fillet": 0.15,
+    "loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "fillet": 0.3, "stress_fillet": 0.15,
+    "body": 3.0,
 }
 #: Body element size at refinement 1 is at least this fraction of the body depth r_f - r_i.
 BODY_SIZE_IN_DEPTH = 0.3
@@ -62,6 +66,9 @@ BODY_SIZE_IN_DEPTH = 0.3
 AXIAL_SIZE_IN_MODULE = 1.25
 #: Gauss order on the loaded flank's facets (tile-aligned: load and measurement exact).
 FLANK_INTORDER = 4
+#: Right-hand sides per block solve: each block reads the whole factor once, and three
+#: blocks of 48 hold a third of the dense (N, 144) arrays that one block of 144 would.
+SOLVE_BLOCK = 48
 #: Profile resolution taken from the geometry for the outline splines (involute, fillet).
 PROFILE_POINTS = (60, 20)
 #: The flanks that get a load grid, each its own block of right-hand sides.
@@ -196,7 +203,11 @@ class FemRun:
     stress : the fillet stress per unit drive-flank load (:mod:`fem.stress`)
     body : the mesh; grid : the drive-flank grid (``grids`` has both)
     dofs, elements : model size; solver : backend used
-    mesh_s, assemble_s, factor_s, solve_s, stress_s : wall seconds of each phase
+    mesh_s, assemble_s, factor_s, solve_s, near_field_s, stress_s : wall seconds of each phase
+        (assembly: stiffness and load operators; factor: includes the ordering; stress: the
+        recovery operator and its products with the solved blocks)
+    min_scaled_jacobian : smallest scaled Jacobian over all elements, corners and Gauss points
+    peak_rss_MB : peak resident memory of the process during this body, MiB
     """
 
     compliance: Compliance
@@ -211,7 +222,10 @@ class FemRun:
     assemble_s: float
     factor_s: float
     solve_s: float
+    near_field_s: float
     stress_s: float
+    min_scaled_jacobian: float
+    peak_rss_MB: float
 
 
     @property
@@ -220,21 +234,66 @@ class FemRun:
         return self.grids["drive"]
 
 
-def sector_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, dict[str, FlankGrid]]:
+@dataclass(frozen=True)
+class SolvedLoads:
+    """A solved block of unit loads of one body and one flank, handed to
+    ``compliance(on_solved=...)`` before it is freed (for post-processing such as stress
+    recovery). The loads of both flanks are solved :data:`SOLVE_BLOCK` columns at a time, so
+    the hook sees every grid point of each flank once, in blocks.
+
+    gear, body : the model; flank : "drive" or "coast"; grid : that flank's grid
+    basis : its vector dof map (:func:`fem.elasticity.vector_basis` with a one-point
+        quadrature: build a basis with the quadrature you need on ``body.mesh``)
+    fixed : (k,) int, the supported dofs (zero displacement)
+    columns : (c,) int, the grid points j of this block (point j = ir nz + iz)
+    displacement : (N, c) m per N, column i = the load shape of grid point columns[i] on
+        tooth 0's ``flank`` (1 N total), dof 3 s + i
+    youngs_modulus : Pa; poisson_ratio : -
+    """
+
+    gear: GearGeometry
+    body: BodyMesh
+    flank: str
+    grid: FlankGrid
+    basis: Basis
+    fixed: np.ndarray
+    columns: np.ndarray
+    displacement: np.ndarray
+    youngs_modulus: float
+    poisson_ratio: float
+
+
+def ring_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, dict[str, FlankGrid]]:
     """The meshed body of ``gear`` (teeth -m..m on the full ring) and its flank grids by side."""
     settings.check(gear.teeth)
     grids = {side: flank_grid(gear, side, settings.profile_points, settings.axial_points) for side in FLANKS}
     grid = grids["drive"]
     h = gear.normal_module / settings.refinement
-    sizes = SectorSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
+    sizes = RingSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
     depth = gear.root_radius - gear.inner_radius
     sizes = replace(sizes, body=max(sizes.body, BODY_SIZE_IN_DEPTH * depth / settings.refinement))
-    outline = sector_outline(
+    outline = ring_outline(
         gear, gear.profile(*PROFILE_POINTS), grids, settings.teeth_each_side, settings.max_offset, sizes
     )
     body = mesh_solid(outline, gear.face_width, gear.twist_rate * gear.face_width,
                       layer_levels(grid, AXIAL_SIZE_IN_MODULE * h), settings.element)  # type: ignore[arg-type]
+    check_folds(gear, body)
     return body, grids
+
+
+def check_folds(gear: GearGeometry, body: BodyMesh) -> None:
+    """Raise InputError (naming the body and where) if an element of ``body`` folds: its
+    scaled Jacobian is <= 0 at a corner or a Gauss point (:mod:`fem.quality`)."""
+    folded = folded_elements(body.scaled_jacobian)
+    if len(folded) == 0:
+        return
+    worst = folded[np.argmin(body.scaled_jacobian[folded])]
+    centre = body.mesh.p[:, body.mesh.t[:, worst]].mean(axis=1)
+    raise InputError(
+        "fem.refinement",
+        f"the {gear.name} mesh folds: {len(folded)} element(s) with a non-positive Jacobian, worst "
+        f"{body.scaled_jacobian[worst]:.2f} in the {region(gear, centre)}; try another fem.refinement",
+    )
 
 
 def layer_levels(grid: FlankGrid, size: float) -> np.ndarray:
@@ -249,7 +308,7 @@ def _tile_weights(quad: SurfaceQuadrature, grid: FlankGrid, turn: float) -> sp.c
     """(Q, np) sparse load shapes p_j(q), 1/m^2, of the tooth turned by ``turn``.
 
     Point j = ir nz + iz: hat in roll angle (row ir) times hat in z (column iz), normalized
-    to a total of 1 over the flank (:class:`fem.sector.FlankGrid`).
+    to a total of 1 over the flank (:class:`fem.ring.FlankGrid`).
     """
     c, s = math.cos(-turn), math.sin(-turn)
     x, y, z = quad.points.T
@@ -318,19 +377,6 @@ def _stair(gear: GearGeometry, grid: FlankGrid, n: int) -> tuple[np.ndarray, ...
     return tuple(np.array(v) for v in (cen, frac, side_a, side_b, f1, f2))
 
 
-def _pair_sum(stair: tuple[np.ndarray, ...], i: np.ndarray, j: np.ndarray, e: float, nu: float) -> np.ndarray:
-    """Half-space compliance of shape i under shape j for index arrays i, j (in j's frame)."""
-    cen, frac, a, b, e1, e2 = stair
-    d = cen[i][:, :, None, :] - cen[j][:, None, :, :]  # (p, k, l, 3)
-    d1 = np.einsum("pklc,pc->pkl", d, e1[j])
-    d2 = np.einsum("pklc,pc->pkl", d, e2[j])
-    chord = np.linalg.norm(d, axis=-1)
-    planar = np.hypot(d1, d2)
-    scale = np.where(planar > 0, chord / np.where(planar > 0, planar, 1.0), 1.0)
-    w = patch_compliance(d1 * scale, d2 * scale, a[i][:, :, None], b[i][:, :, None], a[j][:, None, :], b[j][:, None, :], e, nu)
-    return np.einsum("pk,pl,pkl->p", frac[i], frac[j], w)
-
-
 def _near_field(gear: GearGeometry, grid: FlankGrid, youngs_modulus: float, poisson_ratio: float) -> np.ndarray:
     """(np, np) half-space compliance of tooth 0's load shapes, m/N (module docstring).
 
@@ -340,15 +386,13 @@ def _near_field(gear: GearGeometry, grid: FlankGrid, youngs_modulus: float, pois
     loaded shape, offsets being chords. Near pairs use NEAR_STEPS steps, far ones FAR_STEPS.
     """
     nr, nz = grid.shape
+    factor = (1.0 - poisson_ratio**2) / (math.pi * youngs_modulus)
     ir, iz = np.divmod(np.arange(nr * nz), nz)
     near = (np.abs(ir[:, None] - ir[None, :]) <= NEAR) & (np.abs(iz[:, None] - iz[None, :]) <= NEAR)
     out = np.empty((nr * nz, nr * nz))
     for steps, mask in ((NEAR_STEPS, near), (FAR_STEPS, ~near)):
-        stair = _stair(gear, grid, steps)
         pi, pj = np.nonzero(mask)
-        for start in range(0, len(pi), 512):
-            sl = slice(start, start + 512)
-            out[pi[sl], pj[sl]] = _pair_sum(stair, pi[sl], pj[sl], youngs_modulus, poisson_ratio)
+        out[pi, pj] = shape_pair_compliance(*_stair(gear, grid, steps), pi, pj, factor)
     return 0.5 * (out + out.T)
 
 
@@ -363,62 +407,96 @@ def support_dofs(basis: Basis, body: BodyMesh, support: str) -> np.ndarray:
     return dofs[keep]
 
 
+def flank_measures(
+    gear: GearGeometry, settings: FemSettings, basis: Basis, body: BodyMesh, grid: FlankGrid, side: str = "drive"
+) -> tuple[np.ndarray, list[sp.csc_matrix]]:
+    """Tooth offsets and, per offset k, the (N, np) operator of the ``grid`` load shapes on
+    the ``side`` flank of tooth k (group ``<side>_flank_<k>``): column j is the nodal load of
+    shape j (1 N) and, transposed, the weighted mean normal displacement under it."""
+    pitch = 2.0 * math.pi / gear.teeth
+    offsets = np.arange(-settings.max_offset, settings.max_offset + 1)
+    # the other teeth's flank facets span several tiles: enough Gauss points for each tile
+    coarse = SIZES_IN_MODULE["measured"] * gear.normal_module / settings.refinement
+    coarse_order = max(FLANK_INTORDER, math.ceil(6.0 * coarse / grid.profile_lengths.min()))
+    measures = []
+    for off in offsets:
+        order = FLANK_INTORDER if off == 0 else coarse_order
+        quad = surface_quadrature(basis, body.facets(f"{side}_flank_{off}"), order)
+        measures.append(sp.csc_matrix(quad.operator @ _tile_weights(quad, grid, off * pitch)))
+    return offsets, measures
+
+
 def compliance(
-    gear: GearGeometry, settings: FemSettings, youngs_modulus: float, poisson_ratio: float
+    gear: GearGeometry, settings: FemSettings, youngs_modulus: float, poisson_ratio: float,
+    on_solved: Callable[[SolvedLoads], None] | None = None,
 ) -> FemRun:
     """Mesh, assemble, factorize once and solve every load shape of ``gear`` (module doc).
 
     youngs_modulus : E, Pa; poisson_ratio : nu
-    Timing: ``assemble_s`` covers the stiffness, the load operators and the near field.
+    on_solved : called with each solved block of unit loads (:class:`SolvedLoads`), in
+        order, before its displacements are freed
     """
+    reset_peak()
     t0 = time.perf_counter()
-    body, grids = sector_mesh(gear, settings)
+    body, grids = ring_mesh(gear, settings)
     t1 = time.perf_counter()
-    basis = vector_basis(body.mesh)
-    k = stiffness(basis, youngs_modulus, poisson_ratio)
-    t2 = time.perf_counter()
+    basis = vector_basis(body.mesh, intorder=0)  # dof map and facet loads only
+    k = stiffness(body.mesh, youngs_modulus, poisson_ratio)
     fixed = support_dofs(basis, body, settings.support)
-    offsets = np.arange(-settings.max_offset, settings.max_offset + 1)
-    measures = {side: _measures(gear, settings, basis, body, grids[side], offsets) for side in FLANKS}
+    measures = {side: flank_measures(gear, settings, basis, body, grids[side], side) for side in FLANKS}
+    offsets = measures["drive"][0]
     centre = int(np.flatnonzero(offsets == 0)[0])
-    loads = np.hstack([measures[side][centre].toarray() for side in FLANKS])
-    sol = solve_fixed(k, loads, fixed, basis.doflocs[:, ::3].T, settings.solver)
+    # one block of right-hand sides: the drive loads, then the coast loads
+    loads = sp.hstack([measures[side][1][centre] for side in FLANKS]).tocsc()
+    sides = np.repeat(np.arange(len(FLANKS)), [measures[side][1][centre].shape[1] for side in FLANKS])
+    first = np.searchsorted(sides, np.arange(len(FLANKS)))  # first column of each flank
+    t2 = time.perf_counter()
+    recovery = fillet_recovery(basis, body, gear.teeth, gear.twist_rate, settings.max_offset,
+                               youngs_modulus, poisson_ratio)
+    t_rec = time.perf_counter()
+    factor = FixedFactor(k, fixed, basis.doflocs[:, ::3].T, settings.solver)
+    del k  # only the factor is held while solving
     t3 = time.perf_counter()
+    n_points = {side: measures[side][1][centre].shape[1] for side in FLANKS}
+    matrix = {side: np.empty((len(offsets), n, n)) for side, n in n_points.items()}
+    stress = np.empty((len(recovery.points.nodes), 3, n_points["drive"]))
+    products_s = 0.0
+    try:
+        for start in range(0, loads.shape[1], SOLVE_BLOCK):
+            block = np.arange(start, min(start + SOLVE_BLOCK, loads.shape[1]))
+            u_block = factor.solve(loads[:, block])
+            for f, side in enumerate(FLANKS):
+                own = sides[block] == f
+                if not own.any():
+                    continue
+                columns = block[own] - first[f]
+                u = u_block[:, own]
+                for i, m in enumerate(measures[side][1]):
+                    matrix[side][i][:, columns] = np.asarray(m.T @ u)
+                if side == "drive":  # the fillet stress is recovered for the drive loads only
+                    ts = time.perf_counter()
+                    stress[:, :, columns] = recovery.stress(u)
+                    products_s += time.perf_counter() - ts
+                if on_solved is not None:
+                    on_solved(SolvedLoads(gear, body, side, grids[side], basis, fixed, columns, u,
+                                          youngs_modulus, poisson_ratio))
+                del u
+            del u_block
+    finally:
+        factor.release()
+    t4 = time.perf_counter()
     result = {}
-    for i, side in enumerate(FLANKS):
-        n = measures[side][centre].shape[1]
-        u = sol.displacement[:, i * n : (i + 1) * n]
-        matrix = np.stack([np.asarray(m.T @ u) for m in measures[side]])
-        matrix[offsets == 0] -= _near_field(gear, grids[side], youngs_modulus, poisson_ratio)
+    for side in FLANKS:
         g = grids[side]
+        matrix[side][offsets == 0] -= _near_field(gear, g, youngs_modulus, poisson_ratio)
         result[side] = Compliance(
             gear=gear.name, flank=side, radii=g.radii, roll_angles=g.roll_angles, axial=g.axial,
-            offsets=offsets, matrix=matrix,
+            offsets=offsets, matrix=matrix[side],
         )
-    t4 = time.perf_counter()
-    drive_block = sol.displacement[:, : measures["drive"][centre].shape[1]]
-    stress = fillet_stress(gear.name, basis, body, drive_block, gear.teeth, gear.twist_rate,
-                           settings.max_offset, youngs_modulus, poisson_ratio)
     t5 = time.perf_counter()
     return FemRun(
-        compliance=result["drive"], coast=result["coast"], stress=stress, body=body, grids=grids, dofs=int(basis.N),
-        elements=int(body.mesh.t.shape[1]), solver=sol.solver, mesh_s=t1 - t0,
-        assemble_s=t4 - t1 - sol.factor_s - sol.solve_s, factor_s=sol.factor_s, solve_s=sol.solve_s, stress_s=t5 - t4,
+        compliance=result["drive"], coast=result["coast"], stress=recovery.influence(gear.name, stress), body=body,
+        grids=grids, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]), solver=factor.solver, mesh_s=t1 - t0,
+        assemble_s=t2 - t1, factor_s=t3 - t_rec, solve_s=t4 - t3 - products_s, near_field_s=t5 - t4,
+        stress_s=t_rec - t2 + products_s, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),
     )
-
-
-def _measures(
-    gear: GearGeometry, settings: FemSettings, basis: Basis, body: BodyMesh, grid: FlankGrid, offsets: np.ndarray
-) -> list[sp.csc_matrix]:
-    """(N, np) load/measurement operators of ``grid``'s load shapes on the same flank of each
-    tooth in ``offsets`` (the column block of tooth 0 is the load block)."""
-    pitch = 2.0 * math.pi / gear.teeth
-    # the other teeth's flank facets span several tiles: enough Gauss points for each tile
-    coarse = SIZES_IN_MODULE["measured"] * gear.normal_module / settings.refinement
-    coarse_order = max(FLANK_INTORDER, math.ceil(6.0 * coarse / grid.profile_lengths.min()))
-    out = []
-    for off in offsets:
-        order = FLANK_INTORDER if off == 0 else coarse_order
-        quad = surface_quadrature(basis, body.facets(f"{grid.side}_flank_{off}"), order)
-        out.append(sp.csc_matrix(quad.operator @ _tile_weights(quad, grid, off * pitch)))
-    return out

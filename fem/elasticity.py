@@ -19,12 +19,13 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, ElementHexS2, ElementTetP2, ElementVector, MeshHex1, MeshTet1
+from skfem.quadrature import get_quadrature
 
 #: Quadrature order per mesh kind (see the module docstring).
 INTORDER: dict[str, int] = {"hex": 4, "tet": 2}
 
 #: Elements assembled per batch (bounds the temporary memory).
-_CHUNK = 4000
+_CHUNK = 2000
 
 
 def lame(youngs_modulus: float, poisson_ratio: float) -> tuple[float, float]:
@@ -34,45 +35,89 @@ def lame(youngs_modulus: float, poisson_ratio: float) -> tuple[float, float]:
 
 
 def vector_basis(mesh: MeshHex1 | MeshTet1, intorder: int | None = None) -> Basis:
-    """The quadratic vector basis of ``mesh`` (20-node serendipity hex or 10-node tet)."""
+    """The quadratic vector basis of ``mesh`` (20-node serendipity hex or 10-node tet).
+
+    Its dof numbering is that of :func:`stiffness`. Building it evaluates all 3 x 20 shape
+    functions at every quadrature point of every element (about 1 GB and 5 s on the gear
+    body at the stiffness quadrature): for dof maps and facet loads alone use
+    ``intorder=0`` (one point per element).
+    """
     kind = "hex" if isinstance(mesh, MeshHex1) else "tet"
     element = ElementHexS2() if kind == "hex" else ElementTetP2()
     return Basis(mesh, ElementVector(element), intorder=INTORDER[kind] if intorder is None else intorder)
 
 
-def stiffness(basis: Basis, youngs_modulus: float, poisson_ratio: float) -> sp.csr_matrix:
-    """Global stiffness matrix, N/m, of an isotropic body on a vector ``basis``.
+def stiffness(mesh: MeshHex1 | MeshTet1, youngs_modulus: float, poisson_ratio: float,
+              intorder: int | None = None) -> sp.bsr_matrix:
+    """Global stiffness matrix, N/m, of an isotropic body meshed by ``mesh``.
 
-    basis : skfem Basis of an ``ElementVector`` (local dof 3 a + i is component i of
-        scalar shape function a), as from :func:`vector_basis`
-    returns : (N, N) CSR, symmetric
+    The dofs are those of :func:`vector_basis` on the same mesh: dof 3 s + i is component i
+    at scalar dof s (skfem's ``ElementVector`` numbering). Assembled in 3 x 3 node blocks:
+    the element blocks of scalar dof pairs (s, t) are summed onto the pattern of distinct
+    pairs by one sort of the pair keys and ``bincount`` per block component, which needs
+    about a ninth of the index memory of a dof-level COO.
+
+    intorder : quadrature order (default :data:`INTORDER` of the mesh kind)
+    returns : (N, N) BSR with 3 x 3 blocks, symmetric, sorted indices
     """
     lam, mu = lame(youngs_modulus, poisson_ratio)
-    scalar = basis.elem.elem
-    sb = Basis(basis.mesh, scalar, quadrature=basis.quadrature)
-    grads = np.stack([phi[0].grad for phi in sb.basis])  # (nloc, 3, nel, nq)
-    nloc = grads.shape[0]
-    dofs = basis.element_dofs  # (3 nloc, nel)
-    rows, cols, vals = [], [], []
+    kind = "hex" if isinstance(mesh, MeshHex1) else "tet"
+    elem = ElementHexS2() if kind == "hex" else ElementTetP2()
+    points, weights = get_quadrature(mesh.refdom, INTORDER[kind] if intorder is None else intorder)
+    mapping = mesh._mapping()
+    # skfem's gbasis per shape function recomputes the inverse Jacobian each time: once here
+    inv_jac = mapping.invDF(points)  # (3, 3, nel, nq)
+    dx = np.abs(mapping.detDF(points)) * weights[None, :]  # (nel, nq), m^3
+    nloc = len(elem.doflocs)
+    ref_grads = np.stack([elem.lbasis(points, a)[1] for a in range(nloc)])  # (nloc, 3, nq)
+    grads = np.einsum("ijeq,aiq->ajeq", inv_jac, ref_grads)  # (nloc, 3, nel, nq), 1/m
+    del inv_jac
+    dofs = Basis(mesh, elem, intorder=0)
+    sdofs = dofs.element_dofs  # (nloc, nel)
+    ns = dofs.N
+    keys = (sdofs[:, None, :].astype(np.int64) * ns + sdofs[None, :, :]).transpose(2, 0, 1).ravel()  # (nel nloc^2,)
+    pattern, slot = np.unique(keys, return_inverse=True)
+    del keys
+    blocks = np.zeros((9, len(pattern)))
     eye = np.eye(3)
-    for start in range(0, basis.nelems, _CHUNK):
+    per = nloc * nloc
+    for start in range(0, mesh.t.shape[1], _CHUNK):
         sl = slice(start, start + _CHUNK)
         g = np.ascontiguousarray(grads[:, :, sl, :].transpose(2, 3, 0, 1))  # (ne, nq, nloc, 3)
-        w = basis.dx[sl]  # (ne, nq)
+        w = dx[sl]  # (ne, nq)
         ne, nq = w.shape
         gf = g.reshape(ne, nq, 3 * nloc)
         t = np.matmul(gf.transpose(0, 2, 1) * w[:, None, :], gf)  # (ne, 3nloc, 3nloc): G_ai G_bj
         t4 = t.reshape(ne, nloc, 3, nloc, 3)
         s = np.einsum("eaibi->eab", t4)  # grad a . grad b
         ke = lam * t4 + mu * t4.transpose(0, 1, 4, 3, 2) + mu * s[:, :, None, :, None] * eye[None, None, :, None, :]
-        d = dofs[:, sl]
-        rows.append(np.repeat(d.T, 3 * nloc, axis=1).ravel())
-        cols.append(np.tile(d.T, (1, 3 * nloc)).ravel())
-        vals.append(ke.reshape(ne, -1).ravel())
-    n = basis.N
-    k = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)).tocsr()
-    k.sum_duplicates()
-    return k
+        kb = ke.transpose(0, 1, 3, 2, 4).reshape(ne * per, 9)  # block (a, b), entry (i, j)
+        where = slot[start * per:(start + ne) * per]
+        for c in range(9):
+            blocks[c] += np.bincount(where, weights=kb[:, c], minlength=len(pattern))
+    rows, cols = np.divmod(pattern, ns)
+    indptr = np.searchsorted(rows, np.arange(ns + 1))
+    data = blocks.T.reshape(-1, 3, 3)
+    return sp.bsr_matrix((data, cols, indptr), shape=(3 * ns, 3 * ns))
+
+
+def upper_free(matrix: sp.spmatrix, free: np.ndarray) -> sp.csr_matrix:
+    """Upper triangle (diagonal included) of ``matrix[free][:, free]`` as CSR with sorted
+    columns and int32 indices (the input of a symmetric PARDISO factorization).
+
+    matrix : (N, N) sparse; free : (N,) bool, the dofs kept (in their order)
+    """
+    k = sp.csr_matrix(matrix)
+    k.sort_indices()
+    n_all = k.shape[0]
+    rows = np.repeat(np.arange(n_all, dtype=np.int32), np.diff(k.indptr))
+    keep = (k.indices >= rows) & free[rows] & free[k.indices]
+    renumber = (np.cumsum(free) - 1).astype(np.int32)
+    cols = renumber[k.indices[keep]]
+    n = int(free.sum())
+    indptr = np.zeros(n + 1, dtype=np.int32)
+    np.cumsum(np.bincount(renumber[rows[keep]], minlength=n), out=indptr[1:])
+    return sp.csr_matrix((k.data[keep], cols, indptr), shape=(n, n))
 
 
 def rigid_body_modes(points: np.ndarray) -> np.ndarray:

@@ -289,15 +289,44 @@ def fillet_points(body: BodyMesh, teeth: int, twist_rate: float, max_offset: int
     return FilletPoints(nodes, tangent_frames(normals), tooth, side, own)
 
 
-def fillet_stress(
-    gear: str, basis: Basis, body: BodyMesh, displacement: np.ndarray, teeth: int, twist_rate: float,
-    max_offset: int, youngs_modulus: float, poisson_ratio: float, loaded_flank: str = "drive",
-) -> StressInfluence:
-    """Fillet stress influence from the solved displacement block (N, np) of the unit loads (m/N).
+@dataclass(frozen=True)
+class FilletRecovery:
+    """The fillet points of a body and their recovery operator, applied block by block.
+
+    points : the fillet points (:func:`fillet_points`); operator : (3 P, N) sparse, Pa per m
+    (:func:`recovery_operator`)
+    """
+
+    points: FilletPoints
+    operator: sp.csr_matrix
+
+    def stress(self, displacement: np.ndarray) -> np.ndarray:
+        """(P, 3, c) tangential stresses, Pa (per N), of a displacement block (N, c), m (per N)."""
+        return np.asarray(self.operator @ displacement).reshape(len(self.points.nodes), 3, -1)
+
+    def influence(self, gear: str, stress: np.ndarray, loaded_flank: str = "drive") -> StressInfluence:
+        """The :class:`StressInfluence` of ``gear`` from the stacked blocks (P, 3, np), Pa/N."""
+        pts = self.points
+        return StressInfluence(gear, loaded_flank, pts.points, pts.tooth, pts.side, stress)
+
+
+def fillet_recovery(
+    basis: Basis, body: BodyMesh, teeth: int, twist_rate: float, max_offset: int,
+    youngs_modulus: float, poisson_ratio: float,
+) -> FilletRecovery:
+    """The recovery at the fillet points of teeth -max_offset..max_offset.
 
     teeth, twist_rate (rad/m), max_offset : see :func:`fillet_points`; E (Pa), nu of the body
     """
     pts = fillet_points(body, teeth, twist_rate, max_offset)
-    r = recovery_operator(basis, pts.nodes, pts.frames, youngs_modulus, poisson_ratio)
-    stress = np.asarray(r @ displacement).reshape(len(pts.nodes), 3, -1)
-    return StressInfluence(gear, loaded_flank, pts.points, pts.tooth, pts.side, stress)
+    return FilletRecovery(pts, recovery_operator(basis, pts.nodes, pts.frames, youngs_modulus, poisson_ratio))
+
+
+def fillet_stress(
+    gear: str, basis: Basis, body: BodyMesh, displacement: np.ndarray, teeth: int, twist_rate: float,
+    max_offset: int, youngs_modulus: float, poisson_ratio: float, loaded_flank: str = "drive",
+) -> StressInfluence:
+    """Fillet stress influence from a solved displacement block (N, np) of unit loads (m/N),
+    in one piece (:func:`fillet_recovery` for the block-wise use of the FE solve)."""
+    rec = fillet_recovery(basis, body, teeth, twist_rate, max_offset, youngs_modulus, poisson_ratio)
+    return rec.influence(gear, rec.stress(displacement), loaded_flank)

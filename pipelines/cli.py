@@ -1,7 +1,9 @@
 """``asymgear`` command line: one subcommand per stage, discovered in ``pipelines.commands``.
 
 ``main(argv)`` runs in-process (tests call it directly) and returns the exit code:
-0 success, 2 bad input (one line on stderr, no traceback).
+0 success, 2 bad input, an infeasible design (a geometric limit) or a non-converged
+iteration: one line on stderr ("asymgear: error|infeasible design|did not converge: ..."),
+no traceback.
 """
 
 from __future__ import annotations
@@ -19,7 +21,8 @@ import re  # noqa: E402
 import sys  # noqa: E402
 from typing import NoReturn, Sequence  # noqa: E402
 
-from geometry.errors import InputError  # noqa: E402
+from asymgear import __version__  # noqa: E402
+from geometry.errors import GearError  # noqa: E402
 from pipelines import commands  # noqa: E402
 from pipelines.cache import CacheError  # noqa: E402
 from pipelines.config import CaseError  # noqa: E402
@@ -46,12 +49,13 @@ class OneLineParser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def fail(message: str) -> None:
-    """Print ``asymgear: error: <message>`` as one line on stderr."""
+def fail(message: str, kind: str = "error") -> None:
+    """Print ``asymgear: <kind>: <message>`` as one line on stderr (kind: "error",
+    "infeasible design", "did not converge")."""
     text = " ".join(str(message).split())
     if len(text) > MAX_ERROR:
         text = text[: MAX_ERROR - 3] + "..."
-    print(f"asymgear: error: {text}", file=sys.stderr)
+    print(f"asymgear: {kind}: {text}", file=sys.stderr)
 
 
 def join_negative_values(argv: list[str]) -> list[str]:
@@ -73,6 +77,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         description="Asymmetric helical gear pairs: geometry, FE compliance, LTCA, mesh stiffness, "
         "meshing-in impact and nonlinear dynamics.",
     )
+    parser.add_argument("--version", action="version", version=f"asymgear {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in [only] if only else command_names():
         importlib.import_module(f"pipelines.commands.{name}").register(sub)
@@ -94,8 +99,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         fail(exc)
     except CacheError as exc:
         fail(f"{getattr(args, 'cache', 'cache')}: {exc}")
-    except InputError as exc:
-        fail(f"{getattr(args, 'case', None) or args.command}: {exc}")
+    except GearError as exc:
+        fail(f"{getattr(args, 'case', None) or args.command}: {exc}", exc.kind)
     except BrokenPipeError:  # the reader went away (``asymgear db list | head``): stop quietly
         try:  # and keep the flush at exit from failing again
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

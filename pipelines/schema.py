@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pipelines.config import UNITS, Case, CaseError, Field, show, si_name
-from pipelines.sections import dynamics, fem, impact, ltca
+from pipelines.sections import dynamics, fem, impact, ltca, optimize
 
 PAIR = {
     "pinion_teeth": Field(int, ge=5, le=1000, doc="number of pinion teeth z1"),
@@ -73,6 +73,7 @@ SCHEMA = {
     "ltca": ltca.SECTION,
     "impact": impact.SECTION,
     "dynamics": dynamics.SECTION,
+    "optimize": optimize.TABLE,
 }
 
 

@@ -28,19 +28,22 @@ ones within the limits and says which limit, if any, binds.
 from __future__ import annotations
 
 import itertools
-import json
 import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+from geometry.errors import LIMITS
 from pipelines.commands.common import StageContext
-from pipelines.config import Case, CaseError, read_toml
+from pipelines.config import Case, CaseError, read_toml, toml_literal
 from pipelines.orchestrate import CaseRun, CaseSpec
 from pipelines.schema import SCHEMA
 
 DEFAULT_AXIS = "rack.pressure_angle_drive_deg"
+#: Most values of one grid axis, and most variants of a study (each is a pipeline run).
+MAX_AXIS_POINTS = 1000
+MAX_VARIANTS = 10000
 
 
 @dataclass(frozen=True)
@@ -62,17 +65,6 @@ class Study:
     limits: tuple[tuple[str, float], ...] = ()
 
 
-def _literal(value: Any) -> str:
-    """A value as a TOML literal for ``--set`` strings."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return json.dumps(value)
-    if isinstance(value, list):
-        return "[" + ", ".join(_literal(v) for v in value) + "]"
-    return repr(value)
-
-
 def _check_key(file: str, where: str, dotted: str) -> None:
     section, _, key = dotted.partition(".")
     if section not in SCHEMA or key not in SCHEMA[section]:
@@ -84,14 +76,19 @@ def _axis_values(file: str, key: str, spec: Any) -> list[Any]:
     if isinstance(spec, list):
         if not spec:
             raise CaseError(file, f"grid.{key}", "empty list")
+        if len(spec) > MAX_AXIS_POINTS:
+            raise CaseError(file, f"grid.{key}", f"{len(spec)} values; at most {MAX_AXIS_POINTS} per axis")
         return spec
     if isinstance(spec, dict) and set(spec) == {"start", "stop", "step"}:
         start, stop, step = (spec[k] for k in ("start", "stop", "step"))
-        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (start, stop, step)):
-            raise CaseError(file, f"grid.{key}", "start, stop and step must be numbers")
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in (start, stop, step)):
+            raise CaseError(file, f"grid.{key}", "start, stop and step must be finite numbers")
         if step <= 0 or stop < start:
             raise CaseError(file, f"grid.{key}", "needs step > 0 and stop >= start")
-        n = int(math.floor((stop - start) / step + 1e-9)) + 1
+        span = (stop - start) / step
+        if not span < MAX_AXIS_POINTS:
+            raise CaseError(file, f"grid.{key}", f"{span + 1:.3g} values; at most {MAX_AXIS_POINTS} per axis (raise step)")
+        n = int(math.floor(span + 1e-9)) + 1
         return [round(start + i * step, 10) for i in range(n)]
     raise CaseError(file, f"grid.{key}", "expected a list of values or {start, stop, step}")
 
@@ -143,6 +140,9 @@ def load_study(path: str | Path) -> Study:
         _check_key(file, "grid", key)
         axes.append((key, _axis_values(file, key, spec)))
     others = [k for k, _ in axes if k != axis]
+    count = len(cases) * math.prod(len(v) for _, v in axes)
+    if count > MAX_VARIANTS:
+        raise CaseError(file, "grid", f"{count} variants; at most {MAX_VARIANTS}")
     base = [str((p.parent / c).resolve()) if not Path(c).is_absolute() else c for c in cases]
     variants: list[CaseSpec] = []
     series: list[str] = []
@@ -151,7 +151,7 @@ def load_study(path: str | Path) -> Study:
         stem = Path(case_file).stem
         for point in itertools.product(*(values for _, values in axes)):
             chosen = dict(zip((k for k, _ in axes), point))
-            overrides = tuple(f"{k}={_literal(v)}" for k, v in {**fixed, **chosen}.items())
+            overrides = tuple(f"{k}={toml_literal(v)}" for k, v in {**fixed, **chosen}.items())
             name = stem + "".join(f"__{_leaf(k)}_{_shown(v)}" for k, v in chosen.items())
             while name in names:
                 name += "_"
@@ -195,31 +195,14 @@ class Collector:
 
 # --- limits and the optimum ----------------------------------------------------------------
 
-#: (words in a failed check's field or reason, the limit it marks), first match wins.
-LIMITS: tuple[tuple[str, str], ...] = (
-    ("rack tip", "rack tip thickness"),
-    ("rack tooth is pointed", "rack tip thickness"),
-    ("contact ratio", "contact ratio"),
-    ("contact_ratio", "contact ratio"),
-    ("tip", "tip thickness"),
-    ("pointed", "tip thickness"),
-    ("undercut", "undercut"),
-)
-
-
 def limit_of(run: CaseRun) -> str | None:
-    """The geometric limit a failed variant hit ('tip thickness', 'contact ratio', ...) or None.
+    """The geometric limit a failed variant hit, as reports show it ('tip thickness',
+    'contact ratio', ...; :data:`geometry.errors.LIMITS`), or None.
 
-    Only bad-input failures (the geometry check) count; a crash is not a limit. The rack's
-    tip land (its tip rounds overlapping, a pointed rack tooth) is the cutter's tip thickness.
+    Only a :class:`~geometry.errors.GeometricLimitError` is a limit: bad input, a
+    non-converged iteration or a crash is not.
     """
-    if run.ok or not run.input_error:
-        return None
-    text = f"{run.failed_field or ''} {run.error or ''}".lower()
-    for needle, name in LIMITS:
-        if needle in text:
-            return name
-    return run.failed_field or "input check"
+    return None if run.ok or run.limit is None else LIMITS[run.limit]
 
 
 #: ``[limits]`` keys of a study file: (metric, scale to SI); a variant above a bound is outside it.
@@ -262,7 +245,8 @@ def optimum(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     x = best["axis"]
     binds = "none: the minimum lies inside the feasible range"
     if x in (lo, hi):
-        beyond = [r for r in rows if r["limit"] and ((x == hi and r["axis"] > hi) or (x == lo and r["axis"] < lo))]
+        placed = [r for r in rows if r["limit"] and _number(r["axis"])]  # a failed variant may have no axis value
+        beyond = [r for r in placed if (x == hi and r["axis"] > hi) or (x == lo and r["axis"] < lo)]
         if beyond:
             nearest = min(beyond, key=lambda r: abs(r["axis"] - x))
             binds = f"{nearest['limit']} (first infeasible at {nearest['axis']:g}: {nearest['error']})"
@@ -277,7 +261,7 @@ def rows_of(study: Study, runs: Sequence[CaseRun]) -> list[dict[str, Any]]:
     for spec, series, run in zip(study.variants, study.series, runs):
         x = run.metrics.get("axis")
         if x is None:  # failed variants: the axis value from the overrides or the base file
-            x = next((float(o.split("=", 1)[1]) for o in spec.overrides if o.startswith(study.axis + "=")), None)
+            x = next((_value(o.split("=", 1)[1]) for o in spec.overrides if o.startswith(study.axis + "=")), None)
             if x is None:
                 x = _base_axis(spec.path, study.axis)
         over = over_limit(run.metrics, study.limits) if run.ok else None
@@ -287,6 +271,18 @@ def rows_of(study: Study, runs: Sequence[CaseRun]) -> list[dict[str, Any]]:
             "seconds": run.seconds, "metrics": {k: v for k, v in run.metrics.items() if k != "axis"},
         })
     return rows
+
+
+def _number(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def _value(literal: str) -> Any:
+    """A ``--set`` TOML literal's value, or None when it does not parse."""
+    try:
+        return tomllib.loads(f"v = {literal}")["v"]
+    except tomllib.TOMLDecodeError:
+        return None
 
 
 def _base_axis(path: str, axis: str) -> Any:
@@ -302,7 +298,8 @@ def by_series(rows: Sequence[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]
     groups: dict[str, list[dict[str, Any]]] = {}
     for r in rows:
         groups.setdefault(r["series"], []).append(r)
-    return {k: sorted(v, key=lambda r: (r["axis"] is None, r["axis"] or 0.0)) for k, v in groups.items()}
+    return {k: sorted(v, key=lambda r: (not _number(r["axis"]), r["axis"] if _number(r["axis"]) else 0.0, str(r["axis"])))
+            for k, v in groups.items()}
 
 
 def geometry_metrics(case: Case, pair: Any) -> dict[str, float]:

@@ -111,8 +111,8 @@ def test_asymmetric_coast_stiffness_within_iso_band(asymmetric_stiffness) -> Non
     check = build_pair(pair_spec(load_case(CASES / "paper_asymmetric_35.toml")))
     coast = out["coast"]
     assert coast["transverse_contact_ratio"] == pytest.approx(check.transverse_contact_ratio["coast"], rel=1e-9)
-    assert 0.75 <= coast["ratio_mean_K_m_to_c_gamma_alpha"] <= 1.25
-    assert 0.75 <= out["iso6336"]["ratio_mean_K_m_to_c_gamma_alpha"] <= 1.25
+    assert 0.75 <= coast["ratio_K_m_transverse_to_c_gamma_alpha"] <= 1.25
+    assert 0.75 <= out["iso6336"]["ratio_K_m_transverse_to_c_gamma_alpha"] <= 1.25
     assert coast["mean_N_per_m"] != pytest.approx(out["mean_N_per_m"], rel=1e-3)  # the flanks differ
 
 

@@ -38,7 +38,7 @@ def _cantilever_top_stress(n: int) -> np.ndarray:
     """sigma_ll / beam theory at the top-face nodes at mid-length (n x n x 10 n hexahedra)."""
     mesh = MeshHex.init_tensor(np.linspace(0, W, n + 1), np.linspace(0, H, n + 1), np.linspace(0, L, 10 * n + 1))
     basis = vector_basis(mesh)
-    k = stiffness(basis, E, NU)
+    k = stiffness(basis.mesh, E, NU)
     end = surface_quadrature(basis, mesh.facets_satisfying(lambda x: np.isclose(x[2], L)), 4, direction=np.array([0.0, 1.0, 0.0]))
     load = end.operator @ np.full(len(end.weights), P / end.weights.sum())
     fixed = basis.get_dofs(mesh.facets_satisfying(lambda x: np.isclose(x[2], 0.0))).all()
@@ -79,7 +79,7 @@ def _plate(h: float) -> tuple[float, float]:
     outline = Outline(curves, ("line",) * 4, ("bottom", "right", "top", "left"), (h,) * 4, holes=(hole,))
     body = mesh_solid(outline, THICK, 0.0, np.array([-THICK / 2, THICK / 2]), "hex")
     basis = vector_basis(body.mesh)
-    k = stiffness(basis, E, NU)
+    k = stiffness(basis.mesh, E, NU)
     load = np.zeros(basis.N)
     for group, sign in (("right", 1.0), ("left", -1.0)):
         q = surface_quadrature(basis, body.facets(group), 4, direction=np.array([sign, 0.0, 0.0]))
@@ -154,7 +154,7 @@ def _direct(run, pinion, loads: dict[int, np.ndarray]) -> StressInfluence:
     """Fillet stress of one FE solve with grid loads ``loads[tooth]`` (N) on those teeth together."""
     body = run.body
     basis = vector_basis(body.mesh)
-    k = stiffness(basis, E, NU)
+    k = stiffness(basis.mesh, E, NU)
     fixed = support_dofs(basis, body, SMALL.support)
     pitch = 2.0 * math.pi / pinion.teeth
     total = np.zeros(basis.N)
@@ -186,15 +186,17 @@ def test_superposition_equals_a_direct_solve(run, pinion) -> None:
 def test_tooth_translation_invariance(run, pinion) -> None:
     """Loads on the neighbour tooth (pair 1 of a pinion, tooth -1) are superposed by turning the
     influence of tooth 0 by one pitch; the FE body is not invariant under that turn (its
-    teeth stop at -m..m, tooth 0's mesh is finer), so this is a model error, measured here:
-    2.8 % of the peak on this coarse model with two teeth each side."""
+    teeth stop at -m..m, tooth 0's mesh is finer on both flanks: the drive and the coast load
+    tiles), so this is a model error, measured here on this coarse model with two teeth each
+    side: 2.7 % of the peak with drive tiles only, 4.6 % with the coast tiles too before the
+    section smoothing of the mesh, 5.9 % with both (38442 dofs)."""
     nr, nz = run.grid.shape
     loads = np.random.default_rng(4).uniform(0.0, 1.0, (2, nr * nz))
     direct = _direct(run, pinion, {0: loads[0], -1: loads[1]})
     teeth, superposed = observed_stress(run.stress.aligned("drive"), loads, direction=-1)
     want = direct.aligned("drive")
     d = want.stress[list(want.offsets).index(0)][..., 0]
-    assert np.abs(superposed[list(teeth).index(0)] - d).max() <= 0.05 * np.abs(d).max()
+    assert np.abs(superposed[list(teeth).index(0)] - d).max() <= 0.07 * np.abs(d).max()
 
 
 def test_body_without_fillet_is_an_input_error() -> None:

@@ -8,8 +8,10 @@ from pathlib import Path
 
 import pytest
 
+from geometry.errors import ConvergenceError, GeometricLimitError, InputError
 from pipelines import orchestrate, study
 from pipelines.cli import main
+from pipelines.commands.pipeline import PAPER_CASES
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = str(ROOT / "cases" / "paper_asymmetric_25.toml")
@@ -35,7 +37,7 @@ def test_run_bad_geometry_is_one_line_exit_2(tmp_path: Path, capsys: pytest.Capt
     argv = ["run", CASE, "--until", "geometry", "--runs", str(tmp_path), "--set", "rack.pressure_angle_drive_deg=45", *SETS]
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith(f"asymgear: error: {CASE}: geometry: ")
+    assert err.count("\n") == 1 and err.startswith(f"asymgear: infeasible design: {CASE}: geometry: ")
 
 
 def _grid_study(tmp_path: Path) -> Path:
@@ -94,7 +96,7 @@ def test_study_on_local_cluster_equals_serial(tmp_path: Path) -> None:
 
 def test_pipeline_writes_report_with_table_3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "paper"
-    code = main(["pipeline", "--cases", str(ROOT / "cases" / "paper_*.toml"), "--out", str(out),
+    code = main(["pipeline", "--cases", *(str(ROOT / c) for c in PAPER_CASES), "--out", str(out),
                  "--cache", str(tmp_path / "c"), "--until", "geometry", *SETS])
     summary = json.loads((out / "pipeline.json").read_text())
     failed = [c for c in summary["cases"] if not c["ok"]]
@@ -106,3 +108,48 @@ def test_pipeline_writes_report_with_table_3(tmp_path: Path, capsys: pytest.Capt
     for c in summary["cases"]:
         assert (out / c["name"] / "geometry").is_dir()
     assert math.isfinite(summary["seconds"]["report"])
+
+
+def test_study_with_missing_and_invalid_cases_still_writes_its_results(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A missing case file and a variant with a nonsense value fail alone; study.json, the CSV and
+    the HTML report are written with the other variants and the optimum."""
+    path = tmp_path / "s.toml"
+    path.write_text(f"""
+[study]
+cases = ["{CASE}", "{tmp_path / 'missing.toml'}"]
+[grid]
+"rack.pressure_angle_drive_deg" = [25.0, "abc", 20.0]
+[set]
+{chr(10).join(f'"{k}" = {v}' for k, v in (s.split("=") for s in SMALL))}
+""")
+    out = tmp_path / "out"
+    assert main(["study", str(path), "--until", "geometry", "--out", str(out), "--cache", str(tmp_path / "c")]) == 0
+    capsys.readouterr()
+    result = json.loads((out / "study.json").read_text())
+    ok = {r["name"]: r["ok"] for r in result["rows"]}
+    assert sum(ok.values()) == 2 and len(ok) == 6
+    bad = [r for r in result["rows"] if not r["ok"]]
+    assert all(r["limit"] is None and r["crash"] is None for r in bad)
+    assert any("no such case file" in r["error"] for r in bad) and any("abc" in r["error"] for r in bad)
+    assert (out / "study.html").read_text().count("<html") == 1
+    assert (out / "study.csv").read_text().count("\n") == 7
+
+
+@pytest.mark.parametrize(
+    "error, prefix",
+    [
+        (InputError("ltca.positions", "must be >= 1"), "asymgear: error: "),
+        (GeometricLimitError("rack.pressure_angle_drive_deg", "total contact ratio 0.9 < 1", "contact_ratio"), "asymgear: infeasible design: "),
+        (ConvergenceError("ltca.solver", "near-field iteration did not converge"), "asymgear: did not converge: "),
+    ],
+)
+def test_each_error_type_is_one_line_exit_2(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], error, prefix) -> None:
+    from pipelines.commands import check
+
+    def fail(*args, **kwargs):
+        raise error
+
+    monkeypatch.setattr(check, "result", fail)
+    assert main(["check", CASE]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"{prefix}{CASE}: {error.field}: {error.reason}")

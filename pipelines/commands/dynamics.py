@@ -24,11 +24,12 @@ from dynamics import analysis, plots
 from dynamics.discretize import Numerics
 from dynamics.impact import from_result
 from dynamics.model import DOF_NAMES, BackMesh, GearPair, System, TorqueHistory, model_parameters, modes, reduce
-from geometry.errors import InputError
-from ltca.fourier import PeriodicFit
 from dynamics.simulate import Response, simulate
 from dynamics.stability import floquet_max
 from geometry.errors import InputError
+from ltca.fourier import PeriodicFit
+from ltca.impact import ImpactResult
+from ltca.result import StiffnessFit
 from pipelines.commands import common
 from pipelines.commands import ltca as ltca_stage
 from pipelines.commands import impact as impact_stage
@@ -91,16 +92,17 @@ def mesh_contact(case: Case) -> bool:
     return True
 
 
-def gear_pair(case: Case, ctx: common.StageContext) -> GearPair:
+def gear_pair(case: Case, ctx: common.StageContext, fit: StiffnessFit | None = None, impact: ImpactResult | None = None) -> GearPair:
     """The model inputs of ``case`` (SI). Masses and inertias are those of the gear solids
     (geometry: teeth + body - bore); the Eq. 4 disk is not used. The loaded flank's pair
-    view gives the base radii, base helix angle and line of action."""
+    view gives the base radii, base helix angle and line of action. ``fit`` and ``impact``
+    replace the stiffness and impact stages' records (a modified design's)."""
     history = torque_history(case)
     geo = ltca_stage.loaded_pair(case)
-    fit = stiffness_stage.result(case, ctx)
+    fit = fit or stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
     contact = mesh_contact(case)
-    imp = from_result(impact_stage.result(case, ctx)) if dyn.impact and not contact else None
+    imp = from_result(impact or impact_stage.result(case, ctx)) if dyn.impact and not contact else None
     return GearPair(
         pinion_teeth=geo.pinion.teeth,
         mass=(geo.pinion.mass, geo.gear.mass),

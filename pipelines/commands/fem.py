@@ -19,20 +19,27 @@ from fem.compliance import FLANKS, Compliance, FemRun, FemSettings, compliance
 from fem.options import SOLVER_CHOICES
 from fem.stress import StressInfluence
 from geometry import GearGeometry, build_pair
-from pipelines.cache import fetch, store
+from pipelines.cache import check_record, fetch, store
 from pipelines.commands import common
 from pipelines.config import Case, load_case
 from pipelines.io import atomic_write_npz
 from pipelines.specs import pair_spec
 
 GEARS = ("pinion", "gear")
-#: Cache entry kind; bump the version when the FE method changes what it computes.
+#: Cache entry kind (its key also holds the digest of the code that computes it).
 KIND = "fem.compliance"
-METHOD_VERSION = 3
 #: Run statistics stored beside each compliance in the cache entry.
-_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s", "stress_s")
+_STATS = ("dofs", "elements", "mesh_s", "assemble_s", "factor_s", "solve_s", "near_field_s", "stress_s",
+          "min_scaled_jacobian", "peak_rss_MB")
 #: Prefix of the fillet stress influence arrays in the cache entry.
 STRESS = "stress."
+#: The arrays of one body in the entry (``pinion.*``, ``gear.*``), see :func:`pipelines.cache.check_record`.
+_BODY = {
+    "gear": "U", "radii": "f r", "roll_angles": "f r", "axial": "f z", "offsets": "i o", "matrix": "f o P P",
+    "solver": "U", **{k: "i" if k in ("dofs", "elements") else "f" for k in _STATS},
+    **{f"{STRESS}{k}": v for k, v in {"gear": "U", "loaded_flank": "U", "points": "f S 3", "tooth": "i S", "side": "i S",
+                                        "stress": "f S 3 P"}.items()},
+}
 
 
 def settings(case: Case) -> FemSettings:
@@ -49,7 +56,7 @@ def cache_inputs(case: Case, flank: str = "drive") -> dict[str, Any]:
     """Every case value that affects the compliance of ``flank`` (the solver only changes the speed)."""
     fem_raw = {k: v for k, v in case.raw["fem"].items() if k != "solver"}
     sections = {name: case.raw[name] for name in ("pair", "rack", "material", "bodies", "geometry")}
-    return {"method": METHOD_VERSION, **sections, "fem": fem_raw, "flank": flank}
+    return {**sections, "fem": fem_raw, "flank": flank}
 
 
 def compute_body(case: Case, gear: GearGeometry) -> FemRun:
@@ -71,7 +78,8 @@ def _compute(case: Case, flank: str, ctx: common.StageContext) -> dict[str, np.n
         arrays["drive"].update({f"{name}.{STRESS}{k}": v for k, v in run.stress.to_arrays().items()})
     for side in FLANKS:
         if side != flank:
-            store(ctx.cache, KIND, cache_inputs(case, side), arrays[side])
+            store(ctx.cache, KIND, cache_inputs(case, side), arrays[side], code=__name__,
+                  validate=lambda a, side=side: _validate(a, side))
     return arrays[flank]
 
 
@@ -80,8 +88,22 @@ def _split(arrays: dict[str, np.ndarray], name: str) -> dict[str, np.ndarray]:
     return {k[len(prefix):]: v for k, v in arrays.items() if k.startswith(prefix)}
 
 
+def _validate(arrays: dict[str, np.ndarray], flank: str = "drive") -> None:
+    """Raise ValueError unless ``arrays`` is the ``flank`` entry of both bodies (the drive
+    entry also holds the fillet stress arrays)."""
+    if {k.split(".", 1)[0] for k in arrays} != set(GEARS):
+        raise ValueError(f"expected the arrays of {' and '.join(GEARS)}")
+    spec = _BODY if flank == "drive" else {k: v for k, v in _BODY.items() if not k.startswith(STRESS)}
+    for name in GEARS:
+        check_record(_split(arrays, name), {**spec, "flank": "U"})  # each body on its own grid
+        c = Compliance.from_arrays(_split(arrays, name))
+        if c.gear != name or c.flank != flank or c.matrix.shape[1] != c.radii.size * c.axial.size:
+            raise ValueError(f"{name}: not the {flank}-flank compliance of the {name} on its grid")
+
+
 def _fetch(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[dict[str, np.ndarray], str]:
-    return fetch(ctx.cache, KIND, cache_inputs(case, flank), lambda: _compute(case, flank, ctx))
+    return fetch(ctx.cache, KIND, cache_inputs(case, flank), lambda: _compute(case, flank, ctx), code=__name__,
+                 validate=lambda arrays: _validate(arrays, flank))
 
 
 def result(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[Compliance, Compliance]:
@@ -107,7 +129,10 @@ def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: floa
         "assemble_s": float(stats["assemble_s"]),
         "factor_s": float(stats["factor_s"]),
         "solve_s": float(stats["solve_s"]),
+        "near_field_s": float(stats["near_field_s"]),
         "stress_s": float(stats["stress_s"]),
+        "min_scaled_jacobian": float(stats["min_scaled_jacobian"]),
+        "peak_rss_MB": float(stats["peak_rss_MB"]),
         "load_points": int(c.matrix.shape[1]),
         "grid": [len(c.radii), len(c.axial)],
         "offsets": c.offsets.tolist(),
@@ -149,8 +174,9 @@ def load_with_solver(args: argparse.Namespace) -> Case:
 def _run(args: argparse.Namespace) -> int:
     case = load_with_solver(args)
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda summary: "\n".join(
-        f"{name}: {s['dofs']} dofs, {s['elements']} elements, {s['solver']}: assemble {s['assemble_s']:.1f} s, "
-        f"factor {s['factor_s']:.1f} s, solve {s['solve_s']:.1f} s ({s['load_points']} loads); "
+        f"{name}: {s['dofs']} dofs, {s['elements']} elements (min scaled Jacobian {s['min_scaled_jacobian']:.2f}), "
+        f"{s['solver']}: assemble {s['assemble_s']:.1f} s, factor {s['factor_s']:.1f} s, solve {s['solve_s']:.1f} s "
+        f"({s['load_points']} loads), near field {s['near_field_s']:.1f} s, peak {s['peak_rss_MB']:.0f} MB; "
         f"pitch-point compliance {s['pitch_point_compliance_m_per_N']:.4g} m/N"
         for name, s in ((n, summary[n]) for n in GEARS)
     ))

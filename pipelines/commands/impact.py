@@ -13,23 +13,24 @@ import argparse
 import math
 from typing import Any
 
+import numpy as np
+
 from ltca import impact
+from ltca.analysis import LTCAModel
 from ltca.impact import ImpactResult
+from ltca.result import LTCAResult
 from pipelines import cache
 from pipelines.commands import common
 from pipelines.commands import ltca as ltca_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
 
-#: Bump when ltca/impact.py computes something different for the same inputs.
-ALGORITHM_VERSION = 4
 UM = 1e6
 
 
 def cache_inputs(case: Case) -> dict[str, Any]:
     """Every input of the impact: those of the LTCA, the speed and [impact]."""
     return {
-        "version": ALGORITHM_VERSION,
         "ltca": ltca_stage.cache_inputs(case, case.ltca.positions),
         "speed_rpm": case.raw["operating"]["pinion_speed_rpm"],
         "impact": case.raw["impact"],
@@ -46,10 +47,12 @@ def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, flo
     }
 
 
-def _compute(case: Case, ctx: common.StageContext) -> ImpactResult:
-    pair = ltca_stage.loaded_pair(case)  # the coast flank through the mirrored view (ltca.flanks)
+def from_ltca(case: Case, ctx: common.StageContext, model: LTCAModel, res: LTCAResult) -> ImpactResult:
+    """The impact of ``case`` with its flanks and load given by an LTCA ``model`` and its
+    result ``res`` (the stage's own, or a modified design's: ``asymgear optimize``); the coast
+    flank through the mirrored view (:mod:`ltca.flanks`)."""
+    pair = ltca_stage.loaded_pair(case)
     chosen = inertias(case, ctx)[case.impact.inertia]
-    model, res = ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)
     return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, pulse_model(case))
 
 
@@ -59,9 +62,18 @@ def pulse_model(case: Case) -> str:
     return case.impact.model if case.impact.model in impact.MODELS else "bounded"
 
 
+def _validate(arrays: dict[str, np.ndarray]) -> None:
+    ImpactResult.from_arrays(arrays)
+    if not all(np.all(np.isfinite(a)) for a in arrays.values() if a.dtype.kind == "f"):
+        raise ValueError("NaN or infinity in an impact record")
+
+
 def fetch(case: Case, ctx: common.StageContext) -> tuple[ImpactResult, str]:
     """(the impact of ``case``, "cache" | "computed")."""
-    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), lambda: _compute(case, ctx).to_arrays())
+    def compute() -> dict[str, Any]:
+        return from_ltca(case, ctx, ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)).to_arrays()
+
+    arrays, source = cache.fetch(ctx.cache, "impact", cache_inputs(case), compute, code=__name__, validate=_validate)
     return ImpactResult.from_arrays(arrays), source
 
 
@@ -79,7 +91,8 @@ def _numbers(r: ImpactResult) -> dict[str, Any]:
         "kinetic_energy_J": r.kinetic_energy,
         "impulse_N_s": r.impulse,
         "eq9_force_N": r.eq9_force,
-        "crossover_speed_rpm": r.crossover_speed * 30.0 / math.pi,
+        # null: Eq. 9 is 0 at every speed (no approach, e.g. a relief beyond the deflection)
+        "crossover_speed_rpm": r.crossover_speed * 30.0 / math.pi if math.isfinite(r.crossover_speed) else None,
     }
 
 
