@@ -15,7 +15,8 @@ Vijayakar's FE far field + analytic near field):
    with the same weights (mean inward normal displacement under load shape i of tooth k),
    hence ``G_FE[k] = W_k^T K^-1 W_0``, and ``G_FE[0]`` is symmetric (Maxwell-Betti) to
    solver round-off. The drive and the coast flank each have their grid; their loads are
-   one block of right-hand sides on the same factorization, and each flank's loads are
+   one set of right-hand sides (drive columns, then coast columns) solved together in
+   blocks of :data:`SOLVE_BLOCK` on the same factorization, and each flank's loads are
    measured on the same flank of every tooth (a reverse torque loads only the coast flanks).
 3. The near field of ``G_FE[0]`` is the Boussinesq half-space response of the same load
    shapes (:mod:`fem.halfspace`, closed form on rectangles, E and nu of the body); it is the
@@ -71,7 +72,7 @@ FLANK_INTORDER = 4
 SOLVE_BLOCK = 48
 #: Profile resolution taken from the geometry for the outline splines (involute, fillet).
 PROFILE_POINTS = (60, 20)
-#: The flanks that get a load grid, each its own block of right-hand sides.
+#: The flanks that get a load grid; their loads are solved in this order, drive columns first.
 FLANKS = ("drive", "coast")
 
 

@@ -38,6 +38,9 @@ MeshKind = Literal["hex", "tet"]
 SMOOTH_BELOW = 0.2
 #: Smoothing sweeps at most (each moves the interior nodes of the poor quads).
 SMOOTH_SWEEPS = 50
+#: A fold the node-by-node search leaves is relaxed over this many rings of quads around it,
+#: with this many Laplacian sweeps of their free nodes.
+RELAX_RINGS, RELAX_SWEEPS = 2, 20
 
 @dataclass(frozen=True)
 class Outline:
@@ -304,6 +307,31 @@ def smooth_poor_quads(points: np.ndarray, quads: np.ndarray, fixed: np.ndarray) 
         quality = quad_corner_quality(p, quads)
         if not moved:
             break
+    if quality.min() <= 0.0:
+        # a fold no single node's move undoes (a free node pressed onto a boundary node):
+        # relax its neighbourhood as a whole, kept only where it helps
+        relaxed = _relax_folds(p, quads, fixed, quality <= 0.0)
+        if quad_corner_quality(relaxed, quads).min() > quality.min():
+            return relaxed
+    return p
+
+
+def _relax_folds(points: np.ndarray, quads: np.ndarray, fixed: np.ndarray, folded: np.ndarray) -> np.ndarray:
+    """Points with the free nodes within :data:`RELAX_RINGS` rings of quads around the
+    ``folded`` quads moved, :data:`RELAX_SWEEPS` times in turn, to the mean of their edge
+    neighbours (Laplacian smoothing; boundary nodes stay)."""
+    patch = np.zeros(len(points), dtype=bool)
+    patch[quads[folded]] = True
+    for _ in range(RELAX_RINGS):
+        patch[quads[patch[quads].any(axis=1)]] = True
+    edges = np.concatenate([quads[:, [i, (i + 1) % 4]] for i in range(4)])
+    edges = np.unique(np.sort(edges, axis=1), axis=0)
+    free = np.flatnonzero(patch & ~fixed)
+    neighbours = {int(v): np.concatenate([edges[edges[:, 0] == v, 1], edges[edges[:, 1] == v, 0]]) for v in free}
+    p = points.copy()
+    for _ in range(RELAX_SWEEPS):
+        for v, nb in neighbours.items():
+            p[v] = p[nb].mean(axis=0)
     return p
 
 

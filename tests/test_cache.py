@@ -345,6 +345,28 @@ def test_invalid_record_is_refused_by_its_kind(tmp_path: Path) -> None:
             cache.check_record(wrong, spec)
 
 
+def test_stored_entry_is_bound_like_a_fetched_one(tmp_path: Path) -> None:
+    """An entry put by ``store`` (the second flank of one FE solve) is keyed with the code
+    digest and checked like ``fetch`` does: the same (kind, inputs, code) fetch serves it,
+    another code or none misses it, and an invalid record is refused before it is stored."""
+    db = tmp_path / "c.sqlite"
+    spec = {"matrix": "f r c", "gear": "U", "n": "i"}
+    cache.store(db, "fem.compliance", INPUTS, _arrays(2.0), code="ltca.fourier", validate=lambda a: cache.check_record(a, spec))
+    counter = Counter()
+    arrays, source = fetch(db, "fem.compliance", INPUTS, counter, code="ltca.fourier",
+                           validate=lambda a: cache.check_record(a, spec))
+    assert source == "cache" and counter.calls == 0
+    _same(arrays, _arrays(2.0))
+    (entry,) = cache.entries(db)
+    assert entry.inputs["code"]["module"] == "ltca.fourier"
+    assert fetch(db, "fem.compliance", INPUTS, counter)[1] == "computed"
+    assert fetch(db, "fem.compliance", INPUTS, counter, code="ltca.plane")[1] == "computed"
+    with pytest.raises(ValueError, match="NaN"):
+        cache.store(db, "other", INPUTS, {**_arrays(), "matrix": np.full((3, 4), np.nan)},
+                    validate=lambda a: cache.check_record(a, spec))
+    assert not [e for e in cache.entries(db) if e.kind == "other"]
+
+
 def test_read_only_cache_is_read_read_only(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A cache in a read-only folder serves its entries; what is computed then is not stored.
     (As root, who ignores permissions, the folder is made read-only for ``os.access`` only.)"""

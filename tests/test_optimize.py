@@ -118,8 +118,11 @@ def test_with_values_sets_the_keys() -> None:
 
 # --- the command and the evaluator, FE replaced by a synthetic compliance --------------------
 
-def _synthetic(case, ctx):
-    return _bodies(plane_of_action(geometry_stage.result(case, ctx)), 2.0, 0.2, 31)
+def _synthetic(case, ctx, flank="drive"):
+    """The FE stand-in of ``case``'s ``flank``: a symmetric tooth's coast flank is its drive
+    flank seen in the mirror (:mod:`ltca.flanks`)."""
+    drive = _bodies(plane_of_action(geometry_stage.result(case, ctx)), 2.0, 0.2, 31)
+    return drive if flank == "drive" else tuple(c.mirrored() for c in drive)
 
 
 SECTION = """
