@@ -1,4 +1,4 @@
-"""Tooth compliance of a gear body: FE far field on a grid of the drive flank.
+"""Tooth compliance of a gear body: FE far field on a grid of each flank (drive and coast).
 
 Method (the split of Andersson & Vedmar, J. Sound Vib. 260 (2003), in the spirit of
 Vijayakar's FE far field + analytic near field):
@@ -8,13 +8,16 @@ Vijayakar's FE far field + analytic near field):
    (``support = "bore"``; ``"bore_shoulder"`` frees the axial motion of the bore except at
    one face end). No cut faces: a 5-tooth sector with free cuts made the paper's gear
    16 times too compliant.
-2. Load j is an inward pressure of total force 1 N on tooth 0's drive flank around grid
+2. Load j is an inward pressure of total force 1 N on tooth 0's flank around grid
    point j: uniform across its profile tile, a hat in z from the previous to the next grid
    point (:class:`fem.ring.FlankGrid`). Mesh nodes lie on the tile edges and layer
    boundaries at every grid z, so the loads integrate exactly. The displacement is measured
    with the same weights (mean inward normal displacement under load shape i of tooth k),
    hence ``G_FE[k] = W_k^T K^-1 W_0``, and ``G_FE[0]`` is symmetric (Maxwell-Betti) to
-   solver round-off.
+   solver round-off. The drive and the coast flank each have their grid; their loads are
+   one set of right-hand sides (drive columns, then coast columns) solved together in
+   blocks of :data:`SOLVE_BLOCK` on the same factorization, and each flank's loads are
+   measured on the same flank of every tooth (a reverse torque loads only the coast flanks).
 3. The near field of ``G_FE[0]`` is the Boussinesq half-space response of the same load
    shapes (:mod:`fem.halfspace`, closed form on rectangles, E and nu of the body); it is the
    part a mesh resolves worst and the part the contact model adds analytically. The result
@@ -69,6 +72,8 @@ FLANK_INTORDER = 4
 SOLVE_BLOCK = 48
 #: Profile resolution taken from the geometry for the outline splines (involute, fillet).
 PROFILE_POINTS = (60, 20)
+#: The flanks that get a load grid; their loads are solved in this order, drive columns first.
+FLANKS = ("drive", "coast")
 
 
 @dataclass(frozen=True)
@@ -78,7 +83,7 @@ class FemSettings:
     refinement : scales every element size by 1 / refinement (1 = default mesh)
     element : "hex" (20-node, structured twisted layers) or "tet" (10-node)
     solver : "auto", "pardiso" or "superlu"
-    profile_points, axial_points : grid size nr x nz on the drive flank
+    profile_points, axial_points : grid size nr x nz on each flank
     max_offset : tooth offsets -max_offset..max_offset are measured
     teeth_each_side : the body carries teeth -m..m
     support : "bore" or "bore_shoulder" (see :func:`support_dofs`)
@@ -107,12 +112,28 @@ class FemSettings:
             raise InputError("fem.teeth_each_side", f"{2 * self.teeth_each_side + 1} teeth are more than half of {teeth}")
 
 
+def mirror_grid(axial: np.ndarray, offsets: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(offsets, matrix) of a grid compliance seen from the gear turned by pi about tooth 0's
+    centre line (:meth:`Compliance.mirrored`): offsets k -> -k (ascending again) and the axial
+    grid index iz -> nz - 1 - iz of every point (point i = ir nz + iz), which is z -> -z on
+    an axial grid symmetric about z = 0 (checked)."""
+    axial, offsets = np.asarray(axial, dtype=float), np.asarray(offsets)
+    if not np.allclose(axial, -axial[::-1], rtol=0.0, atol=1e-12 * max(float(np.ptp(axial)), 1e-300)):
+        raise ValueError("mirror_grid: the axial grid is not symmetric about z = 0")
+    nz = axial.size
+    order = np.arange(matrix.shape[1]).reshape(-1, nz)[:, ::-1].ravel()
+    flip = np.argsort(-offsets)
+    return -offsets[flip], matrix[flip][:, order][:, :, order]
+
+
 @dataclass(frozen=True)
 class Compliance:
-    """FE far-field compliance of one gear body on its drive-flank grid (docs/CONTRACTS.md).
+    """FE far-field compliance of one gear body on the grid of one flank (docs/CONTRACTS.md).
 
     gear : "pinion" or "gear"
-    radii : (nr,) m; roll_angles : (nr,) rad (sqrt(r^2 - r_b^2) / r_b, drive base radius)
+    flank : "drive" or "coast"; the record is in the gear's own frame (tooth offsets
+        counter-clockwise about +z, z as in the gear frame) whichever the flank
+    radii : (nr,) m; roll_angles : (nr,) rad (sqrt(r^2 - r_b^2) / r_b, that flank's base radius)
     axial : (nz,) m in [-b/2, b/2]
     offsets : (no,) int tooth offsets
     matrix : (no, np, np) m/N, np = nr nz, point i = ir nz + iz; matrix[k, i, j] = inward
@@ -121,6 +142,7 @@ class Compliance:
     """
 
     gear: str
+    flank: str
     radii: np.ndarray
     roll_angles: np.ndarray
     axial: np.ndarray
@@ -131,6 +153,7 @@ class Compliance:
         """Plain arrays (the gear name as a 0-d string array)."""
         return {
             "gear": np.str_(self.gear),
+            "flank": np.str_(self.flank),
             "radii": self.radii,
             "roll_angles": self.roll_angles,
             "axial": self.axial,
@@ -143,12 +166,23 @@ class Compliance:
         """Inverse of :meth:`to_arrays`."""
         return cls(
             gear=str(d["gear"]),
+            flank=str(d["flank"]),
             radii=np.asarray(d["radii"], dtype=float),
             roll_angles=np.asarray(d["roll_angles"], dtype=float),
             axial=np.asarray(d["axial"], dtype=float),
             offsets=np.asarray(d["offsets"], dtype=int),
             matrix=np.asarray(d["matrix"], dtype=float),
         )
+
+    def mirrored(self) -> "Compliance":
+        """The same compliance seen after turning the gear by pi about its tooth 0's centre
+        line (x -> -x, z -> -z: a rotation, so the helix hand is kept). The coast flank
+        becomes the drive flank of the gear with drive and coast data swapped (and the drive
+        flank that gear's coast flank): tooth offsets k -> -k, axial positions z -> -z.
+        The grid's axial positions are symmetric (equal tiles over [-b/2, b/2]), so only the
+        point order and the offsets change."""
+        offsets, matrix = mirror_grid(self.axial, self.offsets, self.matrix)
+        return replace(self, flank="coast" if self.flank == "drive" else "drive", offsets=offsets, matrix=matrix)
 
     def diagonal(self) -> np.ndarray:
         """(nr, nz) m/N: point compliance of tooth 0 (matrix[offset 0] diagonal)."""
@@ -166,8 +200,9 @@ class Compliance:
 class FemRun:
     """A computed compliance and what it took.
 
-    compliance : the result; stress : the fillet stress per unit load (:mod:`fem.stress`)
-    body : the mesh; grid : the flank grid
+    compliance : the drive-flank result; coast : the coast-flank result
+    stress : the fillet stress per unit drive-flank load (:mod:`fem.stress`)
+    body : the mesh; grid : the drive-flank grid (``grids`` has both)
     dofs, elements : model size; solver : backend used
     mesh_s, assemble_s, factor_s, solve_s, near_field_s, stress_s : wall seconds of each phase
         (assembly: stiffness and load operators; factor: includes the ordering; stress: the
@@ -177,9 +212,10 @@ class FemRun:
     """
 
     compliance: Compliance
+    coast: Compliance
     stress: StressInfluence
     body: BodyMesh
-    grid: FlankGrid
+    grids: dict[str, FlankGrid]
     dofs: int
     elements: int
     solver: str
@@ -193,23 +229,32 @@ class FemRun:
     peak_rss_MB: float
 
 
+    @property
+    def grid(self) -> FlankGrid:
+        """The drive-flank grid."""
+        return self.grids["drive"]
+
+
 @dataclass(frozen=True)
 class SolvedLoads:
-    """A solved block of unit loads of one body, handed to ``compliance(on_solved=...)``
-    before it is freed (for post-processing such as stress recovery). The loads are solved
-    :data:`SOLVE_BLOCK` columns at a time, so the hook sees every grid point once, in blocks.
+    """A solved block of unit loads of one body and one flank, handed to
+    ``compliance(on_solved=...)`` before it is freed (for post-processing such as stress
+    recovery). The loads of both flanks are solved :data:`SOLVE_BLOCK` columns at a time, so
+    the hook sees every grid point of each flank once, in blocks.
 
-    gear, body, grid : the model; basis : its vector dof map (:func:`fem.elasticity.vector_basis`
-    with a one-point quadrature: build a basis with the quadrature you need on ``body.mesh``)
+    gear, body : the model; flank : "drive" or "coast"; grid : that flank's grid
+    basis : its vector dof map (:func:`fem.elasticity.vector_basis` with a one-point
+        quadrature: build a basis with the quadrature you need on ``body.mesh``)
     fixed : (k,) int, the supported dofs (zero displacement)
     columns : (c,) int, the grid points j of this block (point j = ir nz + iz)
     displacement : (N, c) m per N, column i = the load shape of grid point columns[i] on
-        tooth 0's drive flank (1 N total), dof 3 s + i
+        tooth 0's ``flank`` (1 N total), dof 3 s + i
     youngs_modulus : Pa; poisson_ratio : -
     """
 
     gear: GearGeometry
     body: BodyMesh
+    flank: str
     grid: FlankGrid
     basis: Basis
     fixed: np.ndarray
@@ -219,21 +264,22 @@ class SolvedLoads:
     poisson_ratio: float
 
 
-def ring_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, FlankGrid]:
-    """The meshed body of ``gear`` (teeth -m..m on the full ring) and its drive-flank grid."""
+def ring_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, dict[str, FlankGrid]]:
+    """The meshed body of ``gear`` (teeth -m..m on the full ring) and its flank grids by side."""
     settings.check(gear.teeth)
-    grid = flank_grid(gear, settings.profile_points, settings.axial_points)
+    grids = {side: flank_grid(gear, side, settings.profile_points, settings.axial_points) for side in FLANKS}
+    grid = grids["drive"]
     h = gear.normal_module / settings.refinement
     sizes = RingSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
     depth = gear.root_radius - gear.inner_radius
     sizes = replace(sizes, body=max(sizes.body, BODY_SIZE_IN_DEPTH * depth / settings.refinement))
     outline = ring_outline(
-        gear, gear.profile(*PROFILE_POINTS), grid, settings.teeth_each_side, settings.max_offset, sizes
+        gear, gear.profile(*PROFILE_POINTS), grids, settings.teeth_each_side, settings.max_offset, sizes
     )
     body = mesh_solid(outline, gear.face_width, gear.twist_rate * gear.face_width,
                       layer_levels(grid, AXIAL_SIZE_IN_MODULE * h), settings.element)  # type: ignore[arg-type]
     check_folds(gear, body)
-    return body, grid
+    return body, grids
 
 
 def check_folds(gear: GearGeometry, body: BodyMesh) -> None:
@@ -315,12 +361,12 @@ def _stair(gear: GearGeometry, grid: FlankGrid, n: int) -> tuple[np.ndarray, ...
         for iz in range(nz):
             zlo, zhi = grid.axial_support(iz)
             zc, fz = _steps(zlo, zhi, n, lambda z: grid.axial_shape(iz, z))
-            pts, nrm = gear.surface("drive", radii, zc)  # (n, n, 3)
+            pts, nrm = gear.surface(grid.side, radii, zc)  # type: ignore[arg-type]  # (n, n, 3)
             h = 1e-6 * gear.normal_module
-            e1 = gear.surface("drive", radii + h, zc)[0] - pts
+            e1 = gear.surface(grid.side, radii + h, zc)[0] - pts  # type: ignore[arg-type]
             e1 -= np.sum(e1 * nrm, axis=-1, keepdims=True) * nrm
             e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
-            along = (gear.surface("drive", radii, zc + h)[0] - pts) / h
+            along = (gear.surface(grid.side, radii, zc + h)[0] - pts) / h  # type: ignore[arg-type]
             across = np.linalg.norm(along - np.sum(along * e1, axis=-1, keepdims=True) * e1, axis=-1)
             cen.append(pts.reshape(-1, 3))
             frac.append(np.outer(fr, fz).ravel())
@@ -393,13 +439,18 @@ def compliance(
     """
     reset_peak()
     t0 = time.perf_counter()
-    body, grid = ring_mesh(gear, settings)
+    body, grids = ring_mesh(gear, settings)
     t1 = time.perf_counter()
     basis = vector_basis(body.mesh, intorder=0)  # dof map and facet loads only
     k = stiffness(body.mesh, youngs_modulus, poisson_ratio)
     fixed = support_dofs(basis, body, settings.support)
-    offsets, measures = flank_measures(gear, settings, basis, body, grid)
-    loads = measures[int(np.flatnonzero(offsets == 0)[0])]
+    measures = {side: flank_measures(gear, settings, basis, body, grids[side], side) for side in FLANKS}
+    offsets = measures["drive"][0]
+    centre = int(np.flatnonzero(offsets == 0)[0])
+    # one block of right-hand sides: the drive loads, then the coast loads
+    loads = sp.hstack([measures[side][1][centre] for side in FLANKS]).tocsc()
+    sides = np.repeat(np.arange(len(FLANKS)), [measures[side][1][centre].shape[1] for side in FLANKS])
+    first = np.searchsorted(sides, np.arange(len(FLANKS)))  # first column of each flank
     t2 = time.perf_counter()
     recovery = fillet_recovery(basis, body, gear.teeth, gear.twist_rate, settings.max_offset,
                                youngs_modulus, poisson_ratio)
@@ -407,34 +458,46 @@ def compliance(
     factor = FixedFactor(k, fixed, basis.doflocs[:, ::3].T, settings.solver)
     del k  # only the factor is held while solving
     t3 = time.perf_counter()
-    n_loads = loads.shape[1]
-    matrix = np.empty((len(offsets), n_loads, n_loads))
-    stress = np.empty((len(recovery.points.nodes), 3, n_loads))
+    n_points = {side: measures[side][1][centre].shape[1] for side in FLANKS}
+    matrix = {side: np.empty((len(offsets), n, n)) for side, n in n_points.items()}
+    stress = np.empty((len(recovery.points.nodes), 3, n_points["drive"]))
     products_s = 0.0
     try:
-        for start in range(0, n_loads, SOLVE_BLOCK):
-            columns = np.arange(start, min(start + SOLVE_BLOCK, n_loads))
-            u = factor.solve(loads[:, columns])
-            for i, m in enumerate(measures):
-                matrix[i][:, columns] = np.asarray(m.T @ u)
-            ts = time.perf_counter()
-            stress[:, :, columns] = recovery.stress(u)
-            products_s += time.perf_counter() - ts
-            if on_solved is not None:
-                on_solved(SolvedLoads(gear, body, grid, basis, fixed, columns, u, youngs_modulus, poisson_ratio))
-            del u
+        for start in range(0, loads.shape[1], SOLVE_BLOCK):
+            block = np.arange(start, min(start + SOLVE_BLOCK, loads.shape[1]))
+            u_block = factor.solve(loads[:, block])
+            for f, side in enumerate(FLANKS):
+                own = sides[block] == f
+                if not own.any():
+                    continue
+                columns = block[own] - first[f]
+                u = u_block[:, own]
+                for i, m in enumerate(measures[side][1]):
+                    matrix[side][i][:, columns] = np.asarray(m.T @ u)
+                if side == "drive":  # the fillet stress is recovered for the drive loads only
+                    ts = time.perf_counter()
+                    stress[:, :, columns] = recovery.stress(u)
+                    products_s += time.perf_counter() - ts
+                if on_solved is not None:
+                    on_solved(SolvedLoads(gear, body, side, grids[side], basis, fixed, columns, u,
+                                          youngs_modulus, poisson_ratio))
+                del u
+            del u_block
     finally:
         factor.release()
     t4 = time.perf_counter()
-    matrix[offsets == 0] -= _near_field(gear, grid, youngs_modulus, poisson_ratio)
+    result = {}
+    for side in FLANKS:
+        g = grids[side]
+        matrix[side][offsets == 0] -= _near_field(gear, g, youngs_modulus, poisson_ratio)
+        result[side] = Compliance(
+            gear=gear.name, flank=side, radii=g.radii, roll_angles=g.roll_angles, axial=g.axial,
+            offsets=offsets, matrix=matrix[side],
+        )
     t5 = time.perf_counter()
-    result = Compliance(
-        gear=gear.name, radii=grid.radii, roll_angles=grid.roll_angles, axial=grid.axial,
-        offsets=offsets, matrix=matrix,
-    )
     return FemRun(
-        compliance=result, stress=recovery.influence(gear.name, stress), body=body, grid=grid,
-        dofs=int(basis.N), elements=int(body.mesh.t.shape[1]), solver=factor.solver, mesh_s=t1 - t0,
+        compliance=result["drive"], coast=result["coast"], stress=recovery.influence(gear.name, stress), body=body,
+        grids=grids, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]), solver=factor.solver, mesh_s=t1 - t0,
         assemble_s=t2 - t1, factor_s=t3 - t_rec, solve_s=t4 - t3 - products_s, near_field_s=t5 - t4,
         stress_s=t_rec - t2 + products_s, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),
     )

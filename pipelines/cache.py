@@ -368,11 +368,7 @@ def fetch(
     returns : (arrays, "cache" | "computed")
     raises : CacheError for a corrupt, foreign or other-schema file
     """
-    full = dict(inputs)
-    if code is not None:
-        full["code"] = {"module": code, "sha256": code_digest(code, PLUMBING)}
-    inputs_json = canonical_json(full)
-    key = make_key(kind, full)
+    key, inputs_json = _keyed(kind, inputs, code)
     rows = _query(path, f"SELECT {_ROW} FROM entries WHERE key=?", (key,))
     if rows:
         arrays = _decode(rows[0], validate)
@@ -385,6 +381,32 @@ def fetch(
         with _Database(path) as conn:
             _store(conn, key, kind, inputs_json, arrays, replace=bool(rows))
     return arrays, "computed"
+
+
+def store(
+    path: str | Path, kind: str, inputs: Mapping[str, Any], arrays: Mapping[str, Any],
+    *, code: str | None = None, validate: Validate | None = None,
+) -> None:
+    """Store ``arrays`` under ``(kind, inputs, code)`` unless an entry is there already (an
+    entry computed beside another one, e.g. the second flank of one FE solve). Keyed, bound
+    and validated as :func:`fetch` does, so :func:`fetch` with the same arguments serves it;
+    nothing is stored in a cache that cannot be written."""
+    key, inputs_json = _keyed(kind, inputs, code)
+    checked = _check_arrays(kind, arrays)
+    if validate is not None:
+        validate(checked)
+    if _writable(Path(path)):
+        with _Database(path) as conn:
+            _store(conn, key, kind, inputs_json, checked, replace=False)
+
+
+def _keyed(kind: str, inputs: Mapping[str, Any], code: str | None) -> tuple[str, str]:
+    """(key, canonical inputs JSON) of an entry: ``inputs`` with the ``code`` digest joined
+    as ``inputs["code"]`` (see :func:`fetch`)."""
+    full = dict(inputs)
+    if code is not None:
+        full["code"] = {"module": code, "sha256": code_digest(code, PLUMBING)}
+    return make_key(kind, full), canonical_json(full)
 
 
 def _entry(row: tuple) -> Entry:

@@ -186,15 +186,17 @@ def test_superposition_equals_a_direct_solve(run, pinion) -> None:
 def test_tooth_translation_invariance(run, pinion) -> None:
     """Loads on the neighbour tooth (pair 1 of a pinion, tooth -1) are superposed by turning the
     influence of tooth 0 by one pitch; the FE body is not invariant under that turn (its
-    teeth stop at -m..m, tooth 0's mesh is finer), so this is a model error, measured here:
-    2.8 % of the peak on this coarse model with two teeth each side."""
+    teeth stop at -m..m, tooth 0's mesh is finer on both flanks: the drive and the coast load
+    tiles), so this is a model error, measured here on this coarse model with two teeth each
+    side: 2.7 % of the peak with drive tiles only, 4.6 % with the coast tiles too before the
+    section smoothing of the mesh, 5.9 % with both (38442 dofs)."""
     nr, nz = run.grid.shape
     loads = np.random.default_rng(4).uniform(0.0, 1.0, (2, nr * nz))
     direct = _direct(run, pinion, {0: loads[0], -1: loads[1]})
     teeth, superposed = observed_stress(run.stress.aligned("drive"), loads, direction=-1)
     want = direct.aligned("drive")
     d = want.stress[list(want.offsets).index(0)][..., 0]
-    assert np.abs(superposed[list(teeth).index(0)] - d).max() <= 0.05 * np.abs(d).max()
+    assert np.abs(superposed[list(teeth).index(0)] - d).max() <= 0.07 * np.abs(d).max()
 
 
 def test_body_without_fillet_is_an_input_error() -> None:

@@ -22,9 +22,8 @@ from ltca.iso6336 import compare
 from ltca.result import LTCAResult, StiffnessFit
 from pipelines import cache
 from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
-from pipelines.config import Case
+from pipelines.config import Case, with_values
 from pipelines.io import atomic_write_json
 
 
@@ -76,10 +75,28 @@ def fit_error(fit: StiffnessFit, dense: LTCAResult) -> dict[str, float]:
 
 
 def iso_comparison(case: Case, res: LTCAResult) -> dict[str, float]:
-    """ISO 6336-1 method B beside the LTCA, both in the transverse plane (:func:`ltca.iso6336.compare`)."""
+    """ISO 6336-1 method B beside the LTCA, both in the transverse plane (:func:`ltca.iso6336.compare`),
+    on the loaded flank's pair (the mirrored view for the coast flank: its pressure angle, base
+    helix angle and transverse contact ratio)."""
     return compare(
-        geometry_stage.result(case), case.operating.pinion_torque, float(res.mesh_stiffness.mean()), float(res.pair_stiffness.max()),
+        ltca_stage.loaded_pair(case), case.operating.pinion_torque, float(res.mesh_stiffness.mean()),
+        float(res.pair_stiffness.max()),
     )
+
+
+def coast_summary(case: Case, ctx: common.StageContext) -> dict[str, float]:
+    """K_m of the coast flanks (reverse torque of the same magnitude) beside a drive run; the
+    FE stage computes the coast grid with the drive one, so it is at hand."""
+    coast = with_values(case, "operating", loaded_flank="coast")
+    res = ltca_stage.result(coast, ctx)
+    k = res.mesh_stiffness
+    return {
+        "mean_N_per_m": float(k.mean()),
+        "peak_to_peak_N_per_m": float(np.ptp(k)),
+        "te_loaded_peak_to_peak_um": float(np.ptp(res.te_loaded)) * 1e6,
+        "transverse_contact_ratio": res.transverse_contact_ratio,
+        "ratio_K_m_transverse_to_c_gamma_alpha": iso_comparison(coast, res)["ratio_K_m_transverse_to_c_gamma_alpha"],
+    }
 
 
 def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
@@ -98,6 +115,9 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     out["tangent_to_secant_mean"] = fit.tangent.mean / fit.stiffness.mean
     out["tangent_fourier"] = {"mean": fit.tangent.mean, "cos": fit.tangent.cos, "sin": fit.tangent.sin}
     out["transmission_error_fourier"] = {"mean": fit.transmission_error.mean, "cos": fit.transmission_error.cos, "sin": fit.transmission_error.sin}
+    out["loaded_flank"] = case.operating.loaded_flank
+    if case.operating.loaded_flank == "drive":
+        out["coast"] = coast_summary(case, ctx)
     folder = ctx.stage_dir(case, "stiffness")
     out["figures"] = ["mesh_stiffness.png"]
     figure, summary_file = folder / "mesh_stiffness.png", folder / "stiffness.json"
