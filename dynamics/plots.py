@@ -80,7 +80,8 @@ def sweep_figure(speed_rpm: np.ndarray, poincare: list[np.ndarray], dynamic_fact
     """Bifurcation diagram (settled Poincare displacements against speed), dynamic factor and
     peak-to-peak displacement against speed; dotted lines where f_mesh = f_natural, red
     marks on every panel where contact is lost (contact_loss, (m,) bool) and black crosses
-    where the response grows (unstable, (m,) bool)."""
+    where the response grows (unstable, (m,) bool); a speed without finite values (NaN: its
+    integration diverged) is crossed on the top edge of the panels."""
     fig = Figure(figsize=(10, 9), constrained_layout=True)
     a, b, c = fig.subplots(3, 1, sharex=True)
     for s, p in zip(speed_rpm, poincare):
@@ -96,6 +97,10 @@ def sweep_figure(speed_rpm: np.ndarray, poincare: list[np.ndarray], dynamic_fact
             ax.plot(speed_rpm[contact_loss], values[contact_loss], "r.", ms=4, label="contact lost (delta_12 < 0 or load 0)")
         if np.any(unstable):
             ax.plot(speed_rpm[unstable], values[unstable], "kx", ms=4, label="unstable (growing)")
+        off = unstable & ~np.isfinite(values)
+        if np.any(off):  # diverged: no finite value, crossed on the top edge
+            ax.plot(speed_rpm[off], np.ones(int(np.count_nonzero(off))), "kx", ms=6, clip_on=False,
+                    transform=ax.get_xaxis_transform(), label="unstable (diverged, off scale)")
         if np.any(contact_loss) or np.any(unstable):
             ax.legend(fontsize=8)
     if np.any(contact_loss):

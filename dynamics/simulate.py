@@ -54,6 +54,8 @@ class Sweep:
     speeds : (m,) rad/s; poincare : (m, periods, 2) (m, m/s); stats : (m, periods, 7) SI;
     periods_s : (m,) mesh periods, s; impact_force : (m,) N, peak of the pulse at each speed;
     steps : (m,) steps per period; floquet : (m,) largest |Floquet multiplier| of the bilateral mesh
+    diverged : (m,) bool, the integration at that speed left the finite numbers (its poincare
+        and stats rows hold infinity or NaN; an unstable response, the other speeds are unaffected)
     """
 
     speeds: np.ndarray
@@ -63,6 +65,7 @@ class Sweep:
     impact_force: np.ndarray
     steps: np.ndarray
     floquet: np.ndarray
+    diverged: np.ndarray
 
 
 def _stats_si(stats: np.ndarray, system: System, numerics: Numerics) -> np.ndarray:
@@ -88,11 +91,15 @@ def _check_periods(periods: int) -> None:
         raise InputError("dynamics.periods", f"must be >= 1, got {periods}")
 
 
+#: Why a single run that left the finite numbers stops (:func:`simulate`).
+DIVERGED = ("unstable (diverged): the response left the finite numbers (infinity or NaN); check the supports, damping, "
+            "backlash and the impact force, or raise dynamics.steps_per_natural_period")
+
+
 def _check_finite(poincare: np.ndarray, stats: np.ndarray) -> None:
     """InputError when the integration left the finite numbers (a diverging response)."""
     if not (np.all(np.isfinite(poincare)) and np.all(np.isfinite(stats))):
-        raise InputError("dynamics", "the response diverged to infinity or NaN: check the supports, damping, backlash and "
-                         "the impact force, or raise dynamics.steps_per_natural_period")
+        raise InputError("dynamics", DIVERGED)
 
 
 def _check_size(d: Discrete, periods: int) -> None:
@@ -196,7 +203,8 @@ def reference(
 
 def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics = Numerics(), impact: bool = True) -> Sweep:
     """Poincare points and per-period statistics at every speed (rad/s), batched and in
-    parallel over the speeds (numba prange)."""
+    parallel over the speeds (numba prange). A speed whose integration diverges is marked in
+    :attr:`Sweep.diverged` (not an error: the other speeds stand)."""
     _check_periods(periods)
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or speeds.size == 0:
@@ -223,13 +231,16 @@ def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics =
     poincare = np.empty((m, periods, 2))
     stats = np.empty((m, periods, len(integrate.STATS)))
     integrate.run_batch(x0, v0, s.ks, s.cs, s.mu, s.g, s.f0, s.scalars(), steps, h, node, mid, periods, poincare, stats, numba.get_num_threads())
-    _check_finite(poincare, stats)
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverged speed: marked below
+        poincare, stats = _poincare_si(poincare, system, numerics), _stats_si(stats, system, numerics)
+    finite = np.isfinite(poincare).all(axis=(1, 2)) & np.isfinite(stats).all(axis=(1, 2))
     return Sweep(
         speeds=speeds,
-        poincare=_poincare_si(poincare, system, numerics),
-        stats=_stats_si(stats, system, numerics),
+        poincare=poincare,
+        stats=stats,
         periods_s=np.array([d.grid.period for d in ds]) / system.w_n,
         impact_force=np.array([d.impact_force for d in ds]),
         steps=steps,
         floquet=np.array([floquet_max(d) for d in ds]),
+        diverged=~finite,
     )

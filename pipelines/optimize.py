@@ -233,7 +233,7 @@ def _dynamic_load(ev: Evaluator, mods: Modifications) -> float:
     """Largest dynamic mesh load (N) over the speeds: the dynamics stage's model with this design's fit and impact."""
     from dynamics import analysis
     from dynamics.model import reduce
-    from dynamics.simulate import sweep
+    from dynamics.simulate import DIVERGED, sweep
     from pipelines.commands import dynamics as dynamics_stage
     from pipelines.commands import stiffness as stiffness_stage
 
@@ -243,6 +243,8 @@ def _dynamic_load(ev: Evaluator, mods: Modifications) -> float:
     speeds = np.array(ev.spec.speeds or (ev.case.operating.pinion_speed,))
     dyn = ev.case.dynamics
     sw = sweep(system, speeds, ev.spec.dynamic_periods, dynamics_stage.numerics(ev.case), impact=dyn.impact)
+    if sw.diverged.any():  # as a single run: no finite dynamic load to rank
+        raise InputError("dynamics", f"at {speeds[sw.diverged][0] * 30 / np.pi:.0f} rpm: {DIVERGED}")
     return max(float(analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load,
                                      dyn.settling_tolerance, dyn.periodicity_tolerance)["dynamic_load_max"]) for i in range(speeds.size))
 

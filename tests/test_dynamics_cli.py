@@ -14,11 +14,15 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from test_dynamics_stability import OVERFLOW
+
+from dynamics.synthetic import pair
 from ltca.fourier import PeriodicFit
 from ltca.result import StiffnessFit
 from pipelines.cli import main
 from pipelines.commands import impact as impact_stage
 from pipelines.commands import stiffness as stiffness_stage
+from pipelines.commands import sweep as sweep_stage
 
 CASE = str(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
 ISSUE_KEYS = {
@@ -123,3 +127,21 @@ def test_contact_model_adds_no_pulse_and_excites_by_the_ltca_te(synthetic: None,
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert "impact.model" in err and "extended_contact" in err and "\n" not in err
+
+
+def test_sweep_with_a_diverged_speed(tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    """A speed that overflows is `unstable` with null metrics; the others as before; the JSON is finite."""
+    monkeypatch.setattr(sweep_stage, "gear_pair", lambda case, ctx: pair(**OVERFLOW))
+    out = _json(capsys, ["sweep", CASE, "--speed-rpm", "4000:54000:50000", "--periods", "1500", "--no-impact", "--json", "--runs", str(tmp_path)])
+    assert out["diverged"] == [False, True]
+    assert out["periodicity"] == ["period-1", "unstable"] and out["settled"] == [True, False]
+    assert out["unstable_speeds"] == 1 and out["contact_loss_speeds"] == sum(bool(c) for c in out["contact_loss"])
+    assert out["dynamic_factor"][1] is None and out["displacement_pp_um"][1] is None and out["contact_loss"][1] is None
+    assert out["dynamic_factor"][0] > 1.0 and out["stability"][1] == {"floquet_max": pytest.approx(1.314, abs=0.01), "class": "unstable"}
+    folder = tmp_path / "paper_asymmetric_25" / "sweep"
+    text = (folder / "summary.json").read_text()
+    assert "NaN" not in text and "Infinity" not in text and json.loads(text) == out
+    assert set(sweep_stage.diverged_row(1.3)) <= set(out)  # the same names as a finite row (rows[0] makes the columns)
+    assert np.load(folder / "sweep.npz")["diverged"].tolist() == [False, True]
+    assert (folder / "sweep.png").stat().st_size > 0
+

@@ -16,6 +16,7 @@ from dynamics.model import modes, reduce, state_matrix
 from dynamics.simulate import simulate, sweep
 from dynamics.stability import floquet_max
 from dynamics.synthetic import SPEED, fit, pair
+from geometry.errors import InputError
 
 RPM = math.pi / 30
 #: A +-36 % stiffness variation, light damping: the first parametric tongue near 54000 rpm.
@@ -96,3 +97,25 @@ def test_contact_loss_is_counted_per_period() -> None:
     assert m["contact_loss"] and m["contact_loss_periods"] > 0
     calm = _steady(system, simulate(system, SPEED, 200, impact=False))
     assert not calm["contact_loss"] and calm["contact_loss_periods"] == 0
+
+
+#: Light damping, +-86 % stiffness variation: at 54000 rpm the largest multiplier is ~1.31 per
+#: period, so 1500 periods overflow (1.31^1500 ~ 1e178; its square in the statistics passes 1e308).
+OVERFLOW = dict(stiffness=fit(7e8, [6e8], [0.0]), support_damping_ratio=0.02, mesh_damping_ratio=0.02, impact=None)
+OVERFLOW_RPM = [4000.0, 20000.0, 54000.0]
+
+
+def test_sweep_marks_a_diverged_speed_and_keeps_the_others() -> None:
+    """A speed whose integration overflows is marked, not an error; the other speeds are as run alone."""
+    system = reduce(pair(**OVERFLOW))
+    sw = sweep(system, np.array(OVERFLOW_RPM) * RPM, 1500, impact=False)
+    assert sw.diverged.tolist() == [False, False, True]
+    assert not np.all(np.isfinite(sw.stats[2])) and np.all(np.isfinite(sw.stats[:2]))
+    assert sw.floquet[2] > 1.2 and sw.floquet[0] < 1.0
+    kinds = [analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load, 1e-6, 1e-3,
+                             float(sw.floquet[i]), True)["periodicity"] for i in range(2)]
+    assert kinds == ["period-1", "unstable"]  # damped and stable; a finite growing response
+    alone = simulate(system, OVERFLOW_RPM[0] * RPM, 1500, impact=False)
+    assert np.allclose(sw.stats[0], alone.stats, rtol=1e-12, atol=0.0)
+    with pytest.raises(InputError, match=r"unstable \(diverged\)"):  # a single run: a one-line error
+        simulate(system, OVERFLOW_RPM[2] * RPM, 1500, impact=False)

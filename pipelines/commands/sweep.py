@@ -51,6 +51,15 @@ def speed_grid(start: float, stop: float, step: float) -> np.ndarray:
     return start + step * np.arange(n)
 
 
+def diverged_row(floquet: float) -> dict[str, Any]:
+    """The row (the names of :func:`in_units`) of a speed whose integration diverged: unstable,
+    not settled, every metric null (JSON has no infinity); floquet : its largest multiplier."""
+    metrics = ("displacement_pp_um", "displacement_rms_um", "displacement_mean_um", "poincare_spread_um", "dynamic_load_max_N",
+               "dynamic_load_mean_N", "dynamic_factor", "dynamic_load_min_N", "displacement_min_um", "contact_loss", "contact_loss_periods")
+    return {**dict.fromkeys(metrics), "periodicity": "unstable", "settled_after_periods": None, "settled": False,
+            "stability": {"floquet_max": floquet, "class": "unstable"}}
+
+
 def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     """Sweep ``[dynamics] sweep_speeds_rpm`` with ``sweep_periods`` periods per speed."""
     system = reduce(gear_pair(case, ctx))
@@ -59,24 +68,30 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     start, stop, step = dyn.sweep_speeds
     speeds = speed_grid(start, stop, step)
     sw = sweep(system, speeds, dyn.sweep_periods, num, impact=dyn.impact)
-    per_speed = [
-        analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load, dyn.settling_tolerance,
-                        dyn.periodicity_tolerance, float(sw.floquet[i]), system.pair.backlash == 0.0)
-        for i in range(speeds.size)
-    ]
-    rows = [in_units(m) for m in per_speed]
+    rows: list[dict[str, Any]] = []
+    settled_points: list[np.ndarray] = []
+    for i in range(speeds.size):
+        if sw.diverged[i]:
+            rows.append(diverged_row(float(sw.floquet[i])))
+            settled_points.append(np.empty(0))
+            continue
+        m = analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load, dyn.settling_tolerance,
+                            dyn.periodicity_tolerance, float(sw.floquet[i]), system.pair.backlash == 0.0)
+        rows.append(in_units(m))
+        settled_points.append(sw.poincare[i, m["settled_after_periods"] :, 0])
     freq, _ = modes(system)
     rpm = speeds / RPM
     resonance = resonance_speeds(system, freq) / RPM
-    settled_points = [sw.poincare[i, m["settled_after_periods"] :, 0] for i, m in enumerate(per_speed)]
     out = ctx.stage_dir(case, "sweep")
     columns = {key: [r[key] for r in rows] for key in rows[0]}
-    fig = plots.sweep_figure(rpm, settled_points, np.array(columns["dynamic_factor"]), np.array(columns["displacement_pp_um"]) * 1e-6,
-                             np.array(columns["contact_loss"]), np.array([k == "unstable" for k in columns["periodicity"]]), resonance,
-                             f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
+    unstable = np.array([k == "unstable" for k in columns["periodicity"]])
+    fig = plots.sweep_figure(rpm, settled_points, np.array(columns["dynamic_factor"], dtype=float),
+                             np.array(columns["displacement_pp_um"], dtype=float) * 1e-6, np.array(columns["contact_loss"], dtype=bool),
+                             unstable, resonance, f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
     files = [save_figure(out / "sweep.png", fig)]
     atomic_write_npz(out / "sweep.npz", {
-        "speed_rpm": rpm, "poincare": sw.poincare, "stats": sw.stats, "settled_after_periods": np.array(columns["settled_after_periods"]),
+        "speed_rpm": rpm, "poincare": sw.poincare, "stats": sw.stats, "diverged": sw.diverged,
+        "settled_after_periods": np.array([-1 if k is None else k for k in columns["settled_after_periods"]]),
         "mesh_period_s": sw.periods_s, "impact_force_N": sw.impact_force, "steps_per_period": sw.steps,
     })
     files.append("sweep.npz")
@@ -93,7 +108,8 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
         "resonance_speed_rpm": resonance,
         "impact_force_N": sw.impact_force,
         "contact_loss_speeds": int(np.count_nonzero(columns["contact_loss"])),
-        "unstable_speeds": int(sum(k == "unstable" for k in columns["periodicity"])),
+        "unstable_speeds": int(np.count_nonzero(unstable)),
+        "diverged": sw.diverged,
         "impact": bool(dyn.impact and system.pair.impact is not None),
         "model": model,
         "files": sorted(files + ["summary.json"]),
@@ -113,11 +129,12 @@ def _run(args: argparse.Namespace) -> int:
         args.overrides.append("dynamics.impact=false")
     case = common.load(args)
     def text(summary: dict) -> str:
-        df = np.array(summary["dynamic_factor"])
-        i = int(np.argmax(df))
-        return (f"{case.name}: {df.size} speeds, largest dynamic factor {df[i]:.3f} at {summary['speed_rpm'][i]:.0f} rpm; "
-                f"periodicity: {', '.join(sorted(set(summary['periodicity'])))}; "
-                f"contact lost at {summary['contact_loss_speeds']} speeds, unstable at {summary['unstable_speeds']}")
+        df = np.array(summary["dynamic_factor"], dtype=float)  # null (NaN here) where a speed diverged
+        i = int(np.nanargmax(df)) if np.any(np.isfinite(df)) else -1
+        largest = f"largest dynamic factor {df[i]:.3f} at {summary['speed_rpm'][i]:.0f} rpm" if i >= 0 else "no finite dynamic factor"
+        return (f"{case.name}: {df.size} speeds, {largest}; periodicity: {', '.join(sorted(set(summary['periodicity'])))}; "
+                f"contact lost at {summary['contact_loss_speeds']} speeds, unstable at {summary['unstable_speeds']} "
+                f"({sum(summary['diverged'])} diverged)")
 
     return common.report(args, run_stage(case, common.StageContext.from_args(args)), text)
 
