@@ -24,14 +24,14 @@ def monodromy(d: Discrete) -> np.ndarray:
     n = s.g.size
     node, mid = np.zeros_like(d.node), np.zeros_like(d.mid)
     node[0], mid[0] = d.node[0], d.mid[0]  # stiffness only: no TE, no pulse
-    scal = np.array([s.cm, 0.0, 0.0])
+    scal = np.array([s.cm, 0.0, 0.0, s.cm_back, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0])  # no backlash, no load
     zero = np.zeros(n)
     out = np.empty((2 * n, 2 * n))
     for col in range(2 * n):
         u = np.zeros(2 * n)
         u[col] = 1.0
         x, v = u[:n].copy(), u[n:].copy()
-        integrate.run(x, v, s.ks, s.cs, s.mu, s.g, zero, scal, d.grid.h, node, mid, 1, 1,
+        integrate.run(x, v, s.ks, s.cs, s.mu, s.g, s.g_back, zero, scal, d.grid.h, node, mid, 1, 1,
                       np.empty((1, 2)), np.empty((1, len(integrate.STATS))), np.empty((0, 3)))
         out[:n, col], out[n:, col] = x, v
     return out

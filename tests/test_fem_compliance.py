@@ -42,19 +42,23 @@ def small_run(pinion):
 
 
 def test_solved_blocks_reach_the_hook_and_give_the_matrix(small_run) -> None:
-    """The hook sees every unit load once, and its displacements are the ones measured."""
-    columns = np.concatenate([b.columns for b in SOLVED])
-    assert np.array_equal(np.sort(columns), np.arange(small_run.compliance.matrix.shape[1]))
-    b = SOLVED[0]
-    assert b.displacement.shape == (b.basis.N, len(b.columns)) and np.all(b.displacement[b.fixed] == 0.0)
-    offsets, measures = fc.flank_measures(b.gear, SMALL, b.basis, b.body, b.grid)
-    k = list(offsets).index(1)
-    measured = measures[k].T @ b.displacement  # tooth +1 has no near field subtracted
-    np.testing.assert_allclose(measured, small_run.compliance.matrix[k][:, b.columns], rtol=1e-12, atol=0)
+    """The hook sees every unit load of each flank once, and its displacements are the ones measured."""
+    for side, result in (("drive", small_run.compliance), ("coast", small_run.coast)):
+        blocks = [b for b in SOLVED if b.flank == side]
+        columns = np.concatenate([b.columns for b in blocks])
+        assert np.array_equal(np.sort(columns), np.arange(result.matrix.shape[1]))
+        b = blocks[-1]
+        assert b.grid is small_run.grids[side]
+        assert b.displacement.shape == (b.basis.N, len(b.columns)) and np.all(b.displacement[b.fixed] == 0.0)
+        offsets, measures = fc.flank_measures(b.gear, SMALL, b.basis, b.body, b.grid, side)
+        k = list(offsets).index(1)
+        measured = measures[k].T @ b.displacement  # tooth +1 has no near field subtracted
+        np.testing.assert_allclose(measured, result.matrix[k][:, b.columns], rtol=1e-12, atol=0)
 
 
 def test_ring_mesh_groups(pinion, tmp_path: Path) -> None:
-    body, grid = ring_mesh(pinion, SMALL)
+    body, grids = ring_mesh(pinion, SMALL)
+    assert set(grids) == {"drive", "coast"}
     names = set(body.mesh.boundaries)
     for k in range(-2, 3):
         assert {f"drive_flank_{k}", f"coast_flank_{k}"} <= names
@@ -114,7 +118,7 @@ def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
     settings = FemSettings(**{**SMALL.__dict__, "refinement": 0.8})
     fine = compliance(pinion, settings, E, NU)
     assert fine.dofs > 1.3 * small_run.dofs
-    near = [fc._near_field(pinion, ring_mesh(pinion, s)[1], E, NU) for s in (SMALL, settings)]
+    near = [fc._near_field(pinion, ring_mesh(pinion, s)[1]["drive"], E, NU) for s in (SMALL, settings)]
     np.testing.assert_array_equal(near[0], near[1])
     k0 = list(fine.compliance.offsets).index(0)
     raw = [r.compliance.matrix[k0] + n for r, n in zip((small_run, fine), near)]

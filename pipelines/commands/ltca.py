@@ -16,6 +16,8 @@ from typing import Any
 import numpy as np
 
 from ltca.analysis import LTCAModel, analyse
+from geometry import PairGeometry, build_pair
+from ltca.flanks import loaded_view
 from ltca.fourier import PeriodicFit, fit_periodic
 from ltca.modifications import Modifications, Relief
 from ltca.plane import normal_force, plane_of_action
@@ -25,6 +27,7 @@ from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
+from pipelines.specs import pair_spec
 
 #: [ltca] keys that do not change an LTCA (only the fit or which LTCAs are run).
 _FIT_KEYS = ("positions", "dense_positions", "harmonics")
@@ -46,19 +49,29 @@ def modifications(case: Case) -> Modifications:
     )
 
 
-def compliances(case: Case, ctx: common.StageContext) -> tuple[Any, Any]:
-    """(pinion, gear) FE compliance of ``case`` from the fem stage (cached there)."""
+def compliances(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[Any, Any]:
+    """(pinion, gear) FE compliance of ``case``'s ``flank`` from the fem stage (cached there)."""
     from pipelines.commands import fem
 
-    return fem.result(case, ctx)
+    return fem.result(case, ctx, flank)
+
+
+def loaded_pair(case: Case) -> PairGeometry:
+    """The pair as the loaded flank sees it: the pair itself for the drive flank, the
+    mirrored pair (drive and coast data swapped, :mod:`ltca.flanks`) for the coast flank."""
+    spec = pair_spec(case)
+    return geometry_stage.result(case) if case.operating.loaded_flank == "drive" else build_pair(spec.mirrored())
 
 
 def model(case: Case, ctx: common.StageContext) -> LTCAModel:
-    """The LTCA model of ``case``: geometry, FE compliances, modifications, load."""
+    """The LTCA model of ``case`` on its loaded flank: geometry, FE compliances,
+    modifications, load (the coast flank through the mirrored view of :mod:`ltca.flanks`)."""
+    flank = case.operating.loaded_flank
     mods = modifications(case)  # bad [ltca] input fails before any FE work
-    pair = geometry_stage.result(case, ctx)
+    geometry_stage.result(case, ctx)  # the pair as designed must pass its checks
+    pinion, gear = compliances(case, ctx, flank)
+    pair, pinion, gear, mods = loaded_view(flank, pair_spec(case), pinion, gear, mods)
     plane = plane_of_action(pair)
-    pinion, gear = compliances(case, ctx)
     return LTCAModel(
         plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
         normal_force(case.operating.pinion_torque, plane.pinion_base_radius, plane.base_helix_angle), case.ltca.axial_points,
@@ -92,6 +105,7 @@ def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
     return {
         "upstream": case.fingerprint("pair", "rack", "material", "bodies", "geometry", "fem"),
         "torque_Nm": case.raw["operating"]["pinion_torque_Nm"],
+        "loaded_flank": case.raw["operating"]["loaded_flank"],
         "ltca": ltca_keys,
         "positions": positions,
     }
