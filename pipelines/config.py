@@ -29,6 +29,7 @@ UNITS: dict[str, float] = {
     "deg": math.pi / 180.0,
     "rad": 1.0,
     "GPa": 1e9,
+    "MPa": 1e6,
     "Pa": 1.0,
     "rpm": 2.0 * math.pi / 60.0,
     "Nm": 1.0,

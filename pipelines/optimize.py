@@ -2,8 +2,9 @@
 
 A design is the values of the [optimize] variables ([ltca] keys, SI) and a relief shape.
 Its objectives compose the stages after the FE: the LTCA on the case's cached FE compliance
-(``ltca.analysis``), the meshing-in impact through the impact stage (``commands.impact.from_ltca``)
-and the dynamics through the dynamics stage's model (``commands.dynamics.gear_pair``).
+(``ltca.analysis``), the meshing-in impact through the impact stage (``commands.impact.from_ltca``),
+the root stress through the strength stage (``commands.strength.from_ltca``) and the dynamics
+through the dynamics stage's model (``commands.dynamics.gear_pair``).
 
 Search: a coarse grid over the unit cube of the bounds seeds Nelder-Mead (scipy, with
 bounds). Nelder-Mead needs no derivatives, copes with the kinks of a peak-to-peak of
@@ -36,6 +37,7 @@ from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import impact as impact_stage
 from pipelines.commands import ltca as ltca_stage
+from pipelines.commands import strength as strength_stage
 from pipelines.config import UNITS, Case
 from pipelines.sections.optimize import CONSTRAINTS, OBJECTIVES, OptimizeSpec
 
@@ -259,8 +261,14 @@ def _tolerance_te_pp(ev: Evaluator, mods: Modifications) -> float:
     return worst
 
 
-#: Objective and constraint name -> its value (SI) for a design's flank deviations. The
-#: strength stage adds "root_stress" here (and to sections.optimize.OBJECTIVES) when it exists.
+def _root_stress(ev: Evaluator, mods: Modifications) -> float:
+    """Larger drive-fillet maximum tensile stress (Pa) of pinion and gear: the strength stage on
+    this design's LTCA at the design torque (the cached FE stress influence, no FE run)."""
+    s = strength_stage.from_ltca(ev.case, ev.ctx, ev.ltca(mods)[1])
+    return max(float(s.root[body][0].extreme) for body in s.root)
+
+
+#: Objective and constraint name -> its value (SI) for a design's flank deviations.
 MEASURES: dict[str, Callable[[Evaluator, Modifications], float]] = {
     "te_pp": lambda ev, m: ev.te_pp(m),
     "te_pp_worst": lambda ev, m: max(ev.te_pp(m, t) for t in ev.spec.torques),
@@ -270,6 +278,8 @@ MEASURES: dict[str, Callable[[Evaluator, Modifications], float]] = {
     "dynamic_load": _dynamic_load,
     "te_pp_at_min_torque_um": lambda ev, m: ev.te_pp(m, min(ev.spec.torques)),
     "tolerance_te_pp_um": _tolerance_te_pp,
+    "root_stress": _root_stress,
+    "root_stress_MPa": _root_stress,
 }
 
 
@@ -280,7 +290,7 @@ def unit_of(name: str) -> str:
 
 def in_units(values: dict[str, float]) -> dict[str, float]:
     """SI objective values in their reporting units (um, N, MPa)."""
-    return {n: v / (1e6 if unit_of(n) == "MPa" else UNITS[unit_of(n)]) for n, v in values.items()}
+    return {n: v / UNITS[unit_of(n)] for n, v in values.items()}
 
 
 class Scalar:

@@ -327,3 +327,31 @@ def test_an_optimized_design_without_impact_runs_the_impact_command(synthetic_fe
     assert main(argv) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["impact_force_N"] == 0.0 and out["crossover_speed_rpm"] is None
+
+
+#: A small FE model (as tests/test_strength.py): coarse mesh, 6 x 4 grid, 5 teeth on the ring, 10 mm face.
+SMALL_FE = ["fem.refinement=0.5", "fem.profile_points=6", "fem.axial_points=4", "fem.max_offset=1",
+            "fem.teeth_each_side=2", "pair.face_width_mm=10"]
+
+
+def test_root_stress_is_the_strength_stage_and_a_tip_relief_changes_it(tmp_path: Path) -> None:
+    """The root-stress objective of the case's own design equals the strength stage's larger
+    drive-fillet maximum (its cached FE stress influence and LTCA); a pinion tip relief moves it;
+    the [optimize] objective and constraint read in MPa."""
+    from pipelines.commands import strength as strength_stage
+
+    path = _case_file(tmp_path, extra="constraints = { root_stress_MPa = 900.0 }")
+    path.write_text(path.read_text(encoding="utf-8").replace("te_pp = 1.0, impact_force = 1.0", "root_stress = 1.0"), encoding="utf-8")
+    case = load_case(path, SMALL_FE)
+    assert case.optimize.weights == {"root_stress": 1.0} and case.optimize.constraints == {"root_stress_MPa": pytest.approx(9e8)}
+    ctx = common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    ltca_stage.fetch(case, ctx)  # the FE (with its stress influence) and the LTCA, computed once
+    s = strength_stage.result(case, ctx)
+    stage = max(s.root[body][0].extreme for body in ("pinion", "gear"))
+    ev = opt.Evaluator(case, ctx, case.optimize)
+    before = ev.measure(ev.before())
+    assert before["root_stress"] == pytest.approx(stage, rel=1e-9) and before["root_stress_MPa"] == before["root_stress"]
+    assert stage > 0.0
+    relieved = opt.MEASURES["root_stress"](ev, ev.modifications(opt.Design((0.0, 20e-6), "linear")))
+    assert relieved > 0.0 and relieved != pytest.approx(stage, rel=1e-3)
+    print(f"root stress {stage / 1e6:.2f} MPa -> {relieved / 1e6:.2f} MPa with a 20 um pinion tip relief")

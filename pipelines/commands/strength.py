@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from ltca.plane import plane_of_action
+from ltca.result import LTCAResult
 from ltca.rootstress import FilletHistory
 from ltca.strength import BODIES, Strength, check_flank, strength
 from pipelines.commands import common
@@ -31,10 +32,16 @@ MPA, MM = 1e-6, 1e3
 
 def result(case: Case, ctx: common.StageContext, flank: str = "drive") -> Strength:
     """Root stress, contact stress and ISO values of ``case`` for loads on ``flank``; raises InputError."""
+    return from_ltca(case, ctx, ltca_stage.result(case, ctx), flank)
+
+
+def from_ltca(case: Case, ctx: common.StageContext, res: LTCAResult, flank: str = "drive") -> Strength:
+    """The strength of ``case`` with the contact loads of an LTCA result ``res`` (the stage's
+    own, or a modified design's at the case torque: ``asymgear optimize``), from the cached
+    FE records (compliance grids and fillet stress influence; no FE run when cached)."""
     pair = geometry_stage.result(case, ctx)
     grids = dict(zip(BODIES, fem_stage.result(case, ctx)))
     influences = dict(zip(BODIES, fem_stage.stress_result(case, ctx)))
-    res = ltca_stage.result(case, ctx)
     m = case.material
     return strength(pair, plane_of_action(pair), grids, influences, res, case.operating.pinion_torque,
                     m.youngs_modulus, m.poisson_ratio, flank)

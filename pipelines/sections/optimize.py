@@ -14,6 +14,7 @@ A section of nested tables, checked here into an :class:`OptimizeSpec` (SI)::
 
     [optimize.constraints]
     te_pp_at_min_torque_um = 2.0                        # TE p-p at min(torques_Nm) <= limit
+    root_stress_MPa = 400.0                             # drive-fillet max tensile stress <= limit
 
 Checks that need the geometry (a relief longer than the active profile) are made by the
 optimize command before any LTCA.
@@ -38,8 +39,8 @@ VARIABLES: dict[str, str] = {
 #: The categorical variable, handled by enumeration.
 CATEGORICAL = "relief_shape"
 
-#: Objective name -> (unit of its reported value, meaning). The root stress joins when the
-#: strength stage exists (pipelines.optimize.MEASURES holds the functions, same names).
+#: Objective name -> (unit of its reported value, meaning); pipelines.optimize.MEASURES
+#: holds the functions, same names.
 OBJECTIVES: dict[str, tuple[str, str]] = {
     "te_pp": ("um", "loaded TE peak-to-peak at the design torque"),
     "te_pp_worst": ("um", "largest loaded TE peak-to-peak over torques_Nm"),
@@ -47,12 +48,14 @@ OBJECTIVES: dict[str, tuple[str, str]] = {
     "impact_force": ("N", "meshing-in impact force F_s at the design torque and case speed"),
     "peak_pressure": ("MPa", "largest Hertz pressure over all LTCA points (edge pieces included)"),
     "dynamic_load": ("N", "largest dynamic mesh load over speeds_rpm (with impact)"),
+    "root_stress": ("MPa", "larger of the pinion and gear drive-fillet maximum tensile stress (FE stress influence)"),
 }
 
 #: Constraint name -> (unit, meaning); each is value <= limit.
 CONSTRAINTS: dict[str, tuple[str, str]] = {
     "te_pp_at_min_torque_um": ("um", "loaded TE peak-to-peak at the smallest of torques_Nm"),
     "tolerance_te_pp_um": ("um", "loaded TE p-p at the design torque with any relief amount moved by +-tolerance_um"),
+    "root_stress_MPa": ("MPa", "the root_stress objective's value at the design torque"),
 }
 
 _SCALARS = {
