@@ -13,7 +13,7 @@ import pytest
 from ltca.iso6336 import method_b
 from ltca.plane import plane_of_action
 from ltca.result import StiffnessFit
-from ltca.synthetic import exponential_compliance
+from ltca.synthetic import pair_compliances
 from pipelines import cache, cli
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
@@ -30,14 +30,13 @@ EXTENDED = {"enabled", "entry_advance_mm", "exit_extension_mm", "edge_force_shar
 
 @pytest.fixture()
 def synthetic_fem(monkeypatch: pytest.MonkeyPatch) -> None:
-    def fake(case, ctx):
-        plane = plane_of_action(geometry_stage.result(case))
-        b = plane.face_width
-        rolls = [(plane.start / plane.pinion_base_radius, plane.end / plane.pinion_base_radius),
-                 (float(plane.gear_roll(plane.end)), float(plane.gear_roll(plane.start)))]
-        return tuple(exponential_compliance(np.linspace(lo, hi, 7), b, 16, 2.8e10, 2e-3, 2.0, 0.2) for lo, hi in rolls)
+    monkeypatch.setattr(ltca_stage, "compliances", synthetic_compliances)
 
-    monkeypatch.setattr(ltca_stage, "compliances", fake)
+
+def synthetic_compliances(case, ctx, flank="drive"):
+    """Synthetic FE of the paper's symmetric pair, softer towards z = +b/2 (so the mirror of
+    the coast view matters): the coast flank's is the drive flank's seen in the mirror."""
+    return pair_compliances(plane_of_action(geometry_stage.result(case)), flank, 7, 16, tilt=0.3)
 
 
 def _json(capsys: pytest.CaptureFixture, argv: list[str]) -> dict:

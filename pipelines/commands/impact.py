@@ -21,7 +21,6 @@ from ltca.impact import ImpactResult
 from ltca.result import LTCAResult
 from pipelines import cache
 from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_json, atomic_write_npz
@@ -39,8 +38,9 @@ def cache_inputs(case: Case) -> dict[str, Any]:
 
 
 def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, float]]:
-    """(I1, I2) kg m^2 of the gear solids ("solid") and of the paper's Eq. 4 disks ("disk")."""
-    pair = geometry_stage.result(case, ctx)
+    """(I1, I2) kg m^2 of the gear solids ("solid") and of the paper's Eq. 4 disks ("disk",
+    on the loaded flank's base radius)."""
+    pair = ltca_stage.loaded_pair(case)
     return {
         "solid": (pair.pinion.polar_inertia, pair.gear.polar_inertia),
         "disk": (pair.pinion.polar_inertia_disk, pair.gear.polar_inertia_disk),
@@ -49,8 +49,9 @@ def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, flo
 
 def from_ltca(case: Case, ctx: common.StageContext, model: LTCAModel, res: LTCAResult) -> ImpactResult:
     """The impact of ``case`` with its flanks and load given by an LTCA ``model`` and its
-    result ``res`` (the stage's own, or a modified design's: ``asymgear optimize``)."""
-    pair = geometry_stage.result(case, ctx)
+    result ``res`` (the stage's own, or a modified design's: ``asymgear optimize``); the coast
+    flank through the mirrored view (:mod:`ltca.flanks`)."""
+    pair = ltca_stage.loaded_pair(case)
     chosen = inertias(case, ctx)[case.impact.inertia]
     return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, pulse_model(case))
 
@@ -102,12 +103,13 @@ def _numbers(r: ImpactResult) -> dict[str, Any]:
 
 def summary(case: Case, ctx: common.StageContext, r: ImpactResult, source: str) -> dict[str, Any]:
     """The JSON of the command: the issue's keys, then the details, both inertias side by side."""
-    pair = geometry_stage.result(case, ctx)
+    pair = ltca_stage.loaded_pair(case)
     radii, beta_b = (pair.pinion.base_radius_drive, pair.gear.base_radius_drive), pair.pinion.base_helix_angle_drive
     beside = {name: {"inertia_kg_m2": list(inertia), **_numbers(impact.with_inertia(r, inertia, radii, beta_b))}
               for name, inertia in inertias(case, ctx).items()}
     return {
         "source": source,
+        "loaded_flank": case.operating.loaded_flank,
         "model": r.model,
         "impact_velocity_m_per_s": r.impact_velocity,
         **_numbers(r),

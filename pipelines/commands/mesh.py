@@ -47,7 +47,7 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
     summary: dict[str, Any] = {}
     for name in GEARS:
         t0 = time.perf_counter()
-        body, grid = ring_mesh(getattr(pair, name), settings(case))
+        body, _ = ring_mesh(getattr(pair, name), settings(case))
         mesh_s = time.perf_counter() - t0
         m = body.to_meshio()
         files = []
