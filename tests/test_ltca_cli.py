@@ -109,13 +109,13 @@ def test_ltca_and_stiffness_commands(tmp_path: Path, capsys: pytest.CaptureFixtu
 
 
 def test_bad_key_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
-    code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--set", "ltca.relief_shape=round"])
+    code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--cache", str(tmp_path / "c.sqlite"), "--set", "ltca.relief_shape=round"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "ltca.relief_shape" in err[0]
-    code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--set", "ltca.pinion_tip_relief_um=5"])
+    code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--cache", str(tmp_path / "c.sqlite"), "--set", "ltca.pinion_tip_relief_um=5"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "pinion_tip_relief_length_mm" in err[0]
     for bad in ("ltca.tip_edge_radius_mm=0", "ltca.extended_contact=1"):
-        code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--set", bad])
+        code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--cache", str(tmp_path / "c.sqlite"), "--set", bad])
         err = capsys.readouterr().err.strip().splitlines()
         assert code == 2 and len(err) == 1 and bad.split("=")[0] in err[0]
