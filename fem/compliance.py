@@ -448,8 +448,10 @@ def compliance(
     offsets = measures["drive"][0]
     centre = int(np.flatnonzero(offsets == 0)[0])
     # one block of right-hand sides: the drive loads, then the coast loads
-    loads = sp.hstack([measures[side][1][centre] for side in FLANKS]).tocsc()
-    sides = np.repeat(np.arange(len(FLANKS)), [measures[side][1][centre].shape[1] for side in FLANKS])
+    own_loads = {side: measures[side][1][centre] for side in FLANKS}
+    n_points = {side: own_loads[side].shape[1] for side in FLANKS}
+    loads = sp.hstack([own_loads[side] for side in FLANKS]).tocsc()
+    sides = np.repeat(np.arange(len(FLANKS)), [n_points[side] for side in FLANKS])
     first = np.searchsorted(sides, np.arange(len(FLANKS)))  # first column of each flank
     t2 = time.perf_counter()
     recovery = fillet_recovery(basis, body, gear.teeth, gear.twist_rate, settings.max_offset,
@@ -458,7 +460,6 @@ def compliance(
     factor = FixedFactor(k, fixed, basis.doflocs[:, ::3].T, settings.solver)
     del k  # only the factor is held while solving
     t3 = time.perf_counter()
-    n_points = {side: measures[side][1][centre].shape[1] for side in FLANKS}
     matrix = {side: np.empty((len(offsets), n, n)) for side, n in n_points.items()}
     stress = np.empty((len(recovery.points.nodes), 3, n_points["drive"]))
     products_s = 0.0
