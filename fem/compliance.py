@@ -61,6 +61,13 @@ SIZES_IN_MODULE = {
     "loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "fillet": 0.3, "stress_fillet": 0.15,
     "body": 3.0,
 }
+#: Growth of the section's element size per unit distance from its boundary at refinement 1
+#: (divided by the refinement; :func:`fem.mesh.quad_section`): the body, the rim and the
+#: teeth coarsen away from the fine curves instead of keeping their size ("other"), more
+#: slowly within GRADING_REACH_IN_MODULE of tooth 0's involutes (the loaded tooth) and of
+#: the stress fillets (where the root stress is recovered).
+GRADING = {"other": 0.75, "loaded_flank": 0.25, "stress_fillet": 0.2}
+GRADING_REACH_IN_MODULE = 1.0
 #: Body element size at refinement 1 is at least this fraction of the body depth r_f - r_i.
 BODY_SIZE_IN_DEPTH = 0.3
 #: Axial element length at refinement 1, in normal modules (layers are whole per tile).
@@ -273,8 +280,9 @@ def ring_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, dict
     sizes = RingSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
     depth = gear.root_radius - gear.inner_radius
     sizes = replace(sizes, body=max(sizes.body, BODY_SIZE_IN_DEPTH * depth / settings.refinement))
+    grading = {k: v / settings.refinement for k, v in GRADING.items()} | {"reach": GRADING_REACH_IN_MODULE * h}
     outline = ring_outline(
-        gear, gear.profile(*PROFILE_POINTS), grids, settings.teeth_each_side, settings.max_offset, sizes
+        gear, gear.profile(*PROFILE_POINTS), grids, settings.teeth_each_side, settings.max_offset, sizes, grading
     )
     body = mesh_solid(outline, gear.face_width, gear.twist_rate * gear.face_width,
                       layer_levels(grid, AXIAL_SIZE_IN_MODULE * h), settings.element)  # type: ignore[arg-type]

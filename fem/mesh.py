@@ -54,6 +54,10 @@ class Outline:
     sizes : target element size per curve, m: one number, or (start, end) for a curve graded
         geometrically from its first to its last point; interpolated into the section
     holes : closed outlines of holes inside this one
+    grading : per curve (near rate, reach m, far rate): the section's element size grows
+        by the near rate per unit distance from that curve up to the reach, by the far rate
+        beyond (:func:`quad_section`, hex meshes); None: gmsh extends the boundary sizes into
+        the section (then also for the holes)
     """
 
     curves: tuple[np.ndarray, ...]
@@ -61,11 +65,15 @@ class Outline:
     groups: tuple[str, ...]
     sizes: tuple[float | tuple[float, float], ...]
     holes: tuple["Outline", ...] = ()
+    grading: tuple[tuple[float, float, float], ...] | None = None
 
     def __post_init__(self) -> None:
         n = len(self.curves)
         if not (len(self.kinds) == len(self.groups) == len(self.sizes) == n) or n < 3:
             raise ValueError("outline: curves, kinds, groups and sizes must have the same length >= 3")
+        if self.grading is not None and (len(self.grading) != n or any(
+                g1 <= 0.0 or reach < 0.0 or g2 <= 0.0 for g1, reach, g2 in self.grading)):
+            raise ValueError("outline: grading needs (positive rate, reach >= 0, positive rate) per curve")
         for a, b in zip(self.curves, self.curves[1:] + self.curves[:1]):
             if not np.allclose(a[-1], b[0], rtol=0.0, atol=1e-9):
                 raise ValueError("outline: curves are not connected end to start")
@@ -210,6 +218,39 @@ def _set_size_options() -> None:
     opt("Mesh.MeshSizeFromCurvature", 0)
 
 
+def _graded_size_field(rates: dict[int, tuple[float, float, float]]) -> None:
+    """Size the section's interior from its meshed boundary: the size at x is the smallest
+    over the boundary nodes p_i of s_i + g1 min(d, R) + g2 max(d - R, 0), d = |x - p_i|, s_i
+    the longer boundary segment at p_i and (g1, R, g2) the grading of its curve (``rates``:
+    curve tag -> grading; a node on two curves takes the first), so elements grow by g1 per
+    unit distance near a curve and by g2 beyond R. Replaces gmsh's extension of the boundary
+    sizes, which keeps the size of the finest curve (the tile-split flanks) far into the
+    section."""
+    coords, index = _gmsh_nodes()
+    size, grading = np.zeros(len(coords)), np.full((len(coords), 3), np.nan)
+    for tag, g in rates.items():
+        seg = index[gmsh.model.mesh.getElementsByType(1, tag)[1].astype(np.int64)].reshape(-1, 2)
+        length = np.linalg.norm(coords[seg[:, 0], :2] - coords[seg[:, 1], :2], axis=1)
+        for end in (0, 1):
+            np.maximum.at(size, seg[:, end], length)
+        new = np.unique(seg)
+        new = new[np.isnan(grading[new, 0])]
+        grading[new] = g
+    used = np.flatnonzero(np.isfinite(grading[:, 0]))
+    p, s = coords[used, :2], size[used]
+    g1, reach, g2 = grading[used].T
+
+    def field(dim: int, tag: int, x: float, y: float, z: float, lc: float) -> float:
+        d = np.hypot(p[:, 0] - x, p[:, 1] - y)
+        near = np.minimum(d, reach)
+        return float(np.min(s + g1 * near + g2 * (d - near)))
+
+    opt = gmsh.option.setNumber
+    opt("Mesh.MeshSizeExtendFromBoundary", 0)
+    opt("Mesh.MeshSizeFromPoints", 0)
+    gmsh.model.mesh.setSizeCallback(field)
+
+
 def _gmsh_nodes() -> tuple[np.ndarray, np.ndarray]:
     """Coordinates (n, 3) m of the current gmsh model and the map node tag -> row."""
     node_tags, coords, _ = gmsh.model.mesh.getNodes()
@@ -232,6 +273,8 @@ def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np
     gmsh meshes at twice the target size (frontal-Delaunay for quads, blossom recombination)
     and splits every element into quadrilaterals (``Mesh.SubdivisionAlgorithm = 1``), which
     leaves no triangle whatever the boundary; every curve gets ``2 ceil(L / 2h)`` segments.
+    With ``outline.grading`` the interior is sized from the meshed boundary by
+    :func:`_graded_size_field`, else by gmsh's extension of the boundary sizes.
 
     returns : points (n, 2) m, quads (m, 4) int (counter-clockwise), and per physical group
         its boundary edges (k, 2) int
@@ -241,6 +284,12 @@ def quad_section(outline: Outline) -> tuple[np.ndarray, np.ndarray, dict[str, np
         surface = gmsh.model.geo.addPlaneSurface(loops)
         gmsh.model.geo.synchronize()
         _set_size_options()
+        if outline.grading is not None:
+            gmsh.model.mesh.generate(1)
+            # gmsh meshes at twice the size, so the field grows twice as fast
+            rates = [(2.0 * g1, reach, 2.0 * g2)
+                     for loop in (outline, *outline.holes) for g1, reach, g2 in (loop.grading or outline.grading)]
+            _graded_size_field(dict(zip(tags, rates)))
         opt = gmsh.option.setNumber
         opt("Mesh.RecombineAll", 1)
         opt("Mesh.Algorithm", 8)

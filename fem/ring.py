@@ -162,6 +162,7 @@ def ring_outline(
     teeth_each_side: int,
     measured: int,
     sizes: RingSizes,
+    grading: dict[str, float] | None = None,
 ) -> Outline:
     """Outline of the whole body with teeth -m..m (m = ``teeth_each_side``) on its rim.
 
@@ -176,6 +177,10 @@ def ring_outline(
         split at their tile edges
     measured : teeth -measured..measured (other than 0) get the ``measured`` size on both
         involutes
+    grading : growth of the section's element size per unit distance (:class:`fem.mesh.Outline`)
+        from tooth 0's involutes (``"loaded_flank"``) and the stress fillets
+        (``"stress_fillet"``) up to the distance ``"reach"`` (m) and ``"other"`` beyond, and
+        from every other curve (``"other"``); None: gmsh extends the boundary sizes
     Physical groups: ``drive_flank_<k>`` / ``coast_flank_<k>`` (k = tooth offset),
     ``drive_fillet``, ``coast_fillet``, ``tip``, ``root`` (between teeth), ``rim`` (the root
     circle where teeth are left out), ``bore``.
@@ -193,12 +198,16 @@ def ring_outline(
     kinds: list[str] = []
     groups: list[str] = []
     csizes: list[float | tuple[float, float]] = []
+    rates: list[tuple[float, float, float]] = []
 
-    def add(points: np.ndarray, kind: str, group: str, size: float | tuple[float, float]) -> None:
+    def add(points: np.ndarray, kind: str, group: str, size: float | tuple[float, float], near: str = "other") -> None:
+        """One curve; ``near``: the key of its grading rate within the reach."""
         curves.append(points)
         kinds.append(kind)
         groups.append(group)
         csizes.append(size)
+        if grading is not None:
+            rates.append((grading[near], grading["reach"] if near != "other" else 0.0, grading["other"]))
 
     root_tail: np.ndarray | None = None  # drive-side root points of the previous tooth
     for k in range(teeth_each_side, -teeth_each_side - 1, -1):
@@ -218,20 +227,22 @@ def ring_outline(
         # concave curve has its split's centre outside the curve, and the swept hexahedra fold
         # there; finer still where the root stress is recovered
         fillet_size = sizes.stress_fillet if near else min(tooth_size, sizes.fillet)
-        add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", fillet_size)
+        add(rot(pts[np.r_[coast_root[-1], coast_fillet]]), "spline", "coast_fillet", fillet_size,
+            "stress_fillet" if near else "other")
         size = sizes.measured if abs(k) <= measured else sizes.other
         if loaded:
             for piece in _split_involute(gear, grids["coast"], float(np.hypot(*pts[coast_fillet[-1]])))[::-1]:
-                add(piece[::-1], "spline", "coast_flank_0", sizes.loaded_flank)
+                add(piece[::-1], "spline", "coast_flank_0", sizes.loaded_flank, "loaded_flank")
         else:
             add(rot(pts[np.r_[coast_fillet[-1], coast_inv]]), "spline", f"coast_flank_{k}", size)
         add(rot(np.vstack([pts[coast_inv[-1]], corner_d])), "arc", "tip", tooth_size)
         if loaded:
             for piece in _split_involute(gear, grids["drive"], float(np.hypot(*pts[drive_inv[-1]]))):
-                add(piece, "spline", "drive_flank_0", sizes.loaded_flank)
+                add(piece, "spline", "drive_flank_0", sizes.loaded_flank, "loaded_flank")
         else:
             add(rot(np.vstack([corner_d, pts[drive_inv]])), "spline", f"drive_flank_{k}", size)
-        add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", fillet_size)
+        add(rot(pts[np.r_[drive_inv[-1], drive_fillet]]), "spline", "drive_fillet", fillet_size,
+            "stress_fillet" if near else "other")
         root_tail = rot(pts[np.r_[drive_fillet[-1], drive_root]])
     add(root_tail, "arc", "root", sizes.other)
     # the rest of the rim: the root circle, clockwise back to the first tooth, graded
@@ -251,10 +262,12 @@ def ring_outline(
     a = np.linspace(0.0, 2.0 * math.pi, 5)
     circle = ri * np.column_stack([np.cos(a), np.sin(a)])
     circle[-1] = circle[0]
+    other = None if grading is None else ((grading["other"], 0.0, grading["other"]),) * 4
     bore = Outline(
-        tuple(circle[i : i + 2] for i in range(4)), ("arc",) * 4, ("bore",) * 4, (sizes.body,) * 4
+        tuple(circle[i : i + 2] for i in range(4)), ("arc",) * 4, ("bore",) * 4, (sizes.body,) * 4, grading=other
     )
-    return Outline(tuple(curves), tuple(kinds), tuple(groups), tuple(csizes), holes=(bore,))  # type: ignore[arg-type]
+    return Outline(tuple(curves), tuple(kinds), tuple(groups), tuple(csizes), holes=(bore,),  # type: ignore[arg-type]
+                   grading=None if grading is None else tuple(rates))
 
 
 def region(gear: GearGeometry, point: np.ndarray) -> str:
