@@ -15,7 +15,9 @@ the pitch point (drive and coast flank, mid face), K_m drive and coast (``asymge
 ``mean_N_per_m``), the refined body's fillet stress (``asymgear strength``: drive-fillet max,
 coast-fillet min), wall seconds and peak RSS; then, for each quantity, the Richardson
 extrapolation of the three finest section-only levels and of the layer-only levels (observed
-order bounded to [1, 4]) and the default's distance to it.
+order bounded to [1, 4]; order 2 assumed where a direction has two levels), the default's
+distance to it, the levels refined both ways against the sum of the one-way changes, and the
+default against both extrapolated corrections added.
 """
 
 from __future__ import annotations
@@ -119,7 +121,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case", default=str(CASE))
     ap.add_argument("--body", choices=("pinion", "gear", "both"), default="pinion", help="the body refined")
-    ap.add_argument("--levels", default="1:1,1.25:1,1.5:1,1:2,1:3,1.5:2",
+    ap.add_argument("--levels", default="1:1,1.25:1,1.5:1,1:2,1.5:2",
                     help="section:layer refinement pairs (default %(default)s)")
     args = ap.parse_args()
     case = Path(args.case).resolve()
@@ -136,21 +138,42 @@ def main() -> int:
             print(f"{f'{s:g}:{layers:g}':>8} {r['dofs']:>8d} " + " ".join(f"{r[q]:13.6g}" for q, _ in QUANTITIES)
                   + f" {r['wall_s']:7.0f} {r['peak_rss_MB']:7.0f}", flush=True)
     base = results.get((1.0, 1.0))
-    for label, series in (("section only", sorted(k for k in results if k[1] == 1.0)),
-                          ("layers only", sorted(k for k in results if k[0] == 1.0))):
-        if len(series) < 3 or base is None:
+    if base is None:
+        return 0
+    corrections: dict[str, dict[str, float]] = {}
+    for label, axis in (("section only", 0), ("layers only", 1)):
+        series = sorted(k for k in results if k[1 - axis] == 1.0)
+        if len(series) < 2:
             continue
-        series = series[-3:]
-        print(f"\n{label}: Richardson from {', '.join(f'{s:g}:{lay:g}' for s, lay in series)}")
-        steps = [1.0 / (k[0] if label == "section only" else k[1]) for k in series]
+        series = series[-3:] if len(series) >= 3 else series
+        steps = [1.0 / k[axis] for k in series]
+        how = "observed order" if len(series) == 3 else "order 2 assumed (two levels)"
+        print(f"\n{label}: Richardson from {', '.join(f'{s:g}:{lay:g}' for s, lay in series)} ({how})")
+        corrections[label] = {}
         for q, name in QUANTITIES:
-            ext, order = richardson(steps, [results[k][q] for k in series])
+            values = [results[k][q] for k in series]
+            if len(series) == 3:
+                ext, order = richardson(steps, values)
+            else:
+                order = 2.0
+                ext = values[1] + (values[1] - values[0]) / ((steps[0] / steps[1]) ** order - 1.0)
+            corrections[label][q] = ext - base[q]
             print(f"  {name:<28} extrapolated {ext:.6g} (order {order:.2f}); default {base[q] / ext - 1.0:+.3%}")
-    both = [k for k in results if k[0] > 1.0 and k[1] > 1.0]
-    if base is not None:
-        for k in both:
-            print(f"\nboth at once {k[0]:g}:{k[1]:g} vs default: "
-                  + ", ".join(f"{name} {results[k][q] / base[q] - 1.0:+.3%}" for q, name in QUANTITIES))
+    for k in (k for k in results if k[0] > 1.0 and k[1] > 1.0):
+        print(f"\nboth at once {k[0]:g}:{k[1]:g} against the default and against the default plus the section "
+              "and the layer changes at that level (additivity):")
+        for q, name in QUANTITIES:
+            parts = [results.get((k[0], 1.0)), results.get((1.0, k[1]))]
+            line = f"  {name:<28} {results[k][q]:.6g} ({results[k][q] / base[q] - 1.0:+.3%} vs default)"
+            if all(parts):
+                added = parts[0][q] + parts[1][q] - base[q]
+                line += f"; sum of the two {added:.6g} ({results[k][q] / added - 1.0:+.3%})"
+            print(line)
+    if len(corrections) == 2:
+        print("\nextrapolated both ways (default + both extrapolated corrections):")
+        for q, name in QUANTITIES:
+            ext = base[q] + sum(c[q] for c in corrections.values())
+            print(f"  {name:<28} {ext:.6g}; default {base[q] / ext - 1.0:+.3%}")
     print(f"load average at end {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
     return 0
 

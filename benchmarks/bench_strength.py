@@ -7,9 +7,10 @@
 
 Figures:
 - FE stage of the paper pinion with the stress influence (fillets of teeth -1..1 at
-  0.15 m_n, Gauss-point recovery) beside the baseline in the same run (fillets at the
-  loaded-tooth size 0.3 m_n, stress time left out): DOFs, wall seconds, ratio (goal <= 1.2);
-  peak RSS of the process;
+  0.15 m_n and the section's slower size growth near them, Gauss-point recovery) beside
+  the baseline in the same run (fillets at the ``fillet`` size 0.3 m_n and the ordinary
+  growth, stress time left out): DOFs, wall seconds, ratio (goal <= 1.2); peak RSS of the
+  process;
 - warm ``asymgear strength`` (FE and LTCA in the cache), median of 3 (goal <= 2 s);
 - convergence: max principal stress on tooth 0's drive fillet and min on its coast fillet
   under a line load across the face at the tip row and at the second row from the root, at
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import resource
 import subprocess
 import sys
@@ -49,16 +51,18 @@ SMALL = ["fem.refinement=0.5", "fem.profile_points=6", "fem.axial_points=4", "fe
          "fem.teeth_each_side=2", "pair.face_width_mm=10"]
 
 
-def _fe(gear, settings: FemSettings, fillet: float, e: float, nu: float):
-    """(FemRun, wall seconds) with the fillet element size ``fillet`` (in normal modules)."""
-    old = fc.SIZES_IN_MODULE["stress_fillet"]
+def _fe(gear, settings: FemSettings, fillet: float, e: float, nu: float, grading: float | None = None):
+    """(FemRun, wall seconds) with the stress fillets' element size ``fillet`` (in normal
+    modules) and the section's size growth near them ``grading`` (None: as shipped)."""
+    old, old_grading = fc.SIZES_IN_MODULE["stress_fillet"], fc.GRADING["stress_fillet"]
     fc.SIZES_IN_MODULE["stress_fillet"] = fillet
+    fc.GRADING["stress_fillet"] = old_grading if grading is None else grading
     try:
         t0 = time.perf_counter()
         run = compliance(gear, settings, e, nu)
         return run, time.perf_counter() - t0
     finally:
-        fc.SIZES_IN_MODULE["stress_fillet"] = old
+        fc.SIZES_IN_MODULE["stress_fillet"], fc.GRADING["stress_fillet"] = old, old_grading
 
 
 def overhead(case_path: Path, overrides: list[str]) -> None:
@@ -66,12 +70,14 @@ def overhead(case_path: Path, overrides: list[str]) -> None:
     gear = build_pair(pair_spec(case)).pinion
     s, m = case_settings(case), case.material
     new, t_new = _fe(gear, s, fc.SIZES_IN_MODULE["stress_fillet"], m.youngs_modulus, m.poisson_ratio)
-    base, t_base = _fe(gear, s, fc.SIZES_IN_MODULE["loaded_tooth"], m.youngs_modulus, m.poisson_ratio)
+    base, t_base = _fe(gear, s, fc.SIZES_IN_MODULE["fillet"], m.youngs_modulus, m.poisson_ratio, fc.GRADING["other"])
     t_base -= base.stress_s
-    print(f"FE stage, {case.name} pinion, {' '.join(overrides) or 'default mesh'} ({new.solver})")
-    print(f"{'':<34} {'DOFs':>8} {'stress s':>9} {'total s':>8}")
-    print(f"{'baseline (fillet 0.3 m_n, no stress)':<34} {base.dofs:>8d} {'-':>9} {t_base:8.1f}")
-    print(f"{'with stress (fillet 0.15 m_n)':<34} {new.dofs:>8d} {new.stress_s:9.2f} {t_new:8.1f}")
+    fine, plain = fc.SIZES_IN_MODULE["stress_fillet"], fc.SIZES_IN_MODULE["fillet"]
+    print(f"FE stage, {case.name} pinion, {' '.join(overrides) or 'default mesh'} ({new.solver}); "
+          f"load average {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
+    print(f"{'':<46} {'DOFs':>8} {'stress s':>9} {'total s':>8}")
+    print(f"{f'baseline (fillets {plain:g} m_n, no stress)':<46} {base.dofs:>8d} {'-':>9} {t_base:8.1f}")
+    print(f"{f'with stress (fillets {fine:g} m_n, slow grading)':<46} {new.dofs:>8d} {new.stress_s:9.2f} {t_new:8.1f}")
     print(f"ratio {t_new / t_base:.3f} (goal <= 1.2); fillet points {len(new.stress.tooth)}, "
           f"influence {new.stress.stress.nbytes / 1e6:.1f} MB")
     print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6:.2f} GB")
