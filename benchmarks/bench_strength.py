@@ -9,8 +9,8 @@ Figures:
 - FE stage of the paper pinion with the stress influence (fillets of teeth -1..1 at
   0.15 m_n and the section's slower size growth near them, Gauss-point recovery) beside
   the baseline in the same run (fillets at the ``fillet`` size 0.3 m_n and the ordinary
-  growth, stress time left out): DOFs, wall seconds, ratio (goal <= 1.2); peak RSS of the
-  process;
+  growth, stress time left out), alternated, the faster of two runs each: DOFs, wall
+  seconds, ratio (goal <= 1.2); peak RSS of the process;
 - warm ``asymgear strength`` (FE and LTCA in the cache), median of 3 (goal <= 2 s);
 - convergence: max principal stress on tooth 0's drive fillet and min on its coast fillet
   under a line load across the face at the tip row and at the second row from the root, at
@@ -69,8 +69,14 @@ def overhead(case_path: Path, overrides: list[str]) -> None:
     case = load_case(case_path, overrides)
     gear = build_pair(pair_spec(case)).pinion
     s, m = case_settings(case), case.material
-    new, t_new = _fe(gear, s, fc.SIZES_IN_MODULE["stress_fillet"], m.youngs_modulus, m.poisson_ratio)
-    base, t_base = _fe(gear, s, fc.SIZES_IN_MODULE["fillet"], m.youngs_modulus, m.poisson_ratio, fc.GRADING["other"])
+    # alternated, fastest of two each: the first FE run of the process also compiles the near field
+    runs: dict[str, list] = {"new": [], "base": []}
+    for _ in range(2):
+        runs["base"].append(_fe(gear, s, fc.SIZES_IN_MODULE["fillet"], m.youngs_modulus, m.poisson_ratio,
+                                fc.GRADING["other"]))
+        runs["new"].append(_fe(gear, s, fc.SIZES_IN_MODULE["stress_fillet"], m.youngs_modulus, m.poisson_ratio))
+    new, t_new = min(runs["new"], key=lambda r: r[1])
+    base, t_base = min(runs["base"], key=lambda r: r[1] - r[0].stress_s)
     t_base -= base.stress_s
     fine, plain = fc.SIZES_IN_MODULE["stress_fillet"], fc.SIZES_IN_MODULE["fillet"]
     print(f"FE stage, {case.name} pinion, {' '.join(overrides) or 'default mesh'} ({new.solver}); "
