@@ -49,7 +49,7 @@ from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
 from fem.quality import folded_elements
 from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
-from fem.static import FixedFactor
+from fem.static import FixedFactor, condense
 from fem.stress import StressInfluence, fillet_recovery
 from geometry import GearGeometry
 from geometry.errors import InputError
@@ -87,6 +87,7 @@ class FemSettings:
     max_offset : tooth offsets -max_offset..max_offset are measured
     teeth_each_side : the body carries teeth -m..m
     support : "bore" or "bore_shoulder" (see :func:`support_dofs`)
+    precision : factor precision, "double" or "single" (:mod:`fem.pardiso`)
     """
 
     refinement: float = 1.0
@@ -97,6 +98,7 @@ class FemSettings:
     max_offset: int = 2
     teeth_each_side: int = 3
     support: str = "bore"
+    precision: str = "double"
 
     def check(self, teeth: int) -> None:
         """Raise InputError for settings that cannot be meshed for a gear of ``teeth``."""
@@ -444,6 +446,10 @@ def compliance(
     basis = vector_basis(body.mesh, intorder=0)  # dof map and facet loads only
     k = stiffness(body.mesh, youngs_modulus, poisson_ratio)
     fixed = support_dofs(basis, body, settings.support)
+    t_k = time.perf_counter()
+    upper, free = condense(k, fixed, basis.doflocs[:, ::3].T)
+    del k  # only the free upper triangle is held while factorizing, and then only the factor
+    t_condense = time.perf_counter() - t_k
     measures = {side: flank_measures(gear, settings, basis, body, grids[side], side) for side in FLANKS}
     offsets = measures["drive"][0]
     centre = int(np.flatnonzero(offsets == 0)[0])
@@ -457,8 +463,8 @@ def compliance(
     recovery = fillet_recovery(basis, body, gear.teeth, gear.twist_rate, settings.max_offset,
                                youngs_modulus, poisson_ratio)
     t_rec = time.perf_counter()
-    factor = FixedFactor(k, fixed, basis.doflocs[:, ::3].T, settings.solver)
-    del k  # only the factor is held while solving
+    factor = FixedFactor(upper, free, settings.solver, settings.precision)
+    del upper
     t3 = time.perf_counter()
     matrix = {side: np.empty((len(offsets), n, n)) for side, n in n_points.items()}
     stress = np.empty((len(recovery.points.nodes), 3, n_points["drive"]))
@@ -499,6 +505,6 @@ def compliance(
     return FemRun(
         compliance=result["drive"], coast=result["coast"], stress=recovery.influence(gear.name, stress), body=body,
         grids=grids, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]), solver=factor.solver, mesh_s=t1 - t0,
-        assemble_s=t2 - t1, factor_s=t3 - t_rec, solve_s=t4 - t3 - products_s, near_field_s=t5 - t4,
+        assemble_s=t2 - t1 - t_condense, factor_s=t3 - t_rec + t_condense, solve_s=t4 - t3 - products_s, near_field_s=t5 - t4,
         stress_s=t_rec - t2 + products_s, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),
     )

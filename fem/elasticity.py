@@ -40,11 +40,15 @@ def vector_basis(mesh: MeshHex1 | MeshTet1, intorder: int | None = None) -> Basi
     Its dof numbering is that of :func:`stiffness`. Building it evaluates all 3 x 20 shape
     functions at every quadrature point of every element (about 1 GB and 5 s on the gear
     body at the stiffness quadrature): for dof maps and facet loads alone use
-    ``intorder=0`` (one point per element).
+    ``intorder=0``, one point per element, the reference centroid (skfem's own order-0
+    rule has 8 points on a hexahedron, 8 times the memory for nothing).
     """
     kind = "hex" if isinstance(mesh, MeshHex1) else "tet"
-    element = ElementHexS2() if kind == "hex" else ElementTetP2()
-    return Basis(mesh, ElementVector(element), intorder=INTORDER[kind] if intorder is None else intorder)
+    element = ElementVector(ElementHexS2() if kind == "hex" else ElementTetP2())
+    if intorder == 0:
+        centroid = np.full((3, 1), 0.5 if kind == "hex" else 0.25)
+        return Basis(mesh, element, quadrature=(centroid, np.array([1.0 if kind == "hex" else 1.0 / 6.0])))
+    return Basis(mesh, element, intorder=INTORDER[kind] if intorder is None else intorder)
 
 
 def stiffness(mesh: MeshHex1 | MeshTet1, youngs_modulus: float, poisson_ratio: float,

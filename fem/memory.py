@@ -1,10 +1,12 @@
 """Peak resident memory of this process, resettable (Linux ``/proc``; elsewhere the
-lifetime peak of ``getrusage``)."""
+lifetime peak of ``getrusage``), and returning freed heap pages to the system."""
 
 from __future__ import annotations
 
+import ctypes
 import resource
 import sys
+from ctypes.util import find_library
 from pathlib import Path
 
 _STATUS = Path("/proc/self/status")
@@ -29,3 +31,16 @@ def peak_rss_mb() -> float:
         pass
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return peak / 1024.0 / (1024.0 if sys.platform == "darwin" else 1.0)
+
+
+def release_free_heap() -> None:
+    """Give the heap's free pages back to the system (glibc ``malloc_trim``; no-op elsewhere).
+
+    Freed numpy temporaries below glibc's mmap threshold stay in the heap and count in the
+    RSS; trimming before a large allocation (the factor) keeps them out of its peak."""
+    name = find_library("c")
+    if sys.platform.startswith("linux") and name:
+        try:
+            ctypes.CDLL(name).malloc_trim(0)
+        except (OSError, AttributeError):
+            pass

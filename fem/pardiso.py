@@ -7,6 +7,16 @@ A Cholesky factorization of an SPD matrix has no perturbed pivots, so refinement
 nothing here: it is off (``iparm[7] = 0``). The matrix is passed once, zero-based
 (``iparm[34] = 1``), and never copied or hashed again.
 
+Threads: every call runs on ``threads`` OpenMP threads (MKL's thread-local setting, restored
+after the call), so the caller decides (:func:`fem.threads.fe_threads`).
+
+Precision: ``"double"`` factorizes in float64. ``"single"`` (``iparm[27] = 1``) factorizes
+and solves in float32: half the factor's memory and about two thirds of its time; the
+right-hand sides and solutions are converted at the call. Without refinement its solution
+carries the float32 factor's error (measured about 1e-4 of the largest compliance entry on
+the gear bodies, docs/fem.md); a double-precision refinement step would cost a residual
+product and one more solve, i.e. all the time saved, so it is not done.
+
 The library is the ``mkl_rt`` that the ``mkl`` wheel installs into the environment.
 """
 
@@ -16,7 +26,9 @@ import ctypes
 import glob
 import sys
 from ctypes.util import find_library
+from contextlib import contextmanager
 from functools import lru_cache
+from typing import Iterator
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,6 +44,8 @@ IPARM = {
     17: -1,  # report the factor's non-zeros in iparm[17]
     34: 1,  # zero-based ia, ja
 }
+#: Factor precisions: name -> (iparm[27], numpy dtype of the matrix, rhs and solution).
+PRECISIONS: dict[str, tuple[int, type]] = {"double": (0, np.float64), "single": (1, np.float32)}
 
 
 class PardisoError(RuntimeError):
@@ -48,6 +62,7 @@ def library() -> ctypes.CDLL:
         except OSError:
             continue
         lib.pardiso.restype = None
+        lib.MKL_Set_Num_Threads_Local.restype = ctypes.c_int
         return lib
     raise OSError("MKL (libmkl_rt) not found: pip install mkl")
 
@@ -61,44 +76,61 @@ def available() -> bool:
     return True
 
 
+@contextmanager
+def mkl_threads(lib: ctypes.CDLL, threads: int) -> Iterator[None]:
+    """MKL calls of this thread run on ``threads`` threads inside the block."""
+    previous = lib.MKL_Set_Num_Threads_Local(ctypes.c_int(max(1, threads)))
+    try:
+        yield
+    finally:
+        lib.MKL_Set_Num_Threads_Local(ctypes.c_int(previous))
+
+
 class Pardiso:
     """The Cholesky factor of an SPD matrix given by its upper triangle.
 
     upper : (n, n) CSR, upper triangle with the diagonal, sorted column indices
+    threads : OpenMP threads of every phase; precision : a key of :data:`PRECISIONS`
     Phases: :meth:`analyse` (ordering, symbolic), :meth:`factorize` (numeric),
     :meth:`solve` (any number of right-hand sides), :meth:`release`.
     """
 
-    def __init__(self, upper: sp.csr_matrix) -> None:
+    def __init__(self, upper: sp.csr_matrix, threads: int = 1, precision: str = "double") -> None:
+        if precision not in PRECISIONS:
+            raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, got {precision!r}")
         self._lib = library()
         self.n = upper.shape[0]
-        self._data = np.ascontiguousarray(upper.data, dtype=np.float64)
+        self.threads = threads
+        single, self.dtype = PRECISIONS[precision]
+        self._data = np.ascontiguousarray(upper.data, dtype=self.dtype)
         self._ia = np.ascontiguousarray(upper.indptr, dtype=np.int32)
         self._ja = np.ascontiguousarray(upper.indices, dtype=np.int32)
         self._pt = np.zeros(64, dtype=np.int64)
         self.iparm = np.zeros(64, dtype=np.int32)
         for k, v in IPARM.items():
             self.iparm[k] = v
+        self.iparm[27] = single
         self._live = False
 
     def _call(self, phase: int, rhs: np.ndarray | None = None, out: np.ndarray | None = None) -> None:
         nrhs = 1 if rhs is None else (1 if rhs.ndim == 1 else rhs.shape[1])
-        dummy = np.zeros(1)
+        dummy = np.zeros(1, dtype=self.dtype)
         b = dummy if rhs is None else rhs
         x = dummy if out is None else out
         error = ctypes.c_int32(0)
         i32 = ctypes.POINTER(ctypes.c_int32)
-        f64 = ctypes.POINTER(ctypes.c_double)
-        self._lib.pardiso(
-            self._pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)),
-            ctypes.byref(ctypes.c_int32(1)), ctypes.byref(ctypes.c_int32(1)),
-            ctypes.byref(ctypes.c_int32(MTYPE_SPD)), ctypes.byref(ctypes.c_int32(phase)),
-            ctypes.byref(ctypes.c_int32(self.n)), self._data.ctypes.data_as(f64),
-            self._ia.ctypes.data_as(i32), self._ja.ctypes.data_as(i32), None,
-            ctypes.byref(ctypes.c_int32(nrhs)), self.iparm.ctypes.data_as(i32),
-            ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(f64), x.ctypes.data_as(f64),
-            ctypes.byref(error),
-        )
+        real = ctypes.c_void_p  # float64 or float32 arrays, as iparm[27] says
+        with mkl_threads(self._lib, self.threads):
+            self._lib.pardiso(
+                self._pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)),
+                ctypes.byref(ctypes.c_int32(1)), ctypes.byref(ctypes.c_int32(1)),
+                ctypes.byref(ctypes.c_int32(MTYPE_SPD)), ctypes.byref(ctypes.c_int32(phase)),
+                ctypes.byref(ctypes.c_int32(self.n)), self._data.ctypes.data_as(real),
+                self._ia.ctypes.data_as(i32), self._ja.ctypes.data_as(i32), None,
+                ctypes.byref(ctypes.c_int32(nrhs)), self.iparm.ctypes.data_as(i32),
+                ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(real), x.ctypes.data_as(real),
+                ctypes.byref(error),
+            )
         if error.value != 0:
             raise PardisoError(f"PARDISO phase {phase} failed with error {error.value}")
 
@@ -118,10 +150,11 @@ class Pardiso:
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """K^-1 rhs for rhs (n,) or (n, m) (phase 33; column-major blocks)."""
-        b = np.asfortranarray(rhs, dtype=np.float64)
+        b = np.asfortranarray(rhs, dtype=self.dtype)
         x = np.zeros_like(b, order="F")
         self._call(33, b, x)
-        return x
+        del b
+        return x if self.dtype == np.float64 else x.astype(np.float64)
 
     def release(self) -> None:
         """Free the factor (phase -1); the object cannot solve afterwards."""

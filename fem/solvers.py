@@ -22,9 +22,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from fem.options import SOLVER_CHOICES
-from fem.pardiso import Pardiso, PardisoError, available
-
-
+from fem.pardiso import PRECISIONS, Pardiso, PardisoError, available
+from fem.threads import fe_threads
 
 
 class SingularMatrixError(RuntimeError):
@@ -53,10 +52,11 @@ def superlu(upper: sp.spmatrix) -> Factor:
     return Factor(solve=lu.solve, release=lambda: None)
 
 
-def pardiso(upper: sp.spmatrix) -> Factor:
+def pardiso(upper: sp.spmatrix, precision: str = "double") -> Factor:
     """Factorize the SPD matrix whose upper triangle is ``upper`` with MKL PARDISO
-    (:mod:`fem.pardiso`: Cholesky, METIS ordering, no iterative refinement)."""
-    solver = Pardiso(sp.csr_matrix(upper))
+    (:mod:`fem.pardiso`: Cholesky, METIS ordering, no iterative refinement) on
+    :func:`fem.threads.fe_threads` threads, in ``precision``."""
+    solver = Pardiso(sp.csr_matrix(upper), threads=fe_threads(), precision=precision)
     try:
         solver.analyse()
         solver.factorize()
@@ -71,15 +71,23 @@ def pardiso_available() -> bool:
     return available()
 
 
-def backend(name: str) -> tuple[str, Backend]:
-    """(resolved name, factorize function) for ``name`` in :data:`SOLVER_CHOICES`.
+def backend(name: str, precision: str = "double") -> tuple[str, Backend]:
+    """(resolved name, factorize function) for ``name`` in :data:`SOLVER_CHOICES` and a
+    factor ``precision`` in :data:`fem.pardiso.PRECISIONS` (SuperLU: double only).
 
-    Raises ValueError for an unknown name or when ``"pardiso"`` is asked for but missing.
+    Raises ValueError for an unknown name or precision, when ``"pardiso"`` is asked for but
+    missing, or for a single-precision SuperLU.
     """
     if name not in SOLVER_CHOICES:
         raise ValueError(f"must be one of {', '.join(SOLVER_CHOICES)}, got {name!r}")
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, got {precision!r}")
     if name == "auto":
         name = "pardiso" if pardiso_available() else "superlu"
     if name == "pardiso" and not pardiso_available():
         raise ValueError("MKL is not installed here (pip install mkl), use superlu")
-    return name, {"pardiso": pardiso, "superlu": superlu}[name]
+    if name == "superlu":
+        if precision != "double":
+            raise ValueError("SuperLU factorizes in double precision only")
+        return name, superlu
+    return name, lambda upper: pardiso(upper, precision)

@@ -9,6 +9,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from fem.elasticity import rigid_body_modes, upper_free
+from fem.memory import release_free_heap
 from fem.solvers import SingularMatrixError, backend
 from geometry.errors import InputError
 
@@ -50,23 +51,32 @@ def check_support(points: np.ndarray, fixed: np.ndarray, field: str = "fem.suppo
         raise InputError(field, f"the body is not supported: {free} rigid-body motion(s) left free by the fixed dofs")
 
 
+def condense(stiffness: sp.spmatrix, fixed: np.ndarray, points: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray]:
+    """(upper, free): the upper triangle of the stiffness of the free dofs (U = 0 on
+    ``fixed``, :func:`fem.elasticity.upper_free`) and the (N,) bool mask of the free dofs,
+    after :func:`check_support`. The caller may drop ``stiffness`` before factorizing."""
+    check_support(points, fixed)
+    free = np.ones(stiffness.shape[0], dtype=bool)
+    free[fixed] = False
+    return upper_free(stiffness, free), free
+
+
 class FixedFactor:
     """The factorized stiffness of the free dofs (U = 0 on the fixed ones).
 
-    solver : backend name; factor_s : wall seconds of condensing, ordering and factorizing
+    upper, free : from :func:`condense`; solver : backend name (:func:`fem.solvers.backend`)
+    precision : "double" or "single" (PARDISO only, :mod:`fem.pardiso`)
+    factor_s : wall seconds of the ordering and factorization
     :meth:`solve` takes loads on all N dofs and returns displacements on all N dofs;
     :meth:`release` frees the factor.
     """
 
-    def __init__(self, stiffness: sp.spmatrix, fixed: np.ndarray, points: np.ndarray, solver: str = "auto") -> None:
-        check_support(points, fixed)
-        self.solver, factorize = backend(solver)
-        self.n = stiffness.shape[0]
-        is_free = np.ones(self.n, dtype=bool)
-        is_free[fixed] = False
-        self.free = np.flatnonzero(is_free)
+    def __init__(self, upper: sp.csr_matrix, free: np.ndarray, solver: str = "auto", precision: str = "double") -> None:
+        self.solver, factorize = backend(solver, precision)
+        self.n = len(free)
+        self.free = np.flatnonzero(free)
         t0 = time.perf_counter()
-        upper = upper_free(stiffness, is_free)
+        release_free_heap()  # the assembly's temporaries, before the factor's peak
         try:
             self._factor = factorize(upper)
         except SingularMatrixError as exc:
@@ -107,7 +117,7 @@ def solve_fixed(
     points : (N / 3, 3) float, m, node of each dof triple (for the support check)
     solver : "auto", "pardiso" or "superlu"
     """
-    factor = FixedFactor(stiffness, fixed, points, solver)
+    factor = FixedFactor(*condense(stiffness, fixed, points), solver)
     t1 = time.perf_counter()
     try:
         u = factor.solve(loads)
