@@ -45,7 +45,7 @@ from fem.halfspace import shape_pair_compliance
 from fem.loads import SurfaceQuadrature, surface_quadrature
 from fem.memory import peak_rss_mb, reset_peak
 from fem.mesh import BodyMesh, mesh_solid
-from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
+from fem.options import MESH_KINDS, PRECISION_CHOICES, SOLVER_CHOICES, SUPPORTS
 from fem.quality import folded_elements
 from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
@@ -108,6 +108,10 @@ class FemSettings:
             raise InputError("fem.solver", f"must be one of {', '.join(SOLVER_CHOICES)}")
         if self.support not in SUPPORTS:
             raise InputError("fem.support", f"must be one of {', '.join(SUPPORTS)}")
+        if self.precision not in PRECISION_CHOICES:
+            raise InputError("fem.precision", f"must be one of {', '.join(PRECISION_CHOICES)}")
+        if self.precision != "double" and self.solver == "superlu":
+            raise InputError("fem.precision", "SuperLU factorizes in double precision only")
         if self.max_offset > self.teeth_each_side:
             raise InputError("fem.max_offset", f"{self.max_offset} exceeds fem.teeth_each_side = {self.teeth_each_side}")
         if 2 * self.teeth_each_side + 1 > teeth // 2:

@@ -11,11 +11,13 @@ Threads: every call runs on ``threads`` OpenMP threads (MKL's thread-local setti
 after the call), so the caller decides (:func:`fem.threads.fe_threads`).
 
 Precision: ``"double"`` factorizes in float64. ``"single"`` (``iparm[27] = 1``) factorizes
-and solves in float32: half the factor's memory and about two thirds of its time; the
-right-hand sides and solutions are converted at the call. Without refinement its solution
-carries the float32 factor's error (measured about 1e-4 of the largest compliance entry on
-the gear bodies, docs/fem.md); a double-precision refinement step would cost a residual
-product and one more solve, i.e. all the time saved, so it is not done.
+and solves in float32: half the factor's memory and about two thirds of its time. Its bare
+solution carries the float32 factor's error, cond(K) times 6e-8: 0.6 % of the bending
+compliance of a slender cantilever, 8e-4 of the far-field diagonal of a gear body. So each
+single-precision solve is followed by :data:`REFINEMENT_STEPS` steps of iterative
+refinement with the residual in double precision (``x += K^-1 (b - K x)``, the matrix kept
+in float64 for it), which squares that relative error; they cost a residual product and
+one more float32 solve each, about the time the float32 factor saved (docs/fem.md).
 
 The library is the ``mkl_rt`` that the ``mkl`` wheel installs into the environment.
 """
@@ -44,8 +46,11 @@ IPARM = {
     17: -1,  # report the factor's non-zeros in iparm[17]
     34: 1,  # zero-based ia, ja
 }
-#: Factor precisions: name -> (iparm[27], numpy dtype of the matrix, rhs and solution).
+#: Factor precisions (:data:`fem.options.PRECISION_CHOICES`) -> (iparm[27], numpy dtype
+#: of the matrix, right-hand sides and solutions).
 PRECISIONS: dict[str, tuple[int, type]] = {"double": (0, np.float64), "single": (1, np.float32)}
+#: Double-precision refinement steps after each single-precision solve.
+REFINEMENT_STEPS = 1
 
 
 class PardisoError(RuntimeError):
@@ -103,6 +108,8 @@ class Pardiso:
         self.threads = threads
         single, self.dtype = PRECISIONS[precision]
         self._data = np.ascontiguousarray(upper.data, dtype=self.dtype)
+        # the float64 matrix for the residuals of the single-precision refinement
+        self._upper = sp.csr_matrix(upper, dtype=np.float64) if single else None
         self._ia = np.ascontiguousarray(upper.indptr, dtype=np.int32)
         self._ja = np.ascontiguousarray(upper.indices, dtype=np.int32)
         self._pt = np.zeros(64, dtype=np.int64)
@@ -150,11 +157,27 @@ class Pardiso:
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """K^-1 rhs for rhs (n,) or (n, m) (phase 33; column-major blocks)."""
+        x = self._solve(rhs)
+        if self._upper is None:
+            return x
+        for _ in range(REFINEMENT_STEPS):
+            x += self._solve(rhs - self._product(x))
+        return x
+
+    def _solve(self, rhs: np.ndarray) -> np.ndarray:
+        """One phase-33 solve in the factor's precision, float64 out."""
         b = np.asfortranarray(rhs, dtype=self.dtype)
         x = np.zeros_like(b, order="F")
         self._call(33, b, x)
         del b
-        return x if self.dtype == np.float64 else x.astype(np.float64)
+        return x.astype(np.float64, copy=False)
+
+    def _product(self, x: np.ndarray) -> np.ndarray:
+        """K x in float64 from the upper triangle U: U x + U^T x - diag(U) x."""
+        u = self._upper
+        assert u is not None
+        diagonal = u.diagonal()
+        return u @ x + u.T @ x - (diagonal[:, None] * x if x.ndim == 2 else diagonal * x)
 
     def release(self) -> None:
         """Free the factor (phase -1); the object cannot solve afterwards."""

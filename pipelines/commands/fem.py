@@ -48,7 +48,7 @@ def settings(case: Case) -> FemSettings:
     return FemSettings(
         refinement=f.refinement, element=f.element, solver=f.solver, profile_points=f.profile_points,
         axial_points=f.axial_points, max_offset=f.max_offset, teeth_each_side=f.teeth_each_side,
-        support=f.support,
+        support=f.support, precision=f.precision,
     )
 
 
