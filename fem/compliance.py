@@ -50,6 +50,7 @@ from fem.quality import folded_elements
 from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
 from fem.static import FixedFactor, condense
+from fem.threads import fe_threads, numba_threads
 from fem.stress import StressInfluence, fillet_recovery
 from geometry import GearGeometry
 from geometry.errors import InputError
@@ -399,7 +400,8 @@ def _near_field(gear: GearGeometry, grid: FlankGrid, youngs_modulus: float, pois
     out = np.empty((nr * nz, nr * nz))
     for steps, mask in ((NEAR_STEPS, near), (FAR_STEPS, ~near)):
         pi, pj = np.nonzero(mask)
-        out[pi, pj] = shape_pair_compliance(*_stair(gear, grid, steps), pi, pj, factor)
+        with numba_threads(fe_threads()):
+            out[pi, pj] = shape_pair_compliance(*_stair(gear, grid, steps), pi, pj, factor)
     return 0.5 * (out + out.T)
 
 

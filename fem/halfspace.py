@@ -101,7 +101,7 @@ def _rectangle_scalar(dx: float, dy: float, ai: float, bi: float, aj: float, bj:
     return total
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, parallel=True)
 def shape_pair_compliance(
     centres: np.ndarray, fractions: np.ndarray, side_a: np.ndarray, side_b: np.ndarray,
     axis_1: np.ndarray, axis_2: np.ndarray, pi: np.ndarray, pj: np.ndarray, factor: float,
@@ -111,11 +111,12 @@ def shape_pair_compliance(
     A shape s is a set of rectangles k: centres (ns, m, 3) m, force fractions (ns, m), sides
     (ns, m) m along its tangent frame axis_1, axis_2 (ns, 3). Rectangles of the pair are
     compared in the frame of shape j; their in-plane offset is stretched to the chord length
-    (the surface is curved). factor = (1 - nu^2) / (pi E), m^2/N.
+    (the surface is curved). factor = (1 - nu^2) / (pi E), m^2/N. The pairs run in parallel
+    on numba's threads (each pair's sum in the same order whatever the thread count).
     """
     out = np.zeros(len(pi))
     m = centres.shape[1]
-    for p in range(len(pi)):
+    for p in numba.prange(len(pi)):
         i, j = pi[p], pj[p]
         total = 0.0
         for k in range(m):

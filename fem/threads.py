@@ -9,6 +9,10 @@ models side by side, while a lone ``asymgear fem`` uses every CPU it has.
 from __future__ import annotations
 
 import os
+from contextlib import contextmanager
+from typing import Iterator
+
+import numba
 
 #: Environment variables that cap the thread count, first found wins.
 CAPS = ("MKL_NUM_THREADS", "OMP_NUM_THREADS")
@@ -25,3 +29,14 @@ def fe_threads() -> int:
         if value.isdigit() and int(value) >= 1:
             return max(1, min(cpus, int(value)))
     return max(1, cpus)
+
+
+@contextmanager
+def numba_threads(threads: int) -> Iterator[None]:
+    """numba's parallel loops of this thread use ``threads`` threads (at most numba's pool) inside the block."""
+    previous = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(previous)
