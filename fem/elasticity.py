@@ -16,6 +16,7 @@ exact for the degree-2 integrand of P2) is exact.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, ElementHexS2, ElementTetP2, ElementVector, MeshHex1, MeshTet1
@@ -46,9 +47,13 @@ def vector_basis(mesh: MeshHex1 | MeshTet1, intorder: int | None = None) -> Basi
     kind = "hex" if isinstance(mesh, MeshHex1) else "tet"
     element = ElementVector(ElementHexS2() if kind == "hex" else ElementTetP2())
     if intorder == 0:
-        centroid = np.full((3, 1), 0.5 if kind == "hex" else 0.25)
-        return Basis(mesh, element, quadrature=(centroid, np.array([1.0 if kind == "hex" else 1.0 / 6.0])))
+        return Basis(mesh, element, quadrature=_centroid_rule(kind))
     return Basis(mesh, element, intorder=INTORDER[kind] if intorder is None else intorder)
+
+
+def _centroid_rule(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """One-point quadrature at the reference element's centroid (points (3, 1), weights (1,))."""
+    return np.full((3, 1), 0.5 if kind == "hex" else 0.25), np.array([1.0 if kind == "hex" else 1.0 / 6.0])
 
 
 def stiffness(mesh: MeshHex1 | MeshTet1, youngs_modulus: float, poisson_ratio: float,
@@ -76,15 +81,13 @@ def stiffness(mesh: MeshHex1 | MeshTet1, youngs_modulus: float, poisson_ratio: f
     ref_grads = np.stack([elem.lbasis(points, a)[1] for a in range(nloc)])  # (nloc, 3, nq)
     grads = np.einsum("ijeq,aiq->ajeq", inv_jac, ref_grads)  # (nloc, 3, nel, nq), 1/m
     del inv_jac
-    dofs = Basis(mesh, elem, intorder=0)
+    dofs = Basis(mesh, elem, quadrature=_centroid_rule(kind))  # the scalar dof map
     sdofs = dofs.element_dofs  # (nloc, nel)
     ns = dofs.N
     keys = (sdofs[:, None, :].astype(np.int64) * ns + sdofs[None, :, :]).transpose(2, 0, 1).ravel()  # (nel nloc^2,)
     pattern, slot = np.unique(keys, return_inverse=True)
     del keys
-    blocks = np.zeros((9, len(pattern)))
-    eye = np.eye(3)
-    per = nloc * nloc
+    blocks = np.zeros((len(pattern), 3, 3))
     for start in range(0, mesh.t.shape[1], _CHUNK):
         sl = slice(start, start + _CHUNK)
         g = np.ascontiguousarray(grads[:, :, sl, :].transpose(2, 3, 0, 1))  # (ne, nq, nloc, 3)
@@ -92,17 +95,34 @@ def stiffness(mesh: MeshHex1 | MeshTet1, youngs_modulus: float, poisson_ratio: f
         ne, nq = w.shape
         gf = g.reshape(ne, nq, 3 * nloc)
         t = np.matmul(gf.transpose(0, 2, 1) * w[:, None, :], gf)  # (ne, 3nloc, 3nloc): G_ai G_bj
-        t4 = t.reshape(ne, nloc, 3, nloc, 3)
-        s = np.einsum("eaibi->eab", t4)  # grad a . grad b
-        ke = lam * t4 + mu * t4.transpose(0, 1, 4, 3, 2) + mu * s[:, :, None, :, None] * eye[None, None, :, None, :]
-        kb = ke.transpose(0, 1, 3, 2, 4).reshape(ne * per, 9)  # block (a, b), entry (i, j)
-        where = slot[start * per:(start + ne) * per]
-        for c in range(9):
-            blocks[c] += np.bincount(where, weights=kb[:, c], minlength=len(pattern))
+        _add_element_blocks(t, slot, start, lam, mu, blocks)
     rows, cols = np.divmod(pattern, ns)
     indptr = np.searchsorted(rows, np.arange(ns + 1))
-    data = blocks.T.reshape(-1, 3, 3)
-    return sp.bsr_matrix((data, cols, indptr), shape=(3 * ns, 3 * ns))
+    return sp.bsr_matrix((blocks, cols, indptr), shape=(3 * ns, 3 * ns))
+
+
+@numba.njit(cache=True)
+def _add_element_blocks(t: np.ndarray, slot: np.ndarray, first: int, lam: float, mu: float, blocks: np.ndarray) -> None:
+    """Add the 3 x 3 node blocks of elements first.. into ``blocks`` (npattern, 3, 3).
+
+    t : (ne, 3 nloc, 3 nloc), t[e, 3a + i, 3b + j] = int G_ai G_bj dx (shape-function
+    gradients); block (a, b) of element e, entry (i, j), is
+    lam t[a i, b j] + mu t[a j, b i] + mu (grad a . grad b) delta_ij, added at
+    ``slot[(first + e) nloc^2 + a nloc + b]`` (one pass, no element-matrix temporaries).
+    """
+    ne, nloc = t.shape[0], t.shape[1] // 3
+    for e in range(ne):
+        base = (first + e) * nloc * nloc
+        for a in range(nloc):
+            for b in range(nloc):
+                k = slot[base + a * nloc + b]
+                dot = t[e, 3 * a, 3 * b] + t[e, 3 * a + 1, 3 * b + 1] + t[e, 3 * a + 2, 3 * b + 2]
+                for i in range(3):
+                    for j in range(3):
+                        v = lam * t[e, 3 * a + i, 3 * b + j] + mu * t[e, 3 * a + j, 3 * b + i]
+                        if i == j:
+                            v += mu * dot
+                        blocks[k, i, j] += v
 
 
 def upper_free(matrix: sp.spmatrix, free: np.ndarray) -> sp.csr_matrix:
