@@ -8,8 +8,8 @@ and phase, with peak RSS, side by side.
     .venv/bin/python benchmarks/bench_fem.py --convergence                      # this tree: refinement table
 
 Each body of each path runs in its own fresh process (so its peak RSS is its own), the
-paths alternating; the baseline is ``git archive <ref>`` of this repository, run with this
-interpreter. Every process gets the environment the CLI gives (OpenBLAS on one thread, MKL
+paths alternating, after one untimed tiny run per tree (numba's compilation is not timed);
+the baseline is ``git archive <ref>`` of this repository, run with this interpreter. Every process gets the environment the CLI gives (OpenBLAS on one thread, MKL
 and numba on their defaults), so each path uses the threads it would use in
 ``asymgear fem``. Printed per body and path: DOFs, elements, wall seconds of mesh, assembly
 (stiffness + load operators), factorization (with ordering and condensing), block solve
@@ -87,6 +87,9 @@ def _median(runs: list[dict]) -> dict:
     return {k: (statistics.median(r[k] for r in runs) if isinstance(runs[0][k], float) else runs[0][k]) for k in runs[0]}
 
 
+#: A tiny model run once per tree before the timed runs: its numba kernels compile then.
+WARM_UP = ["fem.refinement=0.3", "fem.profile_points=4", "fem.axial_points=4", "fem.teeth_each_side=2",
+           "fem.max_offset=1"]
 PHASES = ("mesh_s", "assemble_s", "factor_s", "solve_s", "near_field_s", "stress_s", "total_s", "cpu_s")
 
 
@@ -122,6 +125,8 @@ def main() -> int:
                  "new single": (ROOT, [*args.overrides, "fem.precision=\"single\""])}
         if args.superlu:
             paths["old superlu"] = (paths["old pardiso"][0], [*args.overrides, "fem.solver=\"superlu\""])
+        for tree in {tree for tree, _ in paths.values()}:  # numba compiles into the tree's cache, untimed
+            body_run(tree, case, "pinion", [*args.overrides, *WARM_UP], work / "warm_up.npy")
         per_case = {name: 0.0 for name in paths}
         peak = {name: 0.0 for name in paths}
         for body in ("pinion", "gear"):
