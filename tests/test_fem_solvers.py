@@ -14,7 +14,8 @@ from fem.compliance import FemSettings
 from fem.elasticity import stiffness, vector_basis
 from fem.solvers import pardiso_available
 from fem.static import FixedFactor, condense
-from fem.threads import fe_threads
+from fem.halfspace import shape_pair_compliance
+from fem.threads import fe_threads, numba_threads
 from geometry.errors import InputError
 
 E, NU = 200e9, 0.3
@@ -97,3 +98,20 @@ def test_dof_basis_has_one_point_and_the_same_dofs() -> None:
     assert dofs.X.shape == (3, 1) and dofs.N == full.N
     assert np.array_equal(dofs.element_dofs, full.element_dofs)
     assert np.array_equal(dofs.doflocs, full.doflocs)
+
+
+def test_near_field_sums_do_not_depend_on_the_thread_count() -> None:
+    rng = np.random.default_rng(3)
+    shapes, rects = 6, 9
+    centres = rng.normal(size=(shapes, rects, 3)) * 1e-3
+    fractions = np.full((shapes, rects), 1.0 / rects)
+    sides = rng.uniform(1e-4, 3e-4, size=(2, shapes, rects))
+    axis_1 = np.tile([1.0, 0.0, 0.0], (shapes, 1))
+    axis_2 = np.tile([0.0, 1.0, 0.0], (shapes, 1))
+    pi, pj = (a.ravel() for a in np.meshgrid(np.arange(shapes), np.arange(shapes), indexing="ij"))
+    args = (centres, fractions, sides[0], sides[1], axis_1, axis_2, pi, pj, 1.0)
+    with numba_threads(1):
+        one = shape_pair_compliance(*args)
+    with numba_threads(2):
+        two = shape_pair_compliance(*args)
+    assert np.array_equal(one, two) and np.all(one > 0.0)

@@ -59,7 +59,7 @@ def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
             "element": body.kind,
             "nodes": int(body.mesh.p.shape[1]),
             "elements": int(body.mesh.t.shape[1]),
-            "dofs": int(vector_basis(body.mesh).N),
+            "dofs": int(vector_basis(body.mesh, intorder=0).N),  # the dof map only
             "mesh_s": mesh_s,
             "min_scaled_jacobian": float(body.scaled_jacobian.min()),
             "groups": {g: int(len(body.facets(g))) for g in sorted(body.mesh.boundaries)},
