@@ -484,7 +484,8 @@ def compliance(
                 if not own.any():
                     continue
                 columns = block[own] - first[f]
-                u = u_block[:, own]
+                # C order: a column mask gives a strided copy, which every sparse product would copy again
+                u = u_block if own.all() else np.ascontiguousarray(u_block[:, own])
                 for i, m in enumerate(measures[side][1]):
                     matrix[side][i][:, columns] = np.asarray(m.T @ u)
                 if side == "drive":  # the fillet stress is recovered for the drive loads only

@@ -133,15 +133,37 @@ def upper_free(matrix: sp.spmatrix, free: np.ndarray) -> sp.csr_matrix:
     """
     k = sp.csr_matrix(matrix)
     k.sort_indices()
-    n_all = k.shape[0]
-    rows = np.repeat(np.arange(n_all, dtype=np.int32), np.diff(k.indptr))
-    keep = (k.indices >= rows) & free[rows] & free[k.indices]
     renumber = (np.cumsum(free) - 1).astype(np.int32)
-    cols = renumber[k.indices[keep]]
     n = int(free.sum())
-    indptr = np.zeros(n + 1, dtype=np.int32)
-    np.cumsum(np.bincount(renumber[rows[keep]], minlength=n), out=indptr[1:])
-    return sp.csr_matrix((k.data[keep], cols, indptr), shape=(n, n))
+    data, cols, indptr = _upper_free_csr(k.indptr, k.indices, k.data, free, renumber, n)
+    return sp.csr_matrix((data, cols, indptr), shape=(n, n))
+
+
+@numba.njit(cache=True)
+def _upper_free_csr(indptr: np.ndarray, indices: np.ndarray, data: np.ndarray, free: np.ndarray,
+                    renumber: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(data, int32 columns, int32 indptr) of :func:`upper_free` from a sorted CSR, in two passes."""
+    out_ptr = np.zeros(n + 1, dtype=np.int32)
+    for r in range(len(indptr) - 1):
+        if free[r]:
+            for p in range(indptr[r], indptr[r + 1]):
+                c = indices[p]
+                if c >= r and free[c]:
+                    out_ptr[renumber[r] + 1] += 1
+    for i in range(n):
+        out_ptr[i + 1] += out_ptr[i]
+    out_data = np.empty(out_ptr[n], dtype=data.dtype)
+    out_cols = np.empty(out_ptr[n], dtype=np.int32)
+    for r in range(len(indptr) - 1):
+        if free[r]:
+            q = out_ptr[renumber[r]]
+            for p in range(indptr[r], indptr[r + 1]):
+                c = indices[p]
+                if c >= r and free[c]:
+                    out_data[q] = data[p]
+                    out_cols[q] = renumber[c]
+                    q += 1
+    return out_data, out_cols, out_ptr
 
 
 def rigid_body_modes(points: np.ndarray) -> np.ndarray:
