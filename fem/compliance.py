@@ -255,8 +255,7 @@ class SolvedLoads:
     fixed : (k,) int, the supported dofs (zero displacement)
     columns : (c,) int, the grid points j of this block (point j = ir nz + iz)
     displacement : (N, c) m per N, column i = the load shape of grid point columns[i] on
-        tooth 0's ``flank`` (1 N total), dof 3 s + i; exact on the measured flank and
-        recovered fillet dofs (:func:`needed_dofs`), possibly 0 elsewhere (partial solve)
+        tooth 0's ``flank`` (1 N total), dof 3 s + i
     youngs_modulus : Pa; poisson_ratio : -
     """
 
@@ -436,16 +435,6 @@ def flank_measures(
     return offsets, measures
 
 
-def needed_dofs(n: int, measures: list[sp.csc_matrix], recovery: sp.csr_matrix) -> np.ndarray:
-    """(n,) bool: the dofs a solve must return, the rows of the measure operators (the loads
-    are tooth 0's measures) and the columns of the stress recovery operator."""
-    needed = np.zeros(n, dtype=bool)
-    for m in measures:
-        needed[m.tocsc().indices] = True
-    needed[recovery.tocsr().indices] = True
-    return needed
-
-
 def compliance(
     gear: GearGeometry, settings: FemSettings, youngs_modulus: float, poisson_ratio: float,
     on_solved: Callable[[SolvedLoads], None] | None = None,
@@ -480,8 +469,7 @@ def compliance(
     recovery = fillet_recovery(basis, body, gear.teeth, gear.twist_rate, settings.max_offset,
                                youngs_modulus, poisson_ratio)
     t_rec = time.perf_counter()
-    factor = FixedFactor(upper, free, settings.solver, settings.precision,
-                         needed_dofs(basis.N, [m for side in FLANKS for m in measures[side][1]], recovery.operator))
+    factor = FixedFactor(upper, free, settings.solver, settings.precision)
     del upper
     t3 = time.perf_counter()
     matrix = {side: np.empty((len(offsets), n, n)) for side, n in n_points.items()}

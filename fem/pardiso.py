@@ -19,13 +19,6 @@ refinement with the residual in double precision (``x += K^-1 (b - K x)``, the m
 in float64 for it), which squares that relative error; they cost a residual product and
 one more float32 solve each, about the time the float32 factor saved (docs/fem.md).
 
-Partial solve: given the (n,) mask ``needed`` of the components the caller reads, and where
-every right-hand side is non-zero, ``iparm[30] = 1`` (the mask in ``perm`` from the
-analysis on) makes the forward substitution skip the zero part of the right-hand sides and
-the backward one compute only what the needed components depend on (the FE loads and
-measures sit on a few flanks: 7 % of the dofs, the block solve 2.7 times less CPU). The
-other components come back as 0. Double precision only (a refinement residual needs all).
-
 The library is the ``mkl_rt`` that the ``mkl`` wheel installs into the environment.
 """
 
@@ -103,17 +96,13 @@ class Pardiso:
 
     upper : (n, n) CSR, upper triangle with the diagonal, sorted column indices
     threads : OpenMP threads of every phase; precision : a key of :data:`PRECISIONS`
-    needed : (n,) bool or None, the partial solve's mask (module doc; double precision only)
     Phases: :meth:`analyse` (ordering, symbolic), :meth:`factorize` (numeric),
     :meth:`solve` (any number of right-hand sides), :meth:`release`.
     """
 
-    def __init__(self, upper: sp.csr_matrix, threads: int = 1, precision: str = "double",
-                 needed: np.ndarray | None = None) -> None:
+    def __init__(self, upper: sp.csr_matrix, threads: int = 1, precision: str = "double") -> None:
         if precision not in PRECISIONS:
             raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, got {precision!r}")
-        if needed is not None and precision != "double":
-            raise ValueError("a partial solve needs the double-precision factor")
         self._lib = library()
         self.n = upper.shape[0]
         self.threads = threads
@@ -128,11 +117,6 @@ class Pardiso:
         for k, v in IPARM.items():
             self.iparm[k] = v
         self.iparm[27] = single
-        self._needed = None if needed is None else np.asarray(needed, dtype=bool)
-        if self._needed is not None:
-            if self._needed.shape != (self.n,):
-                raise ValueError(f"needed must have shape ({self.n},), got {self._needed.shape}")
-            self.iparm[30] = 1
         self._live = False
 
     def _call(self, phase: int, rhs: np.ndarray | None = None, out: np.ndarray | None = None) -> None:
@@ -143,16 +127,13 @@ class Pardiso:
         error = ctypes.c_int32(0)
         i32 = ctypes.POINTER(ctypes.c_int32)
         real = ctypes.c_void_p  # float64 or float32 arrays, as iparm[27] says
-        # the partial-solve mask, afresh for every call (PARDISO may write to perm)
-        mask = None if self._needed is None else self._needed.astype(np.int32)
-        perm = None if mask is None else mask.ctypes.data_as(i32)
         with mkl_threads(self._lib, self.threads):
             self._lib.pardiso(
                 self._pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)),
                 ctypes.byref(ctypes.c_int32(1)), ctypes.byref(ctypes.c_int32(1)),
                 ctypes.byref(ctypes.c_int32(MTYPE_SPD)), ctypes.byref(ctypes.c_int32(phase)),
                 ctypes.byref(ctypes.c_int32(self.n)), self._data.ctypes.data_as(real),
-                self._ia.ctypes.data_as(i32), self._ja.ctypes.data_as(i32), perm,
+                self._ia.ctypes.data_as(i32), self._ja.ctypes.data_as(i32), None,
                 ctypes.byref(ctypes.c_int32(nrhs)), self.iparm.ctypes.data_as(i32),
                 ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(real), x.ctypes.data_as(real),
                 ctypes.byref(error),
@@ -175,11 +156,8 @@ class Pardiso:
         return int(self.iparm[17])
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        """K^-1 rhs for rhs (n,) or (n, m) (phase 33; column-major blocks); with ``needed``,
-        rhs must vanish outside it, and the solution is returned there only (0 elsewhere)."""
+        """K^-1 rhs for rhs (n,) or (n, m) (phase 33; column-major blocks)."""
         x = self._solve(rhs)
-        if self._needed is not None:
-            x[~self._needed] = 0.0
         if self._upper is None:
             return x
         for _ in range(REFINEMENT_STEPS):

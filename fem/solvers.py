@@ -1,11 +1,9 @@
 """Sparse direct solvers for symmetric positive definite systems, as pluggable backends.
 
-A backend is ``factorize(upper, needed) -> Factor`` (``upper``: the upper triangle of K with
-its diagonal, CSR; ``needed``: None, or the (n,) bool mask of the solution components the
-caller reads, outside which every right-hand side is zero); ``Factor.solve(B)`` takes a
-dense (n,) or (n, m) right-hand side and returns the solution of the same shape (factorize
-once, solve every load as block right-hand sides), exact on ``needed`` and possibly 0
-elsewhere; ``Factor.release()`` frees the factor's memory.
+A backend is ``factorize(upper) -> Factor`` (``upper``: the upper triangle of K with its
+diagonal, CSR); ``Factor.solve(B)`` takes a dense (n,) or (n, m)
+right-hand side and returns the solution of the same shape (factorize once, solve every
+load as block right-hand sides); ``Factor.release()`` frees the factor's memory.
 
 - ``"superlu"``: SciPy's SuperLU (always available), symmetric minimum-degree ordering;
 - ``"pardiso"``: Intel MKL PARDISO (:mod:`fem.pardiso`, Cholesky), where MKL is
@@ -40,12 +38,11 @@ class Factor:
     release: Callable[[], None]
 
 
-Backend = Callable[[sp.spmatrix, "np.ndarray | None"], Factor]
+Backend = Callable[[sp.spmatrix], Factor]
 
 
-def superlu(upper: sp.spmatrix, needed: np.ndarray | None = None) -> Factor:
-    """Factorize the SPD matrix whose upper triangle is ``upper`` with SuperLU (full solves:
-    ``needed`` is not used)."""
+def superlu(upper: sp.spmatrix) -> Factor:
+    """Factorize the SPD matrix whose upper triangle is ``upper`` with SuperLU."""
     full = sp.csc_matrix(upper + sp.triu(upper, k=1, format="csr").T)
     try:
         lu = spla.splu(full, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
@@ -55,13 +52,11 @@ def superlu(upper: sp.spmatrix, needed: np.ndarray | None = None) -> Factor:
     return Factor(solve=lu.solve, release=lambda: None)
 
 
-def pardiso(upper: sp.spmatrix, needed: np.ndarray | None = None, precision: str = "double") -> Factor:
+def pardiso(upper: sp.spmatrix, precision: str = "double") -> Factor:
     """Factorize the SPD matrix whose upper triangle is ``upper`` with MKL PARDISO
     (:mod:`fem.pardiso`: Cholesky, METIS ordering, no iterative refinement) on
-    :func:`fem.threads.fe_threads` threads, in ``precision``; partial solves on ``needed``
-    in double precision (the single-precision refinement needs whole solutions)."""
-    partial = needed if precision == "double" else None
-    solver = Pardiso(sp.csr_matrix(upper), threads=fe_threads(), precision=precision, needed=partial)
+    :func:`fem.threads.fe_threads` threads, in ``precision``."""
+    solver = Pardiso(sp.csr_matrix(upper), threads=fe_threads(), precision=precision)
     try:
         solver.analyse()
         solver.factorize()
@@ -95,4 +90,4 @@ def backend(name: str, precision: str = "double") -> tuple[str, Backend]:
         if precision != "double":
             raise ValueError("SuperLU factorizes in double precision only")
         return name, superlu
-    return name, lambda upper, needed=None: pardiso(upper, needed, precision)
+    return name, lambda upper: pardiso(upper, precision)

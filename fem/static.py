@@ -66,22 +66,19 @@ class FixedFactor:
 
     upper, free : from :func:`condense`; solver : backend name (:func:`fem.solvers.backend`)
     precision : "double" or "single" (PARDISO only, :mod:`fem.pardiso`)
-    needed : None, or (N,) bool over all dofs: the displacements the caller reads; loads must
-        vanish outside it (reactions at fixed dofs aside), and displacements elsewhere may be 0
     factor_s : wall seconds of the ordering and factorization
     :meth:`solve` takes loads on all N dofs and returns displacements on all N dofs;
     :meth:`release` frees the factor.
     """
 
-    def __init__(self, upper: sp.csr_matrix, free: np.ndarray, solver: str = "auto", precision: str = "double",
-                 needed: np.ndarray | None = None) -> None:
+    def __init__(self, upper: sp.csr_matrix, free: np.ndarray, solver: str = "auto", precision: str = "double") -> None:
         self.solver, factorize = backend(solver, precision)
         self.n = len(free)
         self.free = np.flatnonzero(free)
         t0 = time.perf_counter()
         release_free_heap()  # the assembly's temporaries, before the factor's peak
         try:
-            self._factor = factorize(upper, None if needed is None else needed[self.free])
+            self._factor = factorize(upper)
         except SingularMatrixError as exc:
             raise InputError("fem.support", f"the stiffness matrix is singular ({exc}); check the support") from None
         self.factor_s = time.perf_counter() - t0

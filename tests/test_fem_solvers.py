@@ -115,22 +115,3 @@ def test_near_field_sums_do_not_depend_on_the_thread_count() -> None:
     with numba_threads(2):
         two = shape_pair_compliance(*args)
     assert np.array_equal(one, two) and np.all(one > 0.0)
-
-
-@pytest.mark.skipif(not pardiso_available(), reason="MKL not installed")
-def test_partial_solve_equals_the_full_solve_on_the_needed_dofs() -> None:
-    k, fixed, points, loads = _cantilever()
-    needed = np.any(loads != 0.0, axis=1)  # the loaded end face ...
-    needed[3 * np.flatnonzero(np.isclose(points[:, 2], 0.04)) + 1] = True  # ... and y at mid-length
-    full = FixedFactor(*condense(k, fixed, points), "pardiso")
-    partial = FixedFactor(*condense(k, fixed, points), "pardiso", needed=needed)
-    try:
-        u_full, u_partial = full.solve(loads), partial.solve(loads)
-    finally:
-        full.release()
-        partial.release()
-    assert np.abs(u_partial[needed] - u_full[needed]).max() <= 1e-10 * np.abs(u_full).max()
-    assert np.all(u_partial[~needed] == 0.0) and np.abs(u_full[~needed]).max() > 0.0
-    # SuperLU solves in full whatever is needed
-    lu = FixedFactor(*condense(k, fixed, points), "superlu", needed=needed)
-    assert np.abs(lu.solve(loads) - u_full).max() <= 1e-9 * np.abs(u_full).max()
