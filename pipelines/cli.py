@@ -11,7 +11,8 @@ from __future__ import annotations
 import os
 
 # Small dense solves (LTCA, dynamics) run many at a time: BLAS threads only contend.
-# Set before numpy loads; an explicit setting by the user wins. PARDISO uses MKL's own.
+# Set before numpy loads; an explicit setting by the user wins. The FE stage sets its own
+# PARDISO and numba threads per call (fem.threads: the CPUs available, 1 in a Dask worker).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
