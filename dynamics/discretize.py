@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dynamics.impact import Pulse
-from dynamics.model import System, back_damping, fourier, harmonics, mesh_stiffness, modes, state_matrix
+from dynamics.model import System, back_damping, back_stiffness, fourier, harmonics, mesh_stiffness, modes, state_matrix
 from geometry.errors import InputError
 
 #: Most RK4 steps in one mesh period (about 660 000 for the paper's pair at 1 rpm).
@@ -199,7 +199,7 @@ def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, pulse:
     k = fourier(tangent, tau)
     out = np.zeros((5, tau.size))
     out[0] = k / system.k_mean
-    out[4] = out[0] if p.back is None else fourier(p.back.stiffness, tau) / system.k_mean
+    out[4] = out[0] if p.back is None else back_stiffness(p.back, tau) / system.k_mean
     if p.transmission_error is not None or p.tangent_stiffness is not None:
         # e = delta_static - W / k_t: the static deflection is cos(beta_b) T_L or W / K_m
         w, cb = system.static_load, math.cos(p.base_helix_angle)
@@ -240,7 +240,8 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
     if pulse is not None:
         breaks = [(pulse.start, 2), ((pulse.start + pulse.width) % 1.0, 1)]  # even steps over the pulse: a half sine's peak is a node
         h_max = pulse.width * period / numerics.steps_per_pulse
-    n_harm = max(harmonics(p.stiffness), harmonics(p.transmission_error), harmonics(p.tangent_stiffness))
+    n_harm = max(harmonics(p.stiffness), harmonics(p.transmission_error), harmonics(p.tangent_stiffness),
+                 harmonics(None if p.back is None else p.back.stiffness))
     if n_harm:
         h_max = min(h_max, period / (numerics.steps_per_harmonic * n_harm))
     # the highest natural frequency, over the stiffness the fit actually reaches
@@ -251,7 +252,7 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
     f_top = float(modes(system, float(k_probe.max()))[0][-1])
     k_back = None
     if p.back is not None and p.backlash > 0.0:
-        k_back = fourier(p.back.stiffness, probe)
+        k_back = back_stiffness(p.back, probe)
         if not np.all(k_back > 0.0):
             raise InputError("back.stiffness", f"back mesh stiffness must stay positive over the period (min {k_back.min():.3e} N/m)")
         f_top = max(f_top, float(modes(system, float(k_back.max()), back=True)[0][-1]))

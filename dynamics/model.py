@@ -40,6 +40,9 @@ of both flanks are in the ratio z1 : z2, so the back flanks' rotation term is
 
 and pushes with ``F_b = k_b(tau) (y_b + B) + c_b y_b' <= 0`` (generalized force ``-g_b F_b``,
 the form of the loaded side's, so ``g_b = g``, ``k_b = k`` is the old one-normal dead zone).
+The back flanks' stiffness is their own mesh's function K_b on their own phase, which at
+unchanged rotation runs backwards from an offset tau_0 (ltca.flanks.back_phase):
+``k_b(tau) = K_b(tau_0 - tau)``.
 Support damping: ``c = 2 xi sqrt(k M)`` per support; mesh damping: Eq. (14),
 ``c_m = 2 xi_12 sqrt(k_mean m_e)`` (``1/m_red1 + 1/m_red2 = 1/m_e``).
 """
@@ -72,12 +75,15 @@ class PeriodicCoefficients(Protocol):
 class BackMesh:
     """The mesh of the flanks behind the loaded ones (module docstring), SI.
 
-    stiffness : k_b(tau), N/m (PeriodicCoefficients), on the loaded side's mesh phase
+    stiffness : K_b, N/m (PeriodicCoefficients), on the back flanks' own mesh phase
+    phase : tau_0, mesh periods: the back flanks' phase where the loaded side's is 0; at
+        loaded phase tau they are at tau_0 - tau (:func:`back_stiffness`)
     base_radius : (r_bb1, r_bb2) m; base_helix_angle : beta_bb, rad
     line_of_action_angle : zeta_b, rad, the back flanks' working transverse pressure angle
     """
 
     stiffness: PeriodicCoefficients
+    phase: float
     base_radius: tuple[float, float]
     base_helix_angle: float
     line_of_action_angle: float
@@ -205,6 +211,11 @@ def fourier(fit: PeriodicCoefficients, tau: np.ndarray, order: int = 0) -> np.nd
     return value + (float(fit.mean) if order == 0 else 0.0)
 
 
+def back_stiffness(back: BackMesh, tau: np.ndarray) -> np.ndarray:
+    """k_b(tau) = K_b(tau_0 - tau), N/m, at the loaded side's phases ``tau`` (mesh periods)."""
+    return fourier(back.stiffness, back.phase - np.asarray(tau, dtype=float))
+
+
 def harmonics(fit: PeriodicCoefficients | None) -> int:
     """Number of harmonics of a fit (0 for None)."""
     return 0 if fit is None else int(np.asarray(fit.cos).size)
@@ -258,6 +269,8 @@ def check(pair: GearPair) -> None:
         b = pair.back
         _check_fit("back.stiffness", b.stiffness)
         _positive("back.stiffness.mean", float(b.stiffness.mean))
+        if not (math.isfinite(b.phase) and 0.0 <= b.phase < 1.0):
+            raise InputError("back.phase", f"must be in [0, 1) mesh periods, got {b.phase!r}")
         for i, who in enumerate(("pinion", "gear")):
             _positive(f"back.{who}.base_radius", b.base_radius[i])
         if not 0.0 <= b.base_helix_angle < math.pi / 2:
@@ -411,6 +424,7 @@ def model_parameters(system: System) -> dict[str, object]:
             "stiffness_mean_N_per_m": system.k_back_mean,
             "stiffness_cos_N_per_m": np.asarray(p.back.stiffness.cos, dtype=float).tolist(),
             "stiffness_sin_N_per_m": np.asarray(p.back.stiffness.sin, dtype=float).tolist(),
+            "phase_periods": p.back.phase,
             "base_radius_m": list(p.back.base_radius),
             "base_helix_angle_rad": p.back.base_helix_angle,
             "line_of_action_angle_rad": p.back.line_of_action_angle,

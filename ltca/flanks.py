@@ -18,10 +18,21 @@ Conventions of the coast view (documented in docs/ltca.md):
   phase then running the other way;
 - axial positions (``point_z``) of a coast result are in the mirrored frame (z -> -z);
 - the [ltca] modification keys describe the loaded flank.
+
+Relative phase of the two meshes (:func:`back_phase`): each flank's mesh phase tau is tied
+to the pinion's rotation in its own view by ``ltca.plane.reference_angle``. The mirrored
+view turns the pinion the other way, so at unchanged rotation the other flank pair's phase
+runs backwards and, with phi_l, phi_b the two views' reference angles,
+
+    tau_b = tau_0 - tau,     tau_0 = -(z1 / 2 pi) (phi_l + phi_b)   (mod 1),
+
+tau the loaded flanks' phase. tau_0 is symmetric in the two flanks: the drive run's back
+mesh and the coast run's back mesh have the same offset.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import Any
 
@@ -53,3 +64,12 @@ def loaded_view(flank: str, spec: PairSpec, pinion: Any, gear: Any, mods: Modifi
         if c.flank != "coast":
             raise InputError("operating.loaded_flank", f"coast view needs the coast-flank compliance, got the {c.flank} flank's")
     return build_pair(spec.mirrored()), pinion.mirrored(), gear.mirrored(), mirrored_modifications(mods)
+
+
+def back_phase(loaded_angle: float, back_angle: float, teeth: int) -> float:
+    """tau_0 in [0, 1) (module docstring): the back flanks' own mesh phase when the loaded
+    flanks' is 0, from the reference angles (rad, ``ltca.plane.reference_angle`` of each
+    flank's view) and the pinion's tooth count z1. At loaded phase tau the back flanks are at
+    their phase tau_0 - tau (zero-backlash geometry: a backlash B moves the back contact
+    within +-B / 2 along its line, by which gear and how it is made: at most B / (2 p_bn) period)."""
+    return float((-(loaded_angle + back_angle) * teeth / (2.0 * math.pi)) % 1.0)

@@ -11,7 +11,9 @@ Mesh phase ``tau`` in [0, 1) (mesh periods). Pair index k = 0, 1, ...: pair k en
 mesh k periods before pair 0, and pair 0 starts contact at tau = 0 (its line touches the
 start of the zone of action at one corner). So the phase at which a new pair starts
 contact, ``tau_mesh_in``, is 0 by construction. Over one period the pinion turns
-2*pi/z1 and every line advances by one transverse base pitch.
+2*pi/z1 and every line advances by one transverse base pitch. :func:`reference_angle` ties
+tau to the pinion's rotation (where tau = 0 lies for the pinion of the geometry frame), so
+phases of different flank pairs can be compared (ltca.flanks.back_phase).
 """
 
 from __future__ import annotations
@@ -126,6 +128,26 @@ def plane_of_action(pair: PairGeometry) -> PlaneOfAction:
         pinion_teeth=p.teeth,
         helix_sign=1 if p.hand == "left" else -1,
     )
+
+
+def reference_angle(pair: PairGeometry) -> float:
+    """Pinion rotation (rad, in [0, 2 pi / z1)) at which tau = 0 on the drive flanks of ``pair``.
+
+    The rotation is counted in the pinion's driving sense (clockwise about +z: its drive
+    flank, on +x of tooth 0 on +y, leads) from tooth 0 on +y. In the transverse section at
+    z = 0 the drive involute of tooth 0 starts on the base circle at eta = the half thickness
+    angle there (geometry: ``half_thickness_angle("drive", r_b1)``, clockwise from +y) and
+    unwinds counter-clockwise; the line of action touches the base circle at T1, at the
+    working pressure angle alpha_wt counter-clockwise from +y (gear centre on +y). Turned by
+    phi, the flank crosses the line at the roll distance s = r_b1 (eta + alpha_wt + phi), and
+    the line of pair 0 passes s = c_0 = start - b tan(beta_b) / 2 (:meth:`PlaneOfAction.line_offset`)
+    at tau = 0, so phi_0 = c_0 / r_b1 - eta - alpha_wt, modulo one angular pitch.
+    """
+    p = pair.pinion
+    rb = p.base_radius_drive
+    c0 = pair.line_of_action_start_drive - 0.5 * p.face_width * math.tan(p.base_helix_angle_drive)
+    eta = float(p.half_thickness_angle("drive", rb))
+    return (c0 / rb - eta - pair.working_pressure_angle_drive) % (2.0 * math.pi / p.teeth)
 
 
 @dataclass(frozen=True)

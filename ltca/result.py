@@ -158,12 +158,14 @@ class StiffnessFit:
     transmission_error : PeriodicFit of the loaded TE T_L, m along the transverse line of action
     tau_mesh_in : mesh phase (periods) at which a new pair starts contact
     tangent : PeriodicFit of the tangent stiffness dF_n / d delta_n at the operating load, N/m (ltca.tangent)
+    reference_angle : rad, pinion rotation of tau = 0 in the loaded flank's view (ltca.plane.reference_angle)
     """
 
     stiffness: PeriodicFit
     transmission_error: PeriodicFit
     tau_mesh_in: float
     tangent: PeriodicFit
+    reference_angle: float
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         return {
@@ -171,6 +173,7 @@ class StiffnessFit:
             **self.transmission_error.to_arrays("transmission_error"),
             "tau_mesh_in": np.asarray(self.tau_mesh_in),
             **self.tangent.to_arrays("tangent"),
+            "reference_angle": np.asarray(self.reference_angle),
         }
 
     @classmethod
@@ -180,4 +183,5 @@ class StiffnessFit:
             PeriodicFit.from_arrays(d, "transmission_error"),
             float(d["tau_mesh_in"]),
             PeriodicFit.from_arrays(d, "tangent"),
+            float(d["reference_angle"]),
         )

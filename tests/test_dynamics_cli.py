@@ -43,6 +43,7 @@ def synthetic(monkeypatch: pytest.MonkeyPatch) -> None:
         PeriodicFit(6.6e-6, np.array([5e-7, 1e-7]), np.array([1e-7, 0.0])),
         0.0,
         PeriodicFit(7.3e8, np.array([6e7, 2e7]), np.array([2e7, -5e6])),
+        0.0,
     )
     hit = SimpleNamespace(model="paper", impact_force=400.0, impact_duration=5e-5, impact_start_tau=0.0, pinion_speed=10000 * math.pi / 30)
     monkeypatch.setattr(stiffness_stage, "result", lambda case, ctx: fit)

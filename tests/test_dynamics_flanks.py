@@ -17,15 +17,17 @@ import numpy as np
 import pytest
 
 from dynamics.discretize import Numerics
-from dynamics.model import BackMesh, TorqueHistory, reduce, static_state
+from dynamics.model import BackMesh, TorqueHistory, fourier, reduce, static_state, stiffness_matrix
 from dynamics.simulate import simulate
 from dynamics.synthetic import SPEED, STIFFNESS, fit, pair
 from geometry.errors import InputError
 
 
 def _mirror_back(p) -> BackMesh:
-    """The back mesh of a symmetric pair: the loaded side's data."""
-    return BackMesh(p.stiffness, p.base_radius, p.base_helix_angle, p.line_of_action_angle)
+    """The back mesh of a symmetric pair: the loaded side's data, its stiffness K_b(tau_0 - tau)
+    = K(tau) (tau_0 = 0, K_b the reflected fit)."""
+    k = p.stiffness
+    return BackMesh(fit(k.mean, k.cos, -np.asarray(k.sin)), 0.0, p.base_radius, p.base_helix_angle, p.line_of_action_angle)
 
 
 def test_reversed_torque_mirrors_the_forward_response() -> None:
@@ -82,7 +84,7 @@ def test_back_contact_follows_its_own_stiffness_closed_form() -> None:
     the RK4 nodes, 2e-8 s apart, 2e-4 of a contact)."""
     k = 6e8
     rb = (0.0254, 0.0733)
-    back = BackMesh(fit(0.35 * k), (0.9 * rb[0], 0.9 * rb[1]), 0.3, math.radians(20.0))
+    back = BackMesh(fit(0.35 * k), 0.0, (0.9 * rb[0], 0.9 * rb[1]), 0.3, math.radians(20.0))
     p = pair(stiffness=fit(k), base_radius=rb, support_stiffness=(1e14,) * 6, support_damping_ratio=0.0,
              mesh_damping_ratio=0.0, impact=None, backlash=2e-6, back=back, torque=20.0)
     s = reduce(p)
@@ -105,6 +107,48 @@ def test_back_contact_follows_its_own_stiffness_closed_form() -> None:
     assert np.median(back_lengths[1::2] if r.y[0] <= -cb * gap else back_lengths[::2]) == pytest.approx(t_b, rel=3e-4)
     # the same run with the loaded side's stiffness on the back flanks is measurably different
     assert abs(t_b / _oscillator_times(k_d, k * (cbb * rho) ** 2, s.m_e, f, p0, gap)[1] - 1) > 0.3
+
+
+#: A back-flank stiffness with no symmetry about tau_0 or 0, N/m.
+BACK_K = fit(7e8, [0.8e8], [1.2e8])
+
+
+def _quasi_static_back(phase: float, evaluate_at) -> tuple[float, float]:
+    """(largest error, largest swing), m, of the back-contact response of a reversed torque at
+    a slow mesh (100 Hz, 70x below the mesh resonance) against the frozen static solution with
+    the back stiffness ``evaluate_at(tau)`` (N/m)."""
+    base = pair(backlash=10e-6, impact=None)
+    back = BackMesh(BACK_K, phase, base.base_radius, base.base_helix_angle, base.line_of_action_angle)
+    p = pair(backlash=10e-6, impact=None, back=back, mesh_damping_ratio=0.3, torque_history=TorqueHistory(-1.0, -1.0))
+    s = reduce(p)
+    speed = 2 * math.pi * 100.0 / p.pinion_teeth
+    r = simulate(s, speed, 12)
+    tau = r.t / r.period
+    last = tau >= 8.0
+    expect = []
+    for t in tau[last][::50]:
+        k = float(evaluate_at(t))
+        x = np.linalg.solve(stiffness_matrix(s, k, back=True), -s.load - k * (s.offset_back + p.backlash) * s.g_back)
+        expect.append(s.g @ x + s.offset)
+    got = r.y[last][::50]
+    return float(np.abs(got - np.array(expect)).max()), float(np.ptp(expect))
+
+
+def test_back_stiffness_runs_backwards_from_its_phase() -> None:
+    """A reversed torque rests on the back flanks; at a slow mesh their deflection follows the
+    frozen static solution with k_b(tau) = K_b(tau_0 - tau), tau_0 = 0.3 (to 2 % of its swing;
+    measured 0.4 %).
+    Dropping the phase (K_b(-tau)), its sign (K_b(tau - tau_0)) or the reversal (K_b(tau + tau_0))
+    misses by more than half the swing (measured 0.80-0.84)."""
+    tau0 = 0.3
+
+    def k_at(t: float) -> float:
+        return float(fourier(BACK_K, np.array([t]))[0])
+
+    err, swing = _quasi_static_back(tau0, lambda t: k_at(tau0 - t))
+    assert swing > 1e-7 and err <= 0.02 * swing
+    for wrong in (lambda t: k_at(-t), lambda t: k_at(t - tau0), lambda t: k_at(t + tau0)):
+        assert _quasi_static_back(tau0, wrong)[0] > 0.5 * swing
 
 
 def test_step_reversal_switches_to_the_back_flanks_and_settles_there() -> None:
@@ -143,6 +187,8 @@ def test_bad_torque_history_is_an_input_error(history: TorqueHistory) -> None:
 
 def test_bad_back_mesh_is_an_input_error() -> None:
     with pytest.raises(InputError, match="back.stiffness"):
-        reduce(pair(back=BackMesh(fit(-1.0), (0.02, 0.07), 0.3, 0.3)))
+        reduce(pair(back=BackMesh(fit(-1.0), 0.0, (0.02, 0.07), 0.3, 0.3)))
     with pytest.raises(InputError, match="back.pinion.base_radius"):
-        reduce(pair(back=BackMesh(STIFFNESS, (0.0, 0.07), 0.3, 0.3)))
+        reduce(pair(back=BackMesh(STIFFNESS, 0.0, (0.0, 0.07), 0.3, 0.3)))
+    with pytest.raises(InputError, match="back.phase"):
+        reduce(pair(back=BackMesh(STIFFNESS, 1.0, (0.02, 0.07), 0.3, 0.3)))

@@ -16,6 +16,7 @@ import pytest
 from pipelines import cli
 from pipelines.commands import ltca as ltca_stage
 from test_ltca_cli import synthetic_compliances
+from test_mesh_phase import gear_route_phase, spec_of
 
 CASE = "cases/paper_symmetric_20.toml"
 FAST = ["--set", "ltca.axial_points=12", "--set", "ltca.dense_positions=64"]
@@ -78,6 +79,8 @@ def test_dynamics_with_backlash_has_a_back_mesh_and_a_torque_history(run) -> Non
               "--set", 'dynamics.torque_history="step"', "--set", "dynamics.torque_step_time_s=0.004")
     back, hist = out["model"]["back_mesh"], out["model"]["torque_history"]
     assert back["stiffness_mean_N_per_m"] > 0 and len(back["mesh_vector"]) == 7
+    # the back mesh's phase offset went from both stiffness records to the model: the gear route's
+    assert back["phase_periods"] == pytest.approx(gear_route_phase(spec_of("paper_symmetric_20.toml")), abs=1e-9)
     assert hist == {"before": 1.0, "after": -1.0, "at_s": 0.004, "amplitude": 0.0, "frequency_Hz": 0.0}
     # after the reversal (4 ms of 28 ms) the back flanks carry the torque: the steady mean load is -W
     assert out["dynamic_load_max_N"] < 0

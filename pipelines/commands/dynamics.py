@@ -27,7 +27,7 @@ from dynamics.model import DOF_NAMES, BackMesh, GearPair, System, TorqueHistory,
 from dynamics.simulate import Response, simulate
 from dynamics.stability import floquet_max
 from geometry.errors import InputError
-from ltca.fourier import PeriodicFit
+from ltca.flanks import back_phase
 from ltca.impact import ImpactResult
 from ltca.result import StiffnessFit
 from pipelines.commands import common
@@ -68,19 +68,23 @@ def torque_history(case: Case) -> TorqueHistory:
 
 
 def back_mesh(case: Case, ctx: common.StageContext) -> BackMesh:
-    """The mesh of the other flank pair (behind the loaded one): its stiffness fit and line of
-    action. At unchanged rotation its contact runs the other way along its path (from the
-    pinion tip to the root for the coast flanks), so its phase is reversed: k_b(tau) = K(-tau);
-    the two patterns are taken in phase at tau = 0."""
+    """The mesh of the other flank pair (behind the loaded one): its own stiffness fit, its
+    phase offset from the loaded one (ltca.flanks.back_phase, from both fits' reference
+    angles: at unchanged rotation its contact runs the other way along its path, k_b(tau) =
+    K_b(tau_0 - tau)) and its line of action."""
     other = with_values(case, "operating", loaded_flank="coast" if case.operating.loaded_flank == "drive" else "drive")
-    fit = stiffness_stage.result(other, ctx).stiffness
+    fit = stiffness_stage.result(other, ctx)
     geo = ltca_stage.loaded_pair(other)
+    phase = back_phase(stiffness_stage.result(case, ctx).reference_angle, fit.reference_angle, geo.pinion.teeth)
     return BackMesh(
-        stiffness=PeriodicFit(fit.mean, fit.cos, -np.asarray(fit.sin)),
+        stiffness=fit.stiffness,
+        phase=phase,
         base_radius=(geo.pinion.base_radius_drive, geo.gear.base_radius_drive),
         base_helix_angle=geo.pinion.base_helix_angle_drive,
         line_of_action_angle=geo.working_pressure_angle("drive"),
     )
+
+
 def mesh_contact(case: Case) -> bool:
     """[impact] model = "contact": the meshing-in is the LTCA's tip-edge contact, part of the
     mesh (its tangent stiffness and the TE excitation e = delta_static - W / k_t over the

@@ -19,6 +19,7 @@ from ltca.fourier import fit_error as fourier_fit_error
 from ltca.analysis import LTCAModel
 from ltca.fourier import fit_periodic
 from ltca.iso6336 import compare
+from ltca.plane import reference_angle
 from ltca.result import LTCAResult, StiffnessFit
 from pipelines import cache
 from pipelines.commands import common
@@ -31,7 +32,7 @@ from pipelines.io import atomic_write_json
 RECORD = {
     "stiffness_mean": "f", "stiffness_cos": "f H", "stiffness_sin": "f H",
     "transmission_error_mean": "f", "transmission_error_cos": "f H", "transmission_error_sin": "f H",
-    "tau_mesh_in": "f", "tangent_mean": "f", "tangent_cos": "f H", "tangent_sin": "f H",
+    "tau_mesh_in": "f", "tangent_mean": "f", "tangent_cos": "f H", "tangent_sin": "f H", "reference_angle": "f",
 }
 
 
@@ -45,7 +46,8 @@ def fit_of(case: Case, model: LTCAModel, res: LTCAResult) -> StiffnessFit:
     """The fits of an LTCA ``model`` and its result ``res`` (the stage's, or a modified design's)."""
     k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
     k_t = tangent.tangent_stiffness(model, res.tau)
-    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics))
+    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics),
+                        reference_angle(ltca_stage.loaded_pair(case)))
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
