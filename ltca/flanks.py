@@ -17,7 +17,8 @@ Conventions of the coast view (documented in docs/ltca.md):
   K_m, TE and load sharing also hold for a braking torque at unchanged rotation, the mesh
   phase then running the other way;
 - axial positions (``point_z``) of a coast result are in the mirrored frame (z -> -z);
-- the [ltca] modification keys describe the loaded flank.
+- ``mods`` are the loaded flank's own modifications (the coast flanks' reliefs and crowning
+  for the coast view; the pipelines pick the case keys).
 
 Relative phase of the two meshes (:func:`back_phase`): each flank's mesh phase tau is tied
 to the pinion's rotation in its own view by ``ltca.plane.reference_angle``. The mirrored

@@ -54,6 +54,7 @@ class Modifications:
     crowning: float = 0.0
     helix_slope: float = 0.0
     pitch_deviation: tuple[float, ...] = field(default_factory=tuple)
+    keys: str = "ltca."  # prefix of the case keys the reliefs come from, for errors ("ltca.coast_" for the coast flanks')
 
     def __post_init__(self) -> None:
         if self.shape not in SHAPES:
@@ -61,9 +62,9 @@ class Modifications:
         for name in ("pinion_tip", "gear_tip", "pinion_root", "gear_root"):
             r: Relief = getattr(self, name)
             if r.amount < 0.0 or r.length < 0.0:
-                raise InputError(f"ltca.{name}_relief", "amount and length must be >= 0")
+                raise InputError(f"{self.keys}{name}_relief", "amount and length must be >= 0")
             if r.amount > 0.0 and r.length == 0.0:
-                raise InputError(f"ltca.{name}_relief_length_mm", "a relief with an amount needs a length > 0")
+                raise InputError(f"{self.keys}{name}_relief_length_mm", "a relief with an amount needs a length > 0")
 
 
 def _relief(into: np.ndarray, relief: Relief, shape: str) -> np.ndarray:

@@ -85,6 +85,7 @@ MODULE_LIMITS: dict[str, tuple[float, float]] = {
     **{f"ltca.{k}": (0.0, 0.05) for k in ltca.SECTION if k.endswith("_relief_um")},
     **{f"ltca.{k}": (0.0, 5.0) for k in ltca.SECTION if k.endswith("_relief_length_mm")},
     "ltca.crowning_um": (0.0, 0.05),
+    "ltca.coast_crowning_um": (0.0, 0.05),
     "ltca.helix_slope_um": (0.0, 0.05),
     "ltca.pitch_deviation_um": (0.0, 0.05),
     "dynamics.backlash_um": (0.0, 0.5),

@@ -102,3 +102,42 @@ def test_bad_flank_or_torque_input_is_one_line_exit_2(tmp_path: Path, capsys: py
     code = cli.main(argv)
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and key in err[0], err
+
+
+RELIEFS = {"pinion_tip_relief_um": 6.0, "pinion_tip_relief_length_mm": 1.2, "gear_root_relief_um": 3.0,
+           "gear_root_relief_length_mm": 0.8, "crowning_um": 4.0}
+
+
+def _sets(prefix: str) -> list[str]:
+    return [a for k, v in RELIEFS.items() for a in ("--set", f"ltca.{prefix}{k}={v}")]
+
+
+def test_equal_modifications_on_both_flanks_give_coast_equal_drive(run) -> None:
+    """Symmetric pair: the drive reliefs and crowning on the drive run equal the same coast_
+    ones on the coast run; the coast run does not take the drive keys (unmodified otherwise)."""
+    coast = ["--set", "operating.loaded_flank=coast"]
+    drive = run("ltca", CASE, *_sets(""))
+    _close(run("ltca", CASE, *coast, *_sets("coast_"))["K_m_N_per_m"], drive["K_m_N_per_m"])
+    _close(run("ltca", CASE, *coast, *_sets("coast_"))["te_loaded_um"], drive["te_loaded_um"])
+    plain = run("ltca", CASE, *coast, *_sets(""))
+    _close(plain["K_m_N_per_m"], run("ltca", CASE, *coast)["K_m_N_per_m"])
+    assert np.abs(np.subtract(plain["te_loaded_um"], drive["te_loaded_um"])).max() > 0.05
+
+
+def test_a_coast_relief_changes_the_coast_run_not_the_drive_run(run) -> None:
+    """A coast relief leaves the drive LTCA as it was (its cache entry too) and changes the coast one."""
+    coast = ["--set", "operating.loaded_flank=coast"]
+    before_d, before_c = run("ltca", CASE), run("ltca", CASE, *coast)
+    after_d, after_c = run("ltca", CASE, *_sets("coast_")), run("ltca", CASE, *coast, *_sets("coast_"))
+    assert after_d["source"] == "cache" and after_d["K_m_N_per_m"] == before_d["K_m_N_per_m"]
+    assert after_c["source"] == "computed"
+    assert np.abs(np.subtract(after_c["te_loaded_um"], before_c["te_loaded_um"])).max() > 0.05
+
+
+def test_a_bad_coast_relief_names_its_key(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    """An amount without a length: one line naming the coast key, on a drive run too."""
+    capsys.readouterr()
+    code = cli.main(["ltca", CASE, "--runs", str(tmp_path), "--cache", str(tmp_path / "c.sqlite"),
+                     "--set", "ltca.coast_gear_tip_relief_um=5"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "ltca.coast_gear_tip_relief_length_mm" in err[0], err

@@ -26,6 +26,7 @@ from pipelines import cache
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.config import Case
+from pipelines.sections.ltca import COAST_KEYS
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
 from pipelines.specs import pair_spec
 
@@ -34,19 +35,27 @@ _FIT_KEYS = ("positions", "dense_positions", "harmonics")
 UM = 1e6
 
 
-def _relief(case: Case, name: str) -> Relief:
-    return Relief(getattr(case.ltca, f"{name}_relief"), getattr(case.ltca, f"{name}_relief_length"))
+def _flank_modifications(case: Case, prefix: str) -> Modifications:
+    """[ltca] deviations of one flank pair (SI): its own reliefs and crowning (keys with
+    ``prefix``: "" drive, "coast_" coast), the pair's helix slope and pitch deviations."""
+    s = case.ltca
+
+    def relief(name: str) -> Relief:
+        key = f"{prefix}{name}_relief"
+        return Relief(getattr(s, key), getattr(s, f"{key}_length"))
+
+    return Modifications(
+        pinion_tip=relief("pinion_tip"), gear_tip=relief("gear_tip"), pinion_root=relief("pinion_root"), gear_root=relief("gear_root"),
+        shape=s.relief_shape, crowning=getattr(s, f"{prefix}crowning"), helix_slope=s.helix_slope,
+        pitch_deviation=tuple(s.pitch_deviation), keys=f"ltca.{prefix}",
+    )
 
 
 def modifications(case: Case) -> Modifications:
-    """[ltca] deviations of ``case`` (SI)."""
-    s = case.ltca
-    return Modifications(
-        pinion_tip=_relief(case, "pinion_tip"), gear_tip=_relief(case, "gear_tip"),
-        pinion_root=_relief(case, "pinion_root"), gear_root=_relief(case, "gear_root"),
-        shape=s.relief_shape, crowning=s.crowning, helix_slope=s.helix_slope,
-        pitch_deviation=tuple(s.pitch_deviation),
-    )
+    """[ltca] deviations of ``case``'s loaded flank (SI); the other flank's are checked too,
+    so a bad coast relief fails a drive run as well."""
+    drive, coast = _flank_modifications(case, ""), _flank_modifications(case, "coast_")
+    return drive if case.operating.loaded_flank == "drive" else coast
 
 
 def compliances(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[Any, Any]:
@@ -101,7 +110,8 @@ def _validate(arrays: dict[str, np.ndarray]) -> None:
 def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
     """Every case value that changes an LTCA of ``case`` at ``positions`` positions (the
     code that computes it joins the key in :func:`fetch`)."""
-    ltca_keys = {k: v for k, v in case.raw["ltca"].items() if k not in _FIT_KEYS}
+    other_flank = set(COAST_KEYS) if case.operating.loaded_flank == "drive" else set(COAST_KEYS.values())
+    ltca_keys = {k: v for k, v in case.raw["ltca"].items() if k not in _FIT_KEYS and k not in other_flank}
     return {
         "upstream": case.fingerprint("pair", "rack", "material", "bodies", "geometry", "fem"),
         "torque_Nm": case.raw["operating"]["pinion_torque_Nm"],
