@@ -34,6 +34,8 @@ from geometry.errors import InputError
 
 #: Most RK4 steps in one mesh period (about 660 000 for the paper's pair at 1 rpm).
 MAX_STEPS_PER_PERIOD = 1_000_000
+#: Rows of the excitation tables: kappa, e, de/dt_bar, fx, kappa_b, fx_b.
+ROWS = 6
 
 
 @dataclass(frozen=True)
@@ -98,9 +100,10 @@ class Discrete:
     """Everything the integrators need for one speed.
 
     scaled : Eq. (15) coefficients; grid : one period's steps
-    node : (5, S + 1) excitation at the nodes, rows (kappa, e, de/dt_bar, fx, kappa_b)
-    mid : (5, S) the same at the step midpoints
+    node : (ROWS, S + 1) excitation at the nodes, rows (kappa, e, de/dt_bar, fx, kappa_b, fx_b)
+    mid : (ROWS, S) the same at the step midpoints
     mesh_frequency : Hz; impact : the impact pulse at this speed (dynamics.impact.Pulse) or None
+    back_impact : the back flanks' own pulse (BackMesh.impact) at this speed, or None
     """
 
     scaled: Scaled
@@ -109,6 +112,7 @@ class Discrete:
     mid: np.ndarray
     mesh_frequency: float
     impact: Pulse | None
+    back_impact: Pulse | None
 
     @property
     def impact_force(self) -> float:
@@ -119,6 +123,12 @@ class Discrete:
     def pulse(self) -> tuple[float, float] | None:
         """(start, width) of the impact pulse in mesh periods, or None."""
         return None if self.impact is None else (self.impact.start, self.impact.width)
+
+    @property
+    def breaks(self) -> list[tuple[float, int]]:
+        """[(phase, steps multiple)]: where the grid is cut, the start (even steps over the
+        pulse: a half sine's peak is a node) and end of each pulse."""
+        return pulse_breaks([q for q in (self.impact, self.back_impact) if q is not None])
 
 
 def scale(system: System, numerics: Numerics) -> Scaled:
@@ -192,12 +202,18 @@ def check_step(system: System, k_values: np.ndarray, h: float, back: bool = Fals
             )
 
 
-def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, pulse: Pulse | None) -> np.ndarray:
-    """(5, n) rows kappa, e_bar, de_bar/dt_bar, fx_bar, kappa_b at phases ``tau``."""
+def pulse_breaks(pulses: list[Pulse]) -> list[tuple[float, int]]:
+    """Grid cuts of the pulses (:attr:`Discrete.breaks`)."""
+    return [cut for q in pulses for cut in ((q.start, 2), ((q.start + q.width) % 1.0, 1))]
+
+
+def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, pulse: Pulse | None, back_pulse: Pulse | None) -> np.ndarray:
+    """(ROWS, n) rows kappa, e_bar, de_bar/dt_bar, fx_bar, kappa_b, fx_b at phases ``tau``.
+    Without a BackMesh the back flanks are the loaded ones (kappa_b = kappa, fx_b = fx)."""
     p = system.pair
     tangent = mesh_stiffness(p)
     k = fourier(tangent, tau)
-    out = np.zeros((5, tau.size))
+    out = np.zeros((ROWS, tau.size))
     out[0] = k / system.k_mean
     out[4] = out[0] if p.back is None else back_stiffness(p.back, tau) / system.k_mean
     if p.transmission_error is not None or p.tangent_stiffness is not None:
@@ -214,12 +230,16 @@ def _excitation(system: System, tau: np.ndarray, f_mesh: float, b: float, pulse:
         out[2] = de_dtau * f_mesh / (system.w_n * b)
     if pulse is not None:
         out[3] = pulse_train(tau, pulse) / (system.k_mean * b)
+    if p.back is None:
+        out[5] = out[3]
+    elif back_pulse is not None:
+        out[5] = pulse_train(tau, back_pulse) / (system.k_mean * b)
     return out
 
 
 def excitation_at(d: Discrete, system: System, tau: np.ndarray, numerics: Numerics) -> np.ndarray:
-    """(5, n) excitation rows of :class:`Discrete` ``d`` at arbitrary phases (reference solver)."""
-    return _excitation(system, np.asarray(tau, dtype=float), d.mesh_frequency, numerics.displacement_scale, d.impact)
+    """(ROWS, n) excitation rows of :class:`Discrete` ``d`` at arbitrary phases (reference solver)."""
+    return _excitation(system, np.asarray(tau, dtype=float), d.mesh_frequency, numerics.displacement_scale, d.impact, d.back_impact)
 
 
 def discretize(system: System, speed: float, numerics: Numerics = Numerics(), impact: bool = True) -> Discrete:
@@ -234,12 +254,12 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
     p = system.pair
     f_mesh = mesh_frequency(system, speed)
     period = system.w_n / f_mesh
-    breaks: list[tuple[float, int]] = []
-    h_max = math.inf
     pulse = p.impact.pulse(speed, f_mesh) if impact and p.impact is not None else None
-    if pulse is not None:
-        breaks = [(pulse.start, 2), ((pulse.start + pulse.width) % 1.0, 1)]  # even steps over the pulse: a half sine's peak is a node
-        h_max = pulse.width * period / numerics.steps_per_pulse
+    has_back = impact and p.back is not None and p.back.impact is not None and p.backlash > 0.0
+    back_pulse = p.back.impact.pulse(speed, f_mesh) if has_back else None
+    pulses = [q for q in (pulse, back_pulse) if q is not None]
+    breaks = pulse_breaks(pulses)
+    h_max = min([q.width * period / numerics.steps_per_pulse for q in pulses], default=math.inf)
     n_harm = max(harmonics(p.stiffness), harmonics(p.transmission_error), harmonics(p.tangent_stiffness),
                  harmonics(None if p.back is None else p.back.stiffness))
     if n_harm:
@@ -262,8 +282,8 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
                          f"more than {MAX_STEPS_PER_PERIOD}: raise the speed or lower dynamics.steps_per_*")
     grid = period_grid(period, h_max, breaks)
     b = numerics.displacement_scale
-    node = _excitation(system, grid.tau, f_mesh, b, pulse)
-    mid = _excitation(system, grid.tau_mid, f_mesh, b, pulse)
+    node = _excitation(system, grid.tau, f_mesh, b, pulse, back_pulse)
+    mid = _excitation(system, grid.tau_mid, f_mesh, b, pulse, back_pulse)
     check_step(system, node[0] * system.k_mean, float(grid.h.max()) / system.w_n)
     if k_back is not None:
         check_step(system, node[4] * system.k_mean, float(grid.h.max()) / system.w_n, back=True)
@@ -274,4 +294,5 @@ def discretize(system: System, speed: float, numerics: Numerics = Numerics(), im
         mid=mid,
         mesh_frequency=f_mesh,
         impact=pulse,
+        back_impact=back_pulse,
     )

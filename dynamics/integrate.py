@@ -24,15 +24,15 @@ STATS: tuple[str, ...] = ("y_min", "y_max", "y_int", "y2_int", "F_max", "F_int",
 
 
 @numba.njit(cache=True, inline="always")
-def accel(x, v, t, kap, e, de, fx, kapb, ks, cs, mu, g, gb, f0, scal, a):
+def accel(x, v, t, kap, e, de, fx, kapb, fxb, ks, cs, mu, g, gb, f0, scal, a):
     """Write the scaled accelerations of (x, v) at scaled time ``t`` into ``a``; return the
     scaled mesh force (loaded flanks positive, back flanks negative).
 
-    kap, e, de, fx, kapb : excitation at this time (stiffness ratio, TE, its rate, impact
-    force, back-flank stiffness ratio); ks, cs, mu, g, gb, f0 : (n,) coefficients (g_b the
-    back flanks' mesh vector); scal : :meth:`dynamics.discretize.Scaled.scalars`
-    The impact pulse pushes on the flanks that carry the torque: the back flanks while
-    q(t) < 0 (with backlash), the loaded ones otherwise.
+    kap, e, de, fx, kapb, fxb : excitation at this time (stiffness ratio, TE, its rate, impact
+    force, back-flank stiffness ratio, back-flank impact force); ks, cs, mu, g, gb, f0 : (n,)
+    coefficients (g_b the back flanks' mesh vector); scal : :meth:`dynamics.discretize.Scaled.scalars`
+    The meshing-in pulse of the flanks that carry the torque acts: the back flanks' own
+    (fxb) while q(t) < 0 (with backlash), the loaded ones' (fx) otherwise.
     """
     cm, gap, e0, cmb, e0b = scal[0], scal[1], scal[2], scal[3], scal[4]
     q = (scal[5] if t < scal[7] else scal[6]) + scal[8] * np.sin(scal[9] * t)
@@ -56,7 +56,7 @@ def accel(x, v, t, kap, e, de, fx, kapb, ks, cs, mu, g, gb, f0, scal, a):
     if q >= 0.0 or gap == 0.0:  # the meshing-in pulse acts on the flanks that carry the torque
         force += fx
     else:
-        back -= fx
+        back -= fxb
     for i in range(x.size):
         a[i] = -ks[i] * x[i] - cs[i] * v[i] + mu[i] * (q * f0[i] - g[i] * force - gb[i] * back)
     return force + back
@@ -127,7 +127,7 @@ def _new_row(stats, k):
 def run(x, v, ks, cs, mu, g, gb, f0, scal, h, node, mid, n_periods, hist_from, poincare, stats, hist):
     """Integrate ``n_periods`` mesh periods from (x, v) at scaled time 0 in place.
 
-    h : (S,) steps; node : (5, S + 1) and mid : (5, S) excitation tables
+    h : (S,) steps; node : (6, S + 1) and mid : (6, S) excitation tables
     poincare : (n_periods, 2) out, (y, y') at each period start
     stats : (n_periods, 7) out, :data:`STATS` per period
     hist : ((n_periods - hist_from) * S + 1, 3) out, (y, y', F) at every node from period
@@ -151,7 +151,7 @@ def run(x, v, ks, cs, mu, g, gb, f0, scal, h, node, mid, n_periods, hist_from, p
     for p in range(n_periods + 1):
         last = p == n_periods
         for j in range(1 if last else steps):
-            f1 = accel(x, v, t, node[0, j], node[1, j], node[2, j], node[3, j], node[4, j], ks, cs, mu, g, gb, f0, scal, a1)
+            f1 = accel(x, v, t, node[0, j], node[1, j], node[2, j], node[3, j], node[4, j], node[5, j], ks, cs, mu, g, gb, f0, scal, a1)
             y = e0
             dy = 0.0
             for i in range(n):
@@ -176,15 +176,15 @@ def run(x, v, ks, cs, mu, g, gb, f0, scal, h, node, mid, n_periods, hist_from, p
             for i in range(n):
                 xs[i] = x[i] + half * v[i]
                 vs[i] = v[i] + half * a1[i]
-            accel(xs, vs, t + half, mid[0, j], mid[1, j], mid[2, j], mid[3, j], mid[4, j], ks, cs, mu, g, gb, f0, scal, a2)
+            accel(xs, vs, t + half, mid[0, j], mid[1, j], mid[2, j], mid[3, j], mid[4, j], mid[5, j], ks, cs, mu, g, gb, f0, scal, a2)
             for i in range(n):
                 xs[i] = x[i] + half * (v[i] + half * a1[i])
                 vs[i] = v[i] + half * a2[i]
-            accel(xs, vs, t + half, mid[0, j], mid[1, j], mid[2, j], mid[3, j], mid[4, j], ks, cs, mu, g, gb, f0, scal, a3)
+            accel(xs, vs, t + half, mid[0, j], mid[1, j], mid[2, j], mid[3, j], mid[4, j], mid[5, j], ks, cs, mu, g, gb, f0, scal, a3)
             for i in range(n):
                 xs[i] = x[i] + hj * (v[i] + half * a2[i])
                 vs[i] = v[i] + hj * a3[i]
-            accel(xs, vs, t + hj, node[0, j + 1], node[1, j + 1], node[2, j + 1], node[3, j + 1], node[4, j + 1], ks, cs, mu, g, gb, f0, scal, a4)
+            accel(xs, vs, t + hj, node[0, j + 1], node[1, j + 1], node[2, j + 1], node[3, j + 1], node[4, j + 1], node[5, j + 1], ks, cs, mu, g, gb, f0, scal, a4)
             sixth = hj / 6.0
             for i in range(n):
                 x[i] += hj * (v[i] + sixth * (a1[i] + a2[i] + a3[i]))
@@ -196,8 +196,8 @@ def run(x, v, ks, cs, mu, g, gb, f0, scal, h, node, mid, n_periods, hist_from, p
 def run_batch(x0, v0, ks, cs, mu, g, gb, f0, scal, steps, h, node, mid, n_periods, poincare, stats, threads):
     """:func:`run` for m parameter sets (speeds) at once, in parallel (prange).
 
-    steps : (m,) steps per period of each set; h : (m, S_max); node : (m, 5, S_max + 1);
-    mid : (m, 5, S_max), padded; poincare : (m, n_periods, 2) out; stats : (m, n_periods, 7) out
+    steps : (m,) steps per period of each set; h : (m, S_max); node : (m, 6, S_max + 1);
+    mid : (m, 6, S_max), padded; poincare : (m, n_periods, 2) out; stats : (m, n_periods, 7) out
     threads : number of workers; set i goes to worker i % threads (round robin), which
         balances a sweep whose cost per set varies smoothly (steps per period ~ 1 / speed)
     """

@@ -80,6 +80,8 @@ class BackMesh:
         loaded phase tau they are at tau_0 - tau (:func:`back_stiffness`)
     base_radius : (r_bb1, r_bb2) m; base_helix_angle : beta_bb, rad
     line_of_action_angle : zeta_b, rad, the back flanks' working transverse pressure angle
+    impact : the back flanks' own meshing-in (at unchanged rotation the gear drives them:
+        a braking meshing-in, ltca.flanks), its pulse on the loaded side's phase, or None
     """
 
     stiffness: PeriodicCoefficients
@@ -87,6 +89,7 @@ class BackMesh:
     base_radius: tuple[float, float]
     base_helix_angle: float
     line_of_action_angle: float
+    impact: MeshingInImpact | None = None
 
 
 @dataclass(frozen=True)
@@ -275,6 +278,8 @@ def check(pair: GearPair) -> None:
             _positive(f"back.{who}.base_radius", b.base_radius[i])
         if not 0.0 <= b.base_helix_angle < math.pi / 2:
             raise InputError("back.base_helix_angle", f"must be in [0, pi/2), got {b.base_helix_angle!r}")
+        if b.impact is not None:
+            b.impact.check()
     h = pair.torque_history
     if not all(math.isfinite(v) for v in (h.before, h.after, h.at, h.amplitude, h.frequency)) or h.frequency < 0.0:
         raise InputError("dynamics.torque_history", "history values must be finite and the frequency >= 0")
@@ -430,6 +435,7 @@ def model_parameters(system: System) -> dict[str, object]:
             "line_of_action_angle_rad": p.back.line_of_action_angle,
             "mesh_vector": system.g_back.tolist(),
             "mesh_damping_N_s_per_m": back_damping(system),
+            "impact": None if p.back.impact is None else p.back.impact.record(),
         },
         "torque_history": {
             "before": p.torque_history.before, "after": p.torque_history.after, "at_s": p.torque_history.at,

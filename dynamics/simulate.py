@@ -13,7 +13,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from dynamics import integrate
-from dynamics.discretize import Discrete, Numerics, discretize, excitation_at
+from dynamics.discretize import ROWS, Discrete, Numerics, discretize, excitation_at
 from dynamics.model import System, static_state
 from dynamics.stability import floquet_max
 from geometry.errors import ConvergenceError, InputError
@@ -168,11 +168,11 @@ def reference(
     x, v = _initial(system, numerics, initial)
     acc = np.empty(n)
     period = d.grid.period
-    cuts = [0.0] + ([] if d.pulse is None else sorted({d.pulse[0], (d.pulse[0] + d.pulse[1]) % 1.0} - {0.0})) + [1.0]
+    cuts = [0.0] + sorted({b for b, _ in d.breaks} - {0.0}) + [1.0]
 
     def rhs(t: float, u: np.ndarray) -> np.ndarray:
         ex = excitation_at(d, system, np.array([t / period]), numerics)[:, 0]
-        integrate.accel(u[:n], u[n:], t, ex[0], ex[1], ex[2], ex[3], ex[4], s.ks, s.cs, s.mu, s.g, s.g_back, s.f0, scal, acc)
+        integrate.accel(u[:n], u[n:], t, ex[0], ex[1], ex[2], ex[3], ex[4], ex[5], s.ks, s.cs, s.mu, s.g, s.g_back, s.f0, scal, acc)
         return np.concatenate([u[n:], acc])
 
     u = np.concatenate([x, v])
@@ -195,7 +195,7 @@ def reference(
     ex = excitation_at(d, system, tau_all, numerics)
     t_all = np.concatenate([[0.0], *[(p + tau[1:]) * period for p in range(periods)]])
     for k in range(u_all.shape[0]):
-        hist[k, 2] = integrate.accel(u_all[k, :n], u_all[k, n:], t_all[k], ex[0, k], ex[1, k], ex[2, k], ex[3, k], ex[4, k],
+        hist[k, 2] = integrate.accel(u_all[k, :n], u_all[k, n:], t_all[k], ex[0, k], ex[1, k], ex[2, k], ex[3, k], ex[4, k], ex[5, k],
                                      s.ks, s.cs, s.mu, s.g, s.g_back, s.f0, scal, acc)
     stats = np.empty((periods, len(integrate.STATS)))
     integrate.history_stats(hist[:, 0], hist[:, 1], hist[:, 2], d.grid.h, periods, stats)
@@ -222,8 +222,8 @@ def sweep(system: System, speeds: np.ndarray, periods: int, numerics: Numerics =
     steps = np.array([d.grid.steps for d in ds], dtype=np.int64)
     m = speeds.size
     h = np.zeros((m, smax))
-    node = np.zeros((m, 5, smax + 1))
-    mid = np.zeros((m, 5, smax))
+    node = np.zeros((m, ROWS, smax + 1))
+    mid = np.zeros((m, ROWS, smax))
     for i, d in enumerate(ds):
         h[i, : steps[i]] = d.grid.h
         node[i, :, : steps[i] + 1] = d.node

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from dynamics.discretize import Numerics
+from dynamics.impact import HalfSineImpact
 from dynamics.model import BackMesh, TorqueHistory, fourier, reduce, static_state, stiffness_matrix
 from dynamics.simulate import simulate
 from dynamics.synthetic import SPEED, STIFFNESS, fit, pair
@@ -25,9 +26,9 @@ from geometry.errors import InputError
 
 def _mirror_back(p) -> BackMesh:
     """The back mesh of a symmetric pair: the loaded side's data, its stiffness K_b(tau_0 - tau)
-    = K(tau) (tau_0 = 0, K_b the reflected fit)."""
+    = K(tau) (tau_0 = 0, K_b the reflected fit) and its meshing-in."""
     k = p.stiffness
-    return BackMesh(fit(k.mean, k.cos, -np.asarray(k.sin)), 0.0, p.base_radius, p.base_helix_angle, p.line_of_action_angle)
+    return BackMesh(fit(k.mean, k.cos, -np.asarray(k.sin)), 0.0, p.base_radius, p.base_helix_angle, p.line_of_action_angle, p.impact)
 
 
 def test_reversed_torque_mirrors_the_forward_response() -> None:
@@ -149,6 +150,31 @@ def test_back_stiffness_runs_backwards_from_its_phase() -> None:
     assert swing > 1e-7 and err <= 0.02 * swing
     for wrong in (lambda t: k_at(-t), lambda t: k_at(t - tau0), lambda t: k_at(t + tau0)):
         assert _quasi_static_back(tau0, wrong)[0] > 0.5 * swing
+
+
+def test_a_reversed_torque_takes_the_back_flanks_own_meshing_in() -> None:
+    """Reversed constant torque: the loaded flanks' pulse (500 N half sine at tau 0) does
+    nothing (zeroing it changes no bit), the back flanks' own (500 N at tau 0.3) acts from
+    tau 0.3 on: before it the force is that of a run with a zero back pulse (same grid), over
+    it it departs by a good part of its peak (the elastic mesh gives way meanwhile), pushing
+    the back flanks (negative force)."""
+    base = pair(backlash=10e-6)
+    geo = (base.base_radius, base.base_helix_angle, base.line_of_action_angle)
+
+    def run(loaded: float, back: float):
+        hit = HalfSineImpact(force=loaded, duration=6e-5, tau=0.0, speed=SPEED)
+        back_hit = HalfSineImpact(force=back, duration=6e-5, tau=0.3, speed=SPEED)
+        s = reduce(pair(backlash=10e-6, impact=hit, back=BackMesh(base.stiffness, 0.0, *geo, back_hit), torque_history=TorqueHistory(-1.0, -1.0)))
+        return simulate(s, SPEED, 2)
+
+    a, b, c = run(500.0, 500.0), run(0.0, 500.0), run(500.0, 0.0)
+    assert np.array_equal(a.force, b.force)
+    tau = a.t / a.period
+    before = tau < 0.3
+    assert np.array_equal(a.force[before], c.force[before])
+    over = (tau > 0.3) & (tau < 0.3 + 6e-5 * 26 * SPEED / (2 * math.pi))
+    push = -(a.force - c.force)[over].min()  # the pulse less the elastic mesh's give (measured 294 N)
+    assert 0.4 * 500.0 < push <= 500.0
 
 
 def test_step_reversal_switches_to_the_back_flanks_and_settles_there() -> None:
