@@ -20,6 +20,18 @@ Conventions of the coast view (documented in docs/ltca.md):
 - ``mods`` are the loaded flank's own modifications (the coast flanks' reliefs and crowning
   for the coast view; the pipelines pick the case keys).
 
+The driver (``[operating] driver``): with the pinion driving, the contact on the loaded
+flanks runs from the gear's tip to the pinion's (the entering pair meets at the gear tip).
+When the gear drives the same flanks, as under engine braking (the torque reversed at
+unchanged rotation, the coast flanks loaded), the rotation relative to those flanks is
+reversed: contact runs from the pinion's tip, and the meshing-in is the pinion tip corner
+meeting the gear flank off the line of action, at the other end of the path. That is the
+drive-side code on the exchanged view (:meth:`geometry.spec.PairSpec.exchanged`: the gear
+as the pinion, compliances and tip/root modifications exchanged with it, z and the hands
+kept); quasi-static K_m and TE are unchanged by it (the phase runs the other way,
+:func:`braking_phase`), the meshing-in is not: its D, lever, approach velocity (the gear's
+speed) and Eq. 5 mass (the same) are those of the exchanged pair.
+
 Relative phase of the two meshes (:func:`back_phase`): each flank's mesh phase tau is tied
 to the pinion's rotation in its own view by ``ltca.plane.reference_angle``. The mirrored
 view turns the pinion the other way, so at unchanged rotation the other flank pair's phase
@@ -40,9 +52,12 @@ from typing import Any
 from geometry import PairGeometry, build_pair
 from geometry.errors import InputError
 from geometry.spec import PairSpec
+from ltca.impact import ImpactResult
 from ltca.modifications import Modifications
 
 FLANKS: tuple[str, ...] = ("drive", "coast")
+#: Which member drives: the pinion, or the gear (braking: torque reversed at unchanged rotation).
+DRIVERS: tuple[str, ...] = ("pinion", "gear")
 
 
 def mirrored_modifications(mods: Modifications) -> Modifications:
@@ -50,21 +65,41 @@ def mirrored_modifications(mods: Modifications) -> Modifications:
     return replace(mods, helix_slope=-mods.helix_slope)
 
 
-def loaded_view(flank: str, spec: PairSpec, pinion: Any, gear: Any, mods: Modifications) -> tuple[PairGeometry, Any, Any, Modifications]:
+def exchanged_modifications(mods: Modifications) -> Modifications:
+    """``mods`` with pinion and gear exchanged (the gear driving): tips and roots swap with
+    their gears; crowning, helix slope (z is kept) and pitch deviations stay."""
+    return replace(mods, pinion_tip=mods.gear_tip, gear_tip=mods.pinion_tip, pinion_root=mods.gear_root, gear_root=mods.pinion_root)
+
+
+def view_spec(flank: str, driver: str, spec: PairSpec) -> PairSpec:
+    """The pair as the drive-side code takes it for the loaded ``flank`` and ``driver``
+    (module docstring): mirrored for the coast flank, then exchanged when the gear drives."""
+    if flank not in FLANKS:
+        raise InputError("operating.loaded_flank", f"must be one of {', '.join(FLANKS)}, got {flank!r}")
+    if driver not in DRIVERS:
+        raise InputError("operating.driver", f"must be one of {', '.join(DRIVERS)}, got {driver!r}")
+    view = spec if flank == "drive" else spec.mirrored()
+    return view if driver == "pinion" else view.exchanged()
+
+
+def loaded_view(
+    flank: str, spec: PairSpec, pinion: Any, gear: Any, mods: Modifications, driver: str = "pinion",
+) -> tuple[PairGeometry, Any, Any, Modifications]:
     """(pair, pinion compliance, gear compliance, modifications) that the drive-side LTCA and
-    impact code take for the loaded ``flank`` (module docstring).
+    impact code take for the loaded ``flank`` and ``driver`` (module docstring).
 
     spec : the pair as designed; pinion, gear : that flank's compliance records
     (``fem.Compliance``, in each gear's own frame); mods : the loaded flank's modifications
     """
-    if flank not in FLANKS:
-        raise InputError("operating.loaded_flank", f"must be one of {', '.join(FLANKS)}, got {flank!r}")
-    if flank == "drive":
-        return build_pair(spec), pinion, gear, mods
-    for c in (pinion, gear):
-        if c.flank != "coast":
-            raise InputError("operating.loaded_flank", f"coast view needs the coast-flank compliance, got the {c.flank} flank's")
-    return build_pair(spec.mirrored()), pinion.mirrored(), gear.mirrored(), mirrored_modifications(mods)
+    pair = build_pair(view_spec(flank, driver, spec))
+    if flank == "coast":
+        for c in (pinion, gear):
+            if c.flank != "coast":
+                raise InputError("operating.loaded_flank", f"coast view needs the coast-flank compliance, got the {c.flank} flank's")
+        pinion, gear, mods = pinion.mirrored(), gear.mirrored(), mirrored_modifications(mods)
+    if driver == "gear":
+        pinion, gear, mods = gear, pinion, exchanged_modifications(mods)
+    return pair, pinion, gear, mods
 
 
 def back_phase(loaded_angle: float, back_angle: float, teeth: int) -> float:
@@ -74,3 +109,20 @@ def back_phase(loaded_angle: float, back_angle: float, teeth: int) -> float:
     their phase tau_0 - tau (zero-backlash geometry: a backlash B moves the back contact
     within +-B / 2 along its line, by which gear and how it is made: at most B / (2 p_bn) period)."""
     return float((-(loaded_angle + back_angle) * teeth / (2.0 * math.pi)) % 1.0)
+
+
+def braking_phase(tau: float, back_phase_: float, contact_ratio: float) -> float:
+    """Phase (mesh periods, [0, 1)) on the loaded flanks' tau of a phase ``tau`` of the back
+    flanks' braking view (the gear driving them, module docstring). Exchanging driver and
+    driven reverses the roll coordinate (s -> T1T2 - s, start <-> end), so the exchanged view's
+    phase is eps_gamma - tau_b (``contact_ratio`` = eps_alpha + eps_beta of the back flanks),
+    and the back flanks are at tau_b = tau_0 - tau (``back_phase_``): tau = tau_s + tau_0 - eps_gamma."""
+    return float((tau + back_phase_ - contact_ratio) % 1.0)
+
+
+def on_loaded_phase(r: ImpactResult, tau_0: float, contact_ratio: float) -> ImpactResult:
+    """A braking-view impact record of the back flanks with its phases (pulse start and end,
+    B) carried onto the loaded flanks' tau (:func:`braking_phase`)."""
+    start = braking_phase(r.impact_start_tau, tau_0, contact_ratio)
+    return replace(r, impact_start_tau=start, impact_end_tau=start + r.impact_end_tau - r.impact_start_tau,
+                   tau=braking_phase(r.tau, tau_0, contact_ratio))

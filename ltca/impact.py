@@ -412,6 +412,14 @@ def at_speed(r: ImpactResult, pinion_speed: float) -> ImpactResult:
     return replace(r, **parts, impact_velocity=r.impact_velocity * ratio, pinion_speed=pinion_speed, mesh_period=r.mesh_period / ratio)
 
 
+def in_pinion_terms(r: ImpactResult, ratio: float) -> ImpactResult:
+    """A record of the exchanged view (the gear driving, ltca.flanks: the ramp in the gear's
+    rotation, its speed) in the pinion's terms: ramp angles and speed times ``ratio`` = z2 / z1,
+    so that :func:`at_speed` takes the pinion speed; forces, velocities, times, phases and the
+    points of the exchanged frame are unchanged."""
+    return replace(r, ramp_angle=r.ramp_angle * ratio, pinion_speed=r.pinion_speed * ratio)
+
+
 def others_approach(model: LTCAModel, tau: float) -> float:
     """Transverse rigid approach (m) at phase ``tau`` of the pairs other than the entering one (pair 0).
 

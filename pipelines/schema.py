@@ -34,6 +34,9 @@ MATERIAL = {
 OPERATING = {
     "pinion_torque_Nm": Field(float, "Nm", default=100.0, le=1e7, doc="pinion (input) torque T_M, its magnitude (>= 1e-6; the flank it loads is loaded_flank)"),
     "loaded_flank": Field(str, default="drive", choices=("drive", "coast"), doc="flank pair the torque loads: drive, or coast (a reverse torque)"),
+    "driver": Field(str, default="pinion", choices=("pinion", "gear"),
+                    doc="the member that drives the loaded flanks: pinion, or gear (engine braking on the coast flanks: torque reversed at "
+                        "unchanged rotation); only the meshing-in impact depends on it"),
     "pinion_speed_rpm": Field(float, "rpm", default=10000.0, ge=1.0, le=200000.0, doc="pinion speed n"),
 }
 

@@ -141,3 +141,66 @@ def test_a_bad_coast_relief_names_its_key(tmp_path: Path, capsys: pytest.Capture
                      "--set", "ltca.coast_gear_tip_relief_um=5"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "ltca.coast_gear_tip_relief_length_mm" in err[0], err
+
+
+# ---- meshing-in with the gear driving (braking at unchanged rotation) ----------------------
+
+BRAKING = ["--set", "operating.driver=gear"]
+#: The pair with pinion and gear exchanged by input: a left-hand 75-tooth pinion at the gear's
+#: speed and torque (same normal load), hubs and (below) tip/root reliefs exchanged.
+EXCHANGED = ["--set", "pair.pinion_teeth=75", "--set", "pair.gear_teeth=26", "--set", 'pair.pinion_hand="left"',
+             "--set", "bodies.pinion_hub_radius_mm=30", "--set", "bodies.gear_hub_radius_mm=12",
+             "--set", f"operating.pinion_speed_rpm={10000.0 * 26 / 75!r}", "--set", f"operating.pinion_torque_Nm={100.0 * 75 / 26!r}"]
+
+
+def _relief(gear: str, where: str, amount: float, length: float) -> list[str]:
+    return ["--set", f"ltca.{gear}_{where}_relief_um={amount}", "--set", f"ltca.{gear}_{where}_relief_length_mm={length}"]
+
+
+def test_braking_meshing_in_is_the_forward_one_with_driver_and_driven_exchanged(run) -> None:
+    """The gear driving (driver = gear) gives the impact of the pair whose pinion and gear are
+    exchanged in the case itself, driven forward: D at the pinion's tip, the gear's speed, the
+    exchanged inertias and reliefs (a pinion tip relief becomes the exchanged gear's)."""
+    mods = _relief("pinion", "tip", 2.0, 0.6) + _relief("gear", "root", 1.0, 0.5)
+    braking = run("impact", CASE, *BRAKING, *mods)
+    forward = run("impact", CASE, *EXCHANGED, *_relief("gear", "tip", 2.0, 0.6), *_relief("pinion", "root", 1.0, 0.5))
+    assert braking["driver"] == "gear" and forward["driver"] == "pinion"
+    for key in ("impact_force_N", "impact_velocity_m_per_s", "kinetic_energy_J", "equivalent_mass_kg", "approach_um", "advance_mm",
+                "theta_deg", "q_s_m_per_N", "q_q_m_per_N", "impact_duration_s", "impact_start_tau", "mesh_in_pinion_radius_mm"):
+        assert braking[key] == pytest.approx(forward[key], rel=1e-9), key
+    assert braking["pinion_speed_rpm"] == pytest.approx(10000.0)  # reported in the pinion's terms
+    # and it is not the pinion-driven meshing-in of the same flanks (the gear tip entering):
+    # measured theta 1.02 vs 3.79 deg, F_s 158 vs 726 N
+    drive = run("impact", CASE, *mods)
+    for key in ("theta_deg", "impact_force_N"):
+        assert abs(braking[key] / drive[key] - 1.0) > 0.2, key
+
+
+def test_braking_meshing_in_on_the_coast_flanks_is_bounded(run) -> None:
+    """Coast flanks, gear driving: an off-line meshing-in with the bounded model's balances,
+    F_s q_s <= delta_n (to the others' rebound, 2 %) and the momentum left <= m v_s; its phase
+    runs with the exchanged LTCA, whose loaded TE at tau is the pinion-driven view's at eps_gamma - tau."""
+    coast = ["--set", "operating.loaded_flank=coast"]
+    r = run("impact", CASE, *coast, *BRAKING)
+    assert r["approach_um"] > 0.0 and r["impact_velocity_m_per_s"] > 0.0
+    assert r["impact_force_N"] * r["q_s_m_per_N"] <= 1.02 * r["normal_approach_um"] * 1e-6
+    assert r["impact_force_N"] <= 1.02 * r["bound_force_N"]
+
+
+def test_exchanged_view_phase_runs_backwards_from_the_contact_ratio(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The exchanged (gear-driving) LTCA at tau equals the pinion-driven one at eps_gamma - tau
+    (ltca.flanks.braking_phase's premise): same approach to 1e-9 at three phases, and not at tau.
+    On the zone of action (extended contact off); with the tip edges on the two differ by 8e-4
+    (the edge pairs each view enumerates, -1 .. K from its own entering pair, are not the same)."""
+    from pipelines.commands.common import StageContext
+    from pipelines.config import load_case, with_values
+
+    monkeypatch.setattr(ltca_stage, "compliances", synthetic_compliances)
+    ctx = StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    case = load_case(CASE, ["ltca.axial_points=12", "operating.loaded_flank=coast", "ltca.extended_contact=false"])
+    forward, braking = ltca_stage.model(case, ctx), ltca_stage.model(with_values(case, "operating", driver="gear"), ctx)
+    eps = forward.plane.transverse_contact_ratio + forward.plane.overlap_ratio
+    for tau in (0.1, 0.37, 0.8):
+        a = braking.solve(tau).solution.approach
+        assert a == pytest.approx(forward.solve((eps - tau) % 1.0).solution.approach, rel=1e-9)
+        assert abs(a / forward.solve(tau).solution.approach - 1.0) > 1e-4

@@ -27,7 +27,7 @@ from dynamics.model import DOF_NAMES, BackMesh, GearPair, System, TorqueHistory,
 from dynamics.simulate import Response, simulate
 from dynamics.stability import floquet_max
 from geometry.errors import InputError
-from ltca.flanks import back_phase
+from ltca.flanks import back_phase, on_loaded_phase
 from ltca.impact import ImpactResult
 from ltca.result import StiffnessFit
 from pipelines.commands import common
@@ -67,21 +67,30 @@ def torque_history(case: Case) -> TorqueHistory:
     return history
 
 
-def back_mesh(case: Case, ctx: common.StageContext) -> BackMesh:
+def back_mesh(case: Case, ctx: common.StageContext, impact: bool) -> BackMesh:
     """The mesh of the other flank pair (behind the loaded one): its own stiffness fit, its
     phase offset from the loaded one (ltca.flanks.back_phase, from both fits' reference
     angles: at unchanged rotation its contact runs the other way along its path, k_b(tau) =
-    K_b(tau_0 - tau)) and its line of action."""
+    K_b(tau_0 - tau)), its line of action and, with ``impact``, its own meshing-in: at
+    unchanged rotation the gear drives the back flanks (braking), so it is the impact of the
+    exchanged view, its phase carried onto the loaded flanks' (ltca.flanks.braking_phase)."""
     other = with_values(case, "operating", loaded_flank="coast" if case.operating.loaded_flank == "drive" else "drive")
     fit = stiffness_stage.result(other, ctx)
     geo = ltca_stage.loaded_pair(other)
     phase = back_phase(stiffness_stage.result(case, ctx).reference_angle, fit.reference_angle, geo.pinion.teeth)
+    hit = None
+    if impact:
+        braking = with_values(other, "operating", driver="gear")
+        r = impact_stage.result(braking, ctx)
+        view = ltca_stage.result(braking, ctx)
+        hit = from_result(on_loaded_phase(r, phase, view.transverse_contact_ratio + view.overlap_ratio))
     return BackMesh(
         stiffness=fit.stiffness,
         phase=phase,
         base_radius=(geo.pinion.base_radius_drive, geo.gear.base_radius_drive),
         base_helix_angle=geo.pinion.base_helix_angle_drive,
         line_of_action_angle=geo.working_pressure_angle("drive"),
+        impact=hit,
     )
 
 
@@ -102,6 +111,9 @@ def gear_pair(case: Case, ctx: common.StageContext, fit: StiffnessFit | None = N
     view gives the base radii, base helix angle and line of action. ``fit`` and ``impact``
     replace the stiffness and impact stages' records (a modified design's)."""
     history = torque_history(case)
+    if case.operating.driver != "pinion":
+        raise InputError("operating.driver", 'the dynamics runs with the pinion driving: braking at unchanged rotation is a reversal of '
+                         'dynamics.torque_history onto the back flanks, which take their own (braking) meshing-in')
     geo = ltca_stage.loaded_pair(case)
     fit = fit or stiffness_stage.result(case, ctx)
     dyn, sup = case.dynamics, case.supports
@@ -128,7 +140,7 @@ def gear_pair(case: Case, ctx: common.StageContext, fit: StiffnessFit | None = N
         backlash=dyn.backlash,
         installation_error=(*dyn.pinion_installation_error, *dyn.gear_installation_error),
         impact=imp,
-        back=back_mesh(case, ctx) if dyn.backlash > 0.0 else None,
+        back=back_mesh(case, ctx, imp is not None) if dyn.backlash > 0.0 else None,
         torque_history=history,
     )
 

@@ -50,10 +50,14 @@ def inertias(case: Case, ctx: common.StageContext) -> dict[str, tuple[float, flo
 def from_ltca(case: Case, ctx: common.StageContext, model: LTCAModel, res: LTCAResult) -> ImpactResult:
     """The impact of ``case`` with its flanks and load given by an LTCA ``model`` and its
     result ``res`` (the stage's own, or a modified design's: ``asymgear optimize``); the coast
-    flank through the mirrored view (:mod:`ltca.flanks`)."""
+    flank through the mirrored view, the gear driving (braking) through the exchanged one
+    (:mod:`ltca.flanks`: its driver turns at the gear's speed; the record is returned in the
+    pinion's terms)."""
     pair = ltca_stage.loaded_pair(case)
     chosen = inertias(case, ctx)[case.impact.inertia]
-    return impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed, chosen, pulse_model(case))
+    ratio = pair.pinion.teeth / pair.gear.teeth if case.operating.driver == "gear" else 1.0  # z2 / z1 when exchanged
+    r = impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed / ratio, chosen, pulse_model(case))
+    return impact.in_pinion_terms(r, ratio)
 
 
 def pulse_model(case: Case) -> str:
@@ -110,6 +114,7 @@ def summary(case: Case, ctx: common.StageContext, r: ImpactResult, source: str) 
     return {
         "source": source,
         "loaded_flank": case.operating.loaded_flank,
+        "driver": case.operating.driver,
         "model": r.model,
         "impact_velocity_m_per_s": r.impact_velocity,
         **_numbers(r),

@@ -17,7 +17,7 @@ import numpy as np
 
 from ltca.analysis import LTCAModel, analyse
 from geometry import PairGeometry, build_pair
-from ltca.flanks import loaded_view
+from ltca.flanks import loaded_view, view_spec
 from ltca.fourier import PeriodicFit, fit_periodic
 from ltca.modifications import Modifications, Relief
 from ltca.plane import normal_force, plane_of_action
@@ -66,10 +66,13 @@ def compliances(case: Case, ctx: common.StageContext, flank: str = "drive") -> t
 
 
 def loaded_pair(case: Case) -> PairGeometry:
-    """The pair as the loaded flank sees it: the pair itself for the drive flank, the
-    mirrored pair (drive and coast data swapped, :mod:`ltca.flanks`) for the coast flank."""
-    spec = pair_spec(case)
-    return geometry_stage.result(case) if case.operating.loaded_flank == "drive" else build_pair(spec.mirrored())
+    """The pair as the loaded flank and the driver see it (:func:`ltca.flanks.view_spec`): the
+    pair itself for the drive flank driven by the pinion, else the mirrored (coast) and/or
+    exchanged (gear driving) pair."""
+    op = case.operating
+    if op.loaded_flank == "drive" and op.driver == "pinion":
+        return geometry_stage.result(case)
+    return build_pair(view_spec(op.loaded_flank, op.driver, pair_spec(case)))
 
 
 def model(case: Case, ctx: common.StageContext) -> LTCAModel:
@@ -79,11 +82,13 @@ def model(case: Case, ctx: common.StageContext) -> LTCAModel:
     mods = modifications(case)  # bad [ltca] input fails before any FE work
     geometry_stage.result(case, ctx)  # the pair as designed must pass its checks
     pinion, gear = compliances(case, ctx, flank)
-    pair, pinion, gear, mods = loaded_view(flank, pair_spec(case), pinion, gear, mods)
+    pair, pinion, gear, mods = loaded_view(flank, pair_spec(case), pinion, gear, mods, case.operating.driver)
     plane = plane_of_action(pair)
+    # the torque is the real pinion's: the view's gear when the gear drives (exchanged view)
+    pinion_radius = plane.gear_base_radius if case.operating.driver == "gear" else plane.pinion_base_radius
     return LTCAModel(
         plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
-        normal_force(case.operating.pinion_torque, plane.pinion_base_radius, plane.base_helix_angle), case.ltca.axial_points,
+        normal_force(case.operating.pinion_torque, pinion_radius, plane.base_helix_angle), case.ltca.axial_points,
         extended_contact=case.ltca.extended_contact, edge_radius=case.ltca.tip_edge_radius,
     )
 
@@ -116,6 +121,7 @@ def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
         "upstream": case.fingerprint("pair", "rack", "material", "bodies", "geometry", "fem"),
         "torque_Nm": case.raw["operating"]["pinion_torque_Nm"],
         "loaded_flank": case.raw["operating"]["loaded_flank"],
+        "driver": case.raw["operating"]["driver"],
         "ltca": ltca_keys,
         "positions": positions,
     }
