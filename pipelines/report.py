@@ -477,14 +477,20 @@ def flanks(cases: dict[float, Any], ctx: Any) -> str:
             f"{st['peak_to_peak_N_per_m']:.3g}", f"{c['peak_to_peak_N_per_m']:.3g}",
             f"{te_pp:.3f}", f"{c['te_loaded_peak_to_peak_um']:.3f}",
             f"{st['iso6336']['ratio_K_m_transverse_to_c_gamma_alpha']:.2f}", f"{c['ratio_K_m_transverse_to_c_gamma_alpha']:.2f}",
+            f"{c['phase_offset_periods']:.3f}",
         ])
     header = ["case", "eps_alpha drive", "coast", "mean K_m drive (N/m)", "coast", "coast / drive",
-              "K_m p-p drive (N/m)", "coast", "TE p-p drive (um)", "coast", "K_m cos^2 beta_b / ISO c_gamma_alpha b drive", "coast"]
+              "K_m p-p drive (N/m)", "coast", "TE p-p drive (um)", "coast", "K_m cos^2 beta_b / ISO c_gamma_alpha b drive", "coast",
+              "coast phase tau_0"]
     notes = [
         "The coast flanks carry a reverse torque of the same magnitude (engine braking, a reversing drive, the back "
         "side of a rattling mesh); the paper studies the drive side only. Coast = the drive-side analysis of the pair "
         "turned by pi about its centre line (docs/ltca.md).",
         "ISO 6336-1 method B with the coast pressure angle, base helix angle and contact ratio.",
+        "The coast flanks take their own reliefs and crowning ([ltca] coast_* keys; none in the paper cases). tau_0 (mesh "
+        "periods): the coast contact pattern's own phase where the drive one's is 0, from the tooth thicknesses on both "
+        "base circles, the lines of action and the helix spread; at unchanged rotation it runs backwards, k_c(tau) = "
+        "K_c(tau_0 - tau), and the dynamics' back-flank mesh uses it (docs/dynamics.md).",
     ]
     return section("Both flanks: drive and coast side by side", None, plain_table(header, rows), notes)
 

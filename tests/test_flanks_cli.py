@@ -49,6 +49,7 @@ def test_symmetric_pair_coast_equals_drive_through_the_chain(run) -> None:
     st = run("stiffness", CASE)
     assert st["coast"]["mean_N_per_m"] == pytest.approx(st["mean_N_per_m"], rel=1e-6)
     assert st["coast"]["peak_to_peak_N_per_m"] == pytest.approx(st["peak_to_peak_N_per_m"], rel=1e-6)
+    assert st["coast"]["phase_offset_periods"] == pytest.approx(gear_route_phase(spec_of(CASE.split("/")[1])), abs=1e-9)
     st_c = run("stiffness", CASE, *coast)
     assert "coast" not in st_c and st_c["loaded_flank"] == "coast"
     _close(st_c["fourier"]["sin"], st["fourier"]["sin"])
@@ -80,7 +81,15 @@ def test_dynamics_with_backlash_has_a_back_mesh_and_a_torque_history(run) -> Non
     back, hist = out["model"]["back_mesh"], out["model"]["torque_history"]
     assert back["stiffness_mean_N_per_m"] > 0 and len(back["mesh_vector"]) == 7
     # the back mesh's phase offset went from both stiffness records to the model: the gear route's
-    assert back["phase_periods"] == pytest.approx(gear_route_phase(spec_of("paper_symmetric_20.toml")), abs=1e-9)
+    tau0 = gear_route_phase(spec_of("paper_symmetric_20.toml"))
+    assert back["phase_periods"] == pytest.approx(tau0, abs=1e-9)
+    # the back flanks' own meshing-in: the braking one (gear driving the coast flanks), its
+    # start carried from its exchanged view (tau_s) onto the drive phase: tau_s + tau_0 - eps_gamma
+    braking = ["--set", "operating.loaded_flank=coast", "--set", "operating.driver=gear"]
+    hit, view = run("impact", CASE, *braking), run("ltca", CASE, *braking)
+    eps = view["transverse_contact_ratio"] + view["overlap_ratio"]
+    assert back["impact"]["tau"] == pytest.approx((hit["impact_start_tau"] + tau0 - eps) % 1.0, abs=1e-9)
+    assert back["impact"]["force_N"] == pytest.approx(hit["impact_force_N"], rel=1e-12)
     assert hist == {"before": 1.0, "after": -1.0, "at_s": 0.004, "amplitude": 0.0, "frequency_Hz": 0.0}
     # after the reversal (4 ms of 28 ms) the back flanks carry the torque: the steady mean load is -W
     assert out["dynamic_load_max_N"] < 0
@@ -90,6 +99,7 @@ def test_dynamics_with_backlash_has_a_back_mesh_and_a_torque_history(run) -> Non
 @pytest.mark.parametrize("sets, key", [
     (["operating.pinion_torque_Nm=-100"], "operating.pinion_torque_Nm"),
     (['operating.loaded_flank="back"'], "operating.loaded_flank"),
+    (['operating.driver="gear"'], "operating.driver"),
     (["dynamics.torque_amplitude_Nm=10"], "dynamics.torque_amplitude_Nm"),
     (['dynamics.torque_history="step"'], "dynamics.backlash_um"),
     (['dynamics.torque_history="sine"', "dynamics.torque_amplitude_Nm=10", "dynamics.backlash_um=5"], "dynamics.torque_frequency_Hz"),

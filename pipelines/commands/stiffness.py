@@ -18,6 +18,7 @@ from ltca import tangent
 from ltca.fourier import fit_error as fourier_fit_error
 from ltca.analysis import LTCAModel
 from ltca.fourier import fit_periodic
+from ltca.flanks import back_phase
 from ltca.iso6336 import compare
 from ltca.plane import reference_angle
 from ltca.result import LTCAResult, StiffnessFit
@@ -98,6 +99,9 @@ def coast_summary(case: Case, ctx: common.StageContext) -> dict[str, float]:
         "te_loaded_peak_to_peak_um": float(np.ptp(res.te_loaded)) * 1e6,
         "transverse_contact_ratio": res.transverse_contact_ratio,
         "ratio_K_m_transverse_to_c_gamma_alpha": iso_comparison(coast, res)["ratio_K_m_transverse_to_c_gamma_alpha"],
+        # the coast pattern's own phase at drive phase 0 (it runs backwards at unchanged rotation)
+        "phase_offset_periods": back_phase(reference_angle(ltca_stage.loaded_pair(case)), reference_angle(ltca_stage.loaded_pair(coast)),
+                                           ltca_stage.loaded_pair(case).pinion.teeth),
     }
 
 
