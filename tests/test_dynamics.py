@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from dynamics import analysis, integrate
-from dynamics.discretize import Numerics, discretize, period_grid, pulse_train
+from dynamics.discretize import ROWS, Numerics, discretize, period_grid, pulse_train
 from dynamics.impact import HalfSineImpact, HalfSinePulse
 from dynamics.model import modes, reduce, stiffness_matrix
 from dynamics.simulate import reference, simulate, sweep
@@ -35,8 +35,8 @@ def _scalars(cm: float) -> np.ndarray:
 def _sdof(zeta: float, omega: float, f0: float, amp: float, h_max: float, periods: int):
     """x'' + 2 zeta x' + x = f0 - amp cos(omega t) through the gear kernel with one DOF."""
     grid = period_grid(2 * math.pi / omega, h_max, [])
-    node = np.zeros((5, grid.tau.size))
-    mid = np.zeros((5, grid.tau_mid.size))
+    node = np.zeros((ROWS, grid.tau.size))
+    mid = np.zeros((ROWS, grid.tau_mid.size))
     node[0], mid[0] = 1.0, 1.0
     node[3], mid[3] = amp * np.cos(2 * math.pi * grid.tau), amp * np.cos(2 * math.pi * grid.tau_mid)
     one = np.ones(1)
@@ -82,8 +82,8 @@ def _hill_growth(zeta: float, eps: float, omega: float, n: int = 30) -> float:
 def _rk4_growth(zeta: float, eps: float, omega: float) -> float:
     """The same from the monodromy matrix of the gear kernel (one DOF)."""
     grid = period_grid(2 * math.pi / omega, 0.01, [])
-    node = np.zeros((5, grid.tau.size))
-    mid = np.zeros((5, grid.tau_mid.size))
+    node = np.zeros((ROWS, grid.tau.size))
+    mid = np.zeros((ROWS, grid.tau_mid.size))
     node[0] = 1 + eps * np.cos(2 * math.pi * grid.tau)
     mid[0] = 1 + eps * np.cos(2 * math.pi * grid.tau_mid)
     one = np.ones(1)
