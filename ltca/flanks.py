@@ -52,7 +52,6 @@ from typing import Any
 from geometry import PairGeometry, build_pair
 from geometry.errors import InputError
 from geometry.spec import PairSpec
-from ltca.impact import ImpactResult
 from ltca.modifications import Modifications
 
 FLANKS: tuple[str, ...] = ("drive", "coast")
@@ -119,10 +118,3 @@ def braking_phase(tau: float, back_phase_: float, contact_ratio: float) -> float
     and the back flanks are at tau_b = tau_0 - tau (``back_phase_``): tau = tau_s + tau_0 - eps_gamma."""
     return float((tau + back_phase_ - contact_ratio) % 1.0)
 
-
-def on_loaded_phase(r: ImpactResult, tau_0: float, contact_ratio: float) -> ImpactResult:
-    """A braking-view impact record of the back flanks with its phases (pulse start and end,
-    B) carried onto the loaded flanks' tau (:func:`braking_phase`)."""
-    start = braking_phase(r.impact_start_tau, tau_0, contact_ratio)
-    return replace(r, impact_start_tau=start, impact_end_tau=start + r.impact_end_tau - r.impact_start_tau,
-                   tau=braking_phase(r.tau, tau_0, contact_ratio))

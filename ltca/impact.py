@@ -53,6 +53,7 @@ from geometry import PairGeometry
 from geometry.errors import InputError
 from ltca.analysis import LTCAModel
 from ltca.edge import TipEdge
+from ltca.flanks import braking_phase
 from ltca.modifications import Modifications, transverse_deviation
 from ltca.plane import ContactPoints, PlaneOfAction
 from ltca.pulse import SAMPLES, Ramp, bounded_pulse
@@ -418,6 +419,14 @@ def in_pinion_terms(r: ImpactResult, ratio: float) -> ImpactResult:
     so that :func:`at_speed` takes the pinion speed; forces, velocities, times, phases and the
     points of the exchanged frame are unchanged."""
     return replace(r, ramp_angle=r.ramp_angle * ratio, pinion_speed=r.pinion_speed * ratio)
+
+
+def on_loaded_phase(r: ImpactResult, tau_0: float, contact_ratio: float) -> ImpactResult:
+    """A braking-view impact record of the back flanks with its phases (pulse start and end,
+    B) carried onto the loaded flanks' tau (:func:`ltca.flanks.braking_phase`)."""
+    start = braking_phase(r.impact_start_tau, tau_0, contact_ratio)
+    return replace(r, impact_start_tau=start, impact_end_tau=start + r.impact_end_tau - r.impact_start_tau,
+                   tau=braking_phase(r.tau, tau_0, contact_ratio))
 
 
 def others_approach(model: LTCAModel, tau: float) -> float:

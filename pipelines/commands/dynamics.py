@@ -27,8 +27,8 @@ from dynamics.model import DOF_NAMES, BackMesh, GearPair, System, TorqueHistory,
 from dynamics.simulate import Response, simulate
 from dynamics.stability import floquet_max
 from geometry.errors import InputError
-from ltca.flanks import back_phase, on_loaded_phase
-from ltca.impact import ImpactResult
+from ltca.flanks import back_phase
+from ltca.impact import ImpactResult, on_loaded_phase
 from ltca.result import StiffnessFit
 from pipelines.commands import common
 from pipelines.commands import ltca as ltca_stage
