@@ -68,9 +68,3 @@ class PairSpec:
         """The pair turned by pi about its centre line: its coast flanks are the drive flanks
         of this pair (tooth offsets and z reversed in each gear's frame, hands kept)."""
         return replace(self, pinion=self.pinion.mirrored(), gear=self.gear.mirrored())
-
-    def exchanged(self) -> "PairSpec":
-        """Driver and driven exchanged: the gear as the pinion of the pair (its drive flanks
-        mesh as this pair's do when the gear drives, the contact running from the pinion's
-        tip; z and the hands kept)."""
-        return replace(self, pinion=self.gear, gear=self.pinion)

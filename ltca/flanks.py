@@ -26,9 +26,8 @@ When the gear drives the same flanks, as under engine braking (the torque revers
 unchanged rotation, the coast flanks loaded), the rotation relative to those flanks is
 reversed: contact runs from the pinion's tip, and the meshing-in is the pinion tip corner
 meeting the gear flank off the line of action, at the other end of the path. That is the
-drive-side code on the exchanged view (:meth:`geometry.spec.PairSpec.exchanged`: the gear
-as the pinion, compliances and tip/root modifications exchanged with it, z and the hands
-kept); quasi-static K_m and TE are unchanged by it (the phase runs the other way,
+drive-side code on the exchanged view (:func:`view_spec`: the gear as the pinion,
+compliances and tip/root modifications exchanged with it, z and the hands kept); quasi-static K_m and TE are unchanged by it (the phase runs the other way,
 :func:`braking_phase`), the meshing-in is not: its D, lever, approach velocity (the gear's
 speed) and Eq. 5 mass (the same) are those of the exchanged pair.
 
@@ -78,7 +77,7 @@ def view_spec(flank: str, driver: str, spec: PairSpec) -> PairSpec:
     if driver not in DRIVERS:
         raise InputError("operating.driver", f"must be one of {', '.join(DRIVERS)}, got {driver!r}")
     view = spec if flank == "drive" else spec.mirrored()
-    return view if driver == "pinion" else view.exchanged()
+    return view if driver == "pinion" else replace(view, pinion=view.gear, gear=view.pinion)
 
 
 def loaded_view(
