@@ -27,8 +27,9 @@ unchanged rotation, the coast flanks loaded), the rotation relative to those fla
 reversed: contact runs from the pinion's tip, and the meshing-in is the pinion tip corner
 meeting the gear flank off the line of action, at the other end of the path. That is the
 drive-side code on the exchanged view (:func:`view_spec`: the gear as the pinion,
-compliances and tip/root modifications exchanged with it, z and the hands kept); quasi-static K_m and TE are unchanged by it (the phase runs the other way,
-:func:`braking_phase`), the meshing-in is not: its D, lever, approach velocity (the gear's
+compliances and tip/root modifications exchanged with it, z and the hands kept).
+Quasi-static K_m and TE are unchanged by it (the phase runs the other way,
+:func:`braking_phase`); the meshing-in is not: its D, lever, approach velocity (the gear's
 speed) and Eq. 5 mass (the same) are those of the exchanged pair.
 
 Relative phase of the two meshes (:func:`back_phase`): each flank's mesh phase tau is tied
@@ -109,11 +110,11 @@ def back_phase(loaded_angle: float, back_angle: float, teeth: int) -> float:
     return float((-(loaded_angle + back_angle) * teeth / (2.0 * math.pi)) % 1.0)
 
 
-def braking_phase(tau: float, back_phase_: float, contact_ratio: float) -> float:
+def braking_phase(tau: float, tau_0: float, contact_ratio: float) -> float:
     """Phase (mesh periods, [0, 1)) on the loaded flanks' tau of a phase ``tau`` of the back
     flanks' braking view (the gear driving them, module docstring). Exchanging driver and
     driven reverses the roll coordinate (s -> T1T2 - s, start <-> end), so the exchanged view's
     phase is eps_gamma - tau_b (``contact_ratio`` = eps_alpha + eps_beta of the back flanks),
-    and the back flanks are at tau_b = tau_0 - tau (``back_phase_``): tau = tau_s + tau_0 - eps_gamma."""
-    return float((tau + back_phase_ - contact_ratio) % 1.0)
+    and the back flanks are at tau_b = tau_0 - tau (:func:`back_phase`): tau = tau_s + tau_0 - eps_gamma."""
+    return float((tau + tau_0 - contact_ratio) % 1.0)
 

@@ -140,7 +140,7 @@ def gear_pair(case: Case, ctx: common.StageContext, fit: StiffnessFit | None = N
         backlash=dyn.backlash,
         installation_error=(*dyn.pinion_installation_error, *dyn.gear_installation_error),
         impact=imp,
-        back=back_mesh(case, ctx, imp is not None) if dyn.backlash > 0.0 else None,
+        back=back_mesh(case, ctx, dyn.impact and not contact) if dyn.backlash > 0.0 else None,
         torque_history=history,
     )
 
