@@ -34,6 +34,9 @@ MATERIAL = {
 OPERATING = {
     "pinion_torque_Nm": Field(float, "Nm", default=100.0, le=1e7, doc="pinion (input) torque T_M, its magnitude (>= 1e-6; the flank it loads is loaded_flank)"),
     "loaded_flank": Field(str, default="drive", choices=("drive", "coast"), doc="flank pair the torque loads: drive, or coast (a reverse torque)"),
+    "driver": Field(str, default="pinion", choices=("pinion", "gear"),
+                    doc="the member that drives the loaded flanks: pinion, or gear (engine braking on the coast flanks: torque reversed at "
+                        "unchanged rotation); only the meshing-in impact depends on it"),
     "pinion_speed_rpm": Field(float, "rpm", default=10000.0, ge=1.0, le=200000.0, doc="pinion speed n"),
 }
 
@@ -85,6 +88,7 @@ MODULE_LIMITS: dict[str, tuple[float, float]] = {
     **{f"ltca.{k}": (0.0, 0.05) for k in ltca.SECTION if k.endswith("_relief_um")},
     **{f"ltca.{k}": (0.0, 5.0) for k in ltca.SECTION if k.endswith("_relief_length_mm")},
     "ltca.crowning_um": (0.0, 0.05),
+    "ltca.coast_crowning_um": (0.0, 0.05),
     "ltca.helix_slope_um": (0.0, 0.05),
     "ltca.pitch_deviation_um": (0.0, 0.05),
     "dynamics.backlash_um": (0.0, 0.5),
