@@ -43,11 +43,14 @@ class Stage:
     name : stage name (CLI subcommand)
     module : dotted module exposing ``run_stage(case, ctx) -> dict`` and ``result(case, ctx)``
     folder : run sub-folder it writes (its name unless the stage shares another's)
+    record : whether the module has ``result`` (``mesh`` only writes files); declared, so
+        that choosing the stages of a study imports no stage module
     """
 
     name: str
     module: str
     folder: str = ""
+    record: bool = True
 
     @property
     def stamp(self) -> str:
@@ -68,8 +71,8 @@ class Stage:
 
     @property
     def has_result(self) -> bool:
-        """Whether the stage makes a record (``mesh`` only writes files)."""
-        return hasattr(importlib.import_module(self.module), "result")
+        """Whether the stage makes a record (:attr:`record`)."""
+        return self.record
 
 
 STAMP_PREFIX = ".stage-"
@@ -78,7 +81,7 @@ STAMP_PREFIX = ".stage-"
 #: ``mesh`` writes the FE meshes into the fem folder; the stages after it need only fem's result.
 STAGES: tuple[Stage, ...] = (
     Stage("geometry", "pipelines.commands.geometry"),
-    Stage("mesh", "pipelines.commands.mesh", "fem"),
+    Stage("mesh", "pipelines.commands.mesh", "fem", record=False),
     *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics", "strength")),
 )
 
@@ -232,6 +235,13 @@ class CaseRun:
 
 Collect = Callable[[Case, StageContext, dict[str, Any]], dict[str, Any]]
 Progress = Callable[[str, str], None]
+#: (case name, line): a progress line from inside a running stage.
+Note = Callable[[str, str], None]
+
+
+def _context(case: Case, runs: str | Path, cache: str | Path, note: Note | None) -> StageContext:
+    """The stage context of ``case``, its progress lines going to ``note``."""
+    return StageContext(runs, cache, None if note is None else lambda line: note(case.name, line))
 
 
 def _line(exc: BaseException) -> str:
@@ -293,6 +303,7 @@ def run_case(
     force: bool = False,
     progress: Progress | None = None,
     after: Any = None,
+    note: Note | None = None,
 ) -> CaseRun:
     """Run one case's stages with their files (``run_stage``); never raises for a failure.
 
@@ -301,11 +312,13 @@ def run_case(
     force : ignore stamps and re-run every stage (the cache still answers)
     progress : called with (case name, stage name) after each stage
     after : ignored; lets a Dask task wait for another one (see :func:`run_cases`)
+    note : called with (case name, line) for the progress lines of a long stage
     """
     loaded = _load(spec)
     if isinstance(loaded, CaseRun):
         return loaded
-    case, ctx = loaded, StageContext(runs, cache)
+    case = loaded
+    ctx = _context(case, runs, cache, note)
     rerun = [force]  # once a stage runs, the stages after it run too (their inputs may have changed)
 
     def step(stage: Stage) -> tuple[str, dict[str, Any]]:
@@ -325,6 +338,32 @@ def run_case(
 METRICS_STAMP = "metrics.json"
 
 
+def _stamped_run(case: Case, stored: dict[str, Any]) -> CaseRun:
+    """The CaseRun a metrics stamp holds: its metrics, or the expected failure it recorded."""
+    failure = stored.get("failure")
+    if failure is None:
+        return CaseRun(case.name, case.path, tuple(StageRun(s, "skipped", 0.0) for s in stored["stages"]), metrics=stored["metrics"])
+    stages = tuple(StageRun(s, "skipped" if s != failure["stage"] else "failed", 0.0, {}, failure["line"] if s == failure["stage"] else None)
+                   for s in stored["stages"])
+    return CaseRun(case.name, case.path, stages, failure["error"], True, failure["field"], limit=failure["limit"])
+
+
+def _failure_stamp(run: CaseRun) -> dict[str, Any]:
+    """What :func:`_stamped_run` needs to give back an expected failure."""
+    failed = run.stages[-1]
+    return {"stage": failed.stage, "line": failed.error, "error": run.error, "field": run.failed_field, "limit": run.limit}
+
+
+def shares_failure(leader: Any) -> bool:
+    """Whether ``leader`` (a CaseRun of the same FE inputs, or anything else) failed in a way
+    every case with its FE inputs fails: an expected failure (bad input, an infeasible
+    design) in a stage that reads nothing beyond :data:`FE_SECTIONS` (geometry, mesh, fem)."""
+    if not isinstance(leader, CaseRun) or leader.ok or not leader.input_error or not leader.stages:
+        return False
+    failed = leader.stages[-1]
+    return failed.status == "failed" and set(STAGE_SECTIONS.get(failed.stage, ("*",))) <= set(FE_SECTIONS)
+
+
 def measure_case(
     spec: CaseSpec,
     runs: str | Path,
@@ -335,63 +374,88 @@ def measure_case(
     force: bool = False,
     progress: Progress | None = None,
     after: Any = None,
+    note: Note | None = None,
 ) -> CaseRun:
     """One case's typed stage results (``result``: cached, no stage files) and their metrics.
 
     stages : those without a ``result`` (files only) are left out
     collect : (case, ctx, {stage name: record}) -> metrics dict (JSON-ready), run after the
-        last stage. The metrics are stamped in ``<runs>/<case>/metrics.json``; a later call
-        with the same case values, stage source, study source and stages returns them without computing.
+        last stage. The metrics, or an expected failure (bad input, an infeasible design:
+        the same inputs and code fail the same way), are stamped in ``<runs>/<case>/metrics.json``;
+        a later call with the same case values, stage source, study source and stages returns
+        them without computing.
+    after : the CaseRun of an earlier case with the same FE inputs (:func:`run_cases`); when
+        it failed in the FE-only stages (:func:`shares_failure`) this case fails the same way
+        without recomputing
+    note : called with (case name, line) for the progress lines of a long stage
     """
     loaded = _load(spec)
     if isinstance(loaded, CaseRun):
         return loaded
-    case, ctx = loaded, StageContext(runs, cache)
+    case = loaded
+    ctx = _context(case, runs, cache, note)
     stages = [s for s in stages if s.has_result]
     stamp = ctx.runs / case.name / METRICS_STAMP
+    names = [s.name for s in stages]
     fingerprint = hashlib.sha256(
-        json.dumps({"stages": [s.name for s in stages], "case": case.raw, "study": code_digest("pipelines.study"),
+        json.dumps({"stages": names, "case": case.raw, "study": code_digest("pipelines.study"),
                     "source": [source_fingerprint(s) for s in stages]}, sort_keys=True).encode()
     ).hexdigest()
+    stored: Any = None
     if not force:
         try:
             stored = json.loads(stamp.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             stored = None
-        if isinstance(stored, dict) and stored.get("fingerprint") == fingerprint:
-            if progress:
-                for stage in stages:
-                    progress(case.name, stage.name)
-            return CaseRun(case.name, case.path, tuple(StageRun(s.name, "skipped", 0.0) for s in stages), metrics=stored["metrics"])
-    records: dict[str, Any] = {}
-
-    def step(stage: Stage) -> tuple[str, dict[str, Any]]:
-        records[stage.name] = stage.result(case, ctx)
-        return "ran", {}
-
-    run = _through(case, stages, step, progress)
-    if not run.ok:
+    if isinstance(stored, dict) and stored.get("fingerprint") == fingerprint:
+        run = _stamped_run(case, stored)
+        if progress:
+            for stage in run.stages:
+                progress(case.name, stage.stage)
         return run
+    if shares_failure(after) and after.stages[-1].stage in names:
+        failed = after.stages[-1]
+        done = [StageRun(s, "skipped", 0.0) for s in names[: names.index(failed.stage)]]
+        run = replace(after, name=case.name, path=case.path, stages=(*done, replace(failed, seconds=0.0)))
+        if progress:
+            progress(case.name, failed.stage)
+    else:
+        records: dict[str, Any] = {}
+
+        def step(stage: Stage) -> tuple[str, dict[str, Any]]:
+            records[stage.name] = stage.result(case, ctx)
+            return "ran", {}
+
+        run = _through(case, stages, step, progress)
+        if run.ok:
+            try:
+                run = replace(run, metrics=to_jsonable(collect(case, ctx, records)))
+            except Exception as exc:  # noqa: BLE001
+                return _failed(run.name, run.path, run.stages, "collect", exc)
+    if run.ok:
+        atomic_write_json(stamp, {"fingerprint": fingerprint, "stages": names, "metrics": run.metrics})
+    elif run.input_error and run.stages:
+        atomic_write_json(stamp, {"fingerprint": fingerprint, "stages": [s.stage for s in run.stages], "failure": _failure_stamp(run)})
+    return run
+
+
+def fe_key(spec: CaseSpec) -> str | None:
+    """Digest of the FE inputs of ``spec`` (:data:`FE_SECTIONS`), or None when it does not load."""
     try:
-        metrics = to_jsonable(collect(case, ctx, records))
-    except Exception as exc:  # noqa: BLE001
-        return _failed(run.name, run.path, run.stages, "collect", exc)
-    atomic_write_json(stamp, {"fingerprint": fingerprint, "metrics": metrics})
-    return replace(run, metrics=metrics)
+        return spec.load().fingerprint(*FE_SECTIONS)
+    except (CaseError, GearError):
+        return None
 
 
 def _leaders(specs: Sequence[CaseSpec]) -> list[int | None]:
-    """For each spec, the index of an earlier spec with the same FE inputs (or None)."""
+    """For each spec, the index of the first spec with the same FE inputs (None for that first one)."""
     first: dict[str, int] = {}
     out: list[int | None] = []
     for i, spec in enumerate(specs):
-        try:
-            key = spec.load().fingerprint(*FE_SECTIONS)
-        except (CaseError, GearError):
-            out.append(None)
-            continue
-        out.append(first.get(key))
-        first.setdefault(key, i)
+        key = fe_key(spec)
+        out.append(None if key is None else first.get(key))
+        if key is not None:
+            first.setdefault(key, i)
     return out
 
 
@@ -405,48 +469,56 @@ def run_cases(
     collect: Collect | None = None,
     force: bool = False,
     progress: Progress | None = None,
+    note: Note | None = None,
 ) -> list[CaseRun]:
     """Run every case (:func:`run_case`, or :func:`measure_case` when ``collect`` is given);
     results in the order of ``specs``.
 
-    client : a ``distributed.Client``; None runs the cases serially in this process.
-        On a cluster, a case whose FE inputs equal an earlier case's waits for that case
-        (so the FE compliance is computed once and then read from the cache); the others
-        run in parallel. Paths are made absolute: workers must share this file system.
+    Cases with equal FE inputs (torques of one design) share one FE: a case waits for the
+    first case with its FE inputs, its leader, which computes the FE compliance into the
+    cache; in measure mode a leader's failure in the FE-only stages is shared
+    (:func:`shares_failure`).
+
+    client : a ``distributed.Client``; None runs the cases serially in this process (a
+        leader comes before its followers). On a cluster the leaders run in parallel and each
+        follower waits for its leader. Paths are made absolute: workers must share this file system.
     progress : called with (case name, stage name) after each stage (serial), or
         (case name, "") when a case finishes (cluster)
+    note : called with (case name, line) by a long stage (serial runs only)
     """
     runs, cache = Path(runs).resolve(), Path(cache).resolve()
     if collect is None:
         task, args = run_case, (tuple(stages),)
     else:
         task, args = measure_case, (tuple(stages), collect)
+    leaders = _leaders(specs)
     if client is None:
-        return [task(s, runs, cache, *args, force=force, progress=progress) for s in specs]
+        results: list[CaseRun] = []
+        for spec, leader in zip(specs, leaders):
+            after = None if leader is None else results[leader]
+            results.append(task(spec, runs, cache, *args, force=force, progress=progress, after=after, note=note))
+        return results
     from distributed import as_completed
 
     specs = [replace(s, path=str(Path(s.path).resolve())) for s in specs]
     futures: list[Any] = []
-    for spec, leader in zip(specs, _leaders(specs)):
-        after = futures[leader] if leader is not None else None
-        futures.append(
-            client.submit(
-                task, spec, runs, cache, *args, force=force, after=after,
-                key=f"asymgear-{spec.label}-{hashlib.sha1(repr(spec).encode()).hexdigest()[:10]}", pure=False,
-            )
-        )
+    for spec, leader in zip(specs, leaders):
+        futures.append(client.submit(
+            task, spec, runs, cache, *args, force=force, after=None if leader is None else futures[leader],
+            key=f"asymgear-{spec.label}-{hashlib.sha1(repr(spec).encode()).hexdigest()[:10]}", pure=False,
+        ))
     index = {f.key: i for i, f in enumerate(futures)}
-    results: list[CaseRun | None] = [None] * len(specs)
+    done: list[CaseRun | None] = [None] * len(specs)
     for future in as_completed(futures):
         i = index[future.key]
         try:
             run = future.result()
         except Exception as exc:  # noqa: BLE001 - a lost worker loses this case only
             run = _failed(specs[i].label, specs[i].path, (), "cluster", exc)
-        results[i] = run
+        done[i] = run
         if progress:
             progress(run.name, "")
-    return [r for r in results if r is not None]
+    return [r for r in done if r is not None]
 
 
 def client_for(address: str | None) -> Any:

@@ -127,3 +127,146 @@ def test_ctrl_c_stops_and_the_rerun_resumes_there(tmp_path: Path, rec: Recorder)
     again = orchestrate.run_case(spec, tmp_path, tmp_path / "c", stages)
     assert [s.status for s in again.stages] == ["skipped", "skipped", "ran"]
     assert rec.calls == [("paper_symmetric_20", "three")]
+
+
+def _record_stages(calls: list[tuple[str, str]], fail: dict[str, BaseException]) -> tuple[orchestrate.Stage, ...]:
+    """Fake record stages named like the real geometry, fem and ltca stages: each counts its
+    calls; ``fail[stage]`` is raised by that stage for every case."""
+    stages = []
+    for name in ("geometry", "fem", "ltca"):
+        mod = types.ModuleType(f"_fake_record_{name}")
+
+        def result(case, ctx, name=name):
+            calls.append((case.name, name))
+            if name in fail:
+                raise fail[name]
+            return case.operating.pinion_torque
+
+        mod.result = result
+        sys.modules[mod.__name__] = mod
+        stages.append(orchestrate.Stage(name, mod.__name__))
+    return tuple(stages)
+
+
+def _torques(*values: float) -> list[orchestrate.CaseSpec]:
+    return [orchestrate.CaseSpec(ASYM, (f"operating.pinion_torque_Nm={t}",), f"t{t:g}") for t in values]
+
+
+def _collect(case, ctx, records):
+    return {"torque": records["ltca"]}
+
+
+def test_an_fe_failure_is_shared_by_the_torques_and_stamped(tmp_path: Path) -> None:
+    """A design whose FE stage fails for its input fails every torque: the FE stage runs once
+    per design, and a rerun repeats no failed work; a crash is neither shared nor stamped."""
+    calls: list[tuple[str, str]] = []
+    fold = InputError("fem.refinement", "the gear mesh folds")
+    stages = _record_stages(calls, {"fem": fold})
+    specs = _torques(50, 100, 200)
+    runs = orchestrate.run_cases(specs, tmp_path, tmp_path / "c", stages, collect=_collect)
+    assert calls == [("t50", "geometry"), ("t50", "fem")]
+    assert [r.name for r in runs] == ["t50", "t100", "t200"]
+    assert all(r.input_error and r.error == "fem: fem.refinement: the gear mesh folds" and r.failed_field == "fem.refinement" for r in runs)
+    assert [[s.status for s in r.stages] for r in runs] == [["ran", "failed"], ["skipped", "failed"], ["skipped", "failed"]]
+    calls.clear()
+    again = orchestrate.run_cases(specs, tmp_path, tmp_path / "c", stages, collect=_collect)
+    assert calls == [] and [r.error for r in again] == [r.error for r in runs]
+    assert [s.status for s in again[0].stages] == ["skipped", "failed"]
+    # the stamp is bound to the inputs: another design computes
+    other = orchestrate.run_cases([orchestrate.CaseSpec(ASYM, ("rack.pressure_angle_drive_deg=26.0",), "t50")], tmp_path, tmp_path / "c", stages, collect=_collect)
+    assert calls == [("t50", "geometry"), ("t50", "fem")] and other[0].input_error
+    # a failure after the FE (an [ltca] input) is each torque's own
+    calls.clear()
+    stages = _record_stages(calls, {"ltca": InputError("ltca.crowning_um", "negative")})
+    orchestrate.run_cases(_torques(60, 70), tmp_path, tmp_path / "c", stages, collect=_collect)
+    assert [c for c in calls if c[1] == "ltca"] == [("t60", "ltca"), ("t70", "ltca")]
+    # a crash is not an input's failure: the next torque and the next run try again
+    calls.clear()
+    stages = _record_stages(calls, {"fem": MemoryError("out of memory")})
+    orchestrate.run_cases(_torques(80, 90), tmp_path, tmp_path / "c", stages, collect=_collect)
+    orchestrate.run_cases(_torques(80), tmp_path, tmp_path / "c", stages, collect=_collect)
+    assert [c for c in calls if c[1] == "fem"] == [("t80", "fem"), ("t90", "fem"), ("t80", "fem")]
+
+
+def test_record_flags_match_the_stage_modules(tmp_path: Path) -> None:
+    """The stages' record flags are declared, and right: choosing a study's stages imports nothing."""
+    import importlib
+
+    for stage in orchestrate.STAGES:
+        assert stage.has_result == hasattr(importlib.import_module(stage.module), "result"), stage.name
+
+
+#: The cheapest FE model of the real stage (a few seconds for both bodies).
+TINY_FE = ("fem.refinement=0.25", "fem.profile_points=2", "fem.axial_points=2", "fem.max_offset=0", "fem.teeth_each_side=1")
+
+
+def _pitch_compliance(case, ctx, records):
+    pinion, gear = records["fem"]
+    return {"pinion": float(pinion.matrix[0, 0, 0]), "gear": float(gear.matrix[0, 0, 0])}
+
+
+def test_a_torque_change_computes_no_fe(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The real fem stage: the FE of one design serves every torque (and both flanks); a
+    change of the FE inputs computes."""
+    from pipelines.commands import fem as fem_stage
+
+    computed: list[str] = []
+    real = fem_stage.compute_body
+
+    def counted(case, gear):
+        computed.append(f"{case.name}:{gear.name}")
+        return real(case, gear)
+
+    monkeypatch.setattr(fem_stage, "compute_body", counted)
+    stages = tuple(s for s in orchestrate.STAGES if s.name in ("geometry", "fem"))
+    specs = [orchestrate.CaseSpec(ASYM, (*TINY_FE, f"operating.pinion_torque_Nm={t}"), f"t{t}") for t in (50, 200)]
+    runs = orchestrate.run_cases(specs, tmp_path, tmp_path / "c", stages, collect=_pitch_compliance)
+    assert all(r.ok for r in runs) and runs[0].metrics == runs[1].metrics
+    assert computed == ["t50:pinion", "t50:gear"]
+    computed.clear()
+    late = orchestrate.CaseSpec(ASYM, (*TINY_FE, "operating.pinion_torque_Nm=75", 'operating.loaded_flank="coast"'), "t75")
+    assert orchestrate.run_cases([late], tmp_path, tmp_path / "c", stages, collect=_pitch_compliance)[0].ok
+    assert fem_stage.cache_inputs(late.load()) == fem_stage.cache_inputs(specs[0].load())
+    assert computed == []
+    orchestrate.run_cases([orchestrate.CaseSpec(ASYM, (*TINY_FE, "fem.axial_points=3"), "a3")], tmp_path, tmp_path / "c", stages,
+                          collect=_pitch_compliance)
+    assert computed == ["a3:pinion", "a3:gear"]
+
+
+def test_on_a_cluster_the_torques_of_a_design_wait_for_its_fe(tmp_path: Path) -> None:
+    """Two workers, three designs x three torques, a fake FE stage with its own cache: each
+    design's FE is computed once (never twice at the same time), the designs in parallel."""
+    distributed = pytest.importorskip("distributed")
+    import threading
+    import time
+
+    lock = threading.Lock()
+    cache: dict[float, float] = {}
+    computed: list[tuple[float, float, float]] = []  # (design, start, end)
+    mod = types.ModuleType("_fake_cluster_fem")
+
+    def result(case, ctx):
+        key = case.rack.pressure_angle_drive
+        with lock:
+            if key in cache:
+                return cache[key]
+        start = time.perf_counter()
+        time.sleep(0.3)
+        with lock:
+            computed.append((key, start, time.perf_counter()))
+            cache[key] = key
+        return key
+
+    mod.result = result
+    sys.modules[mod.__name__] = mod
+    stages = (orchestrate.Stage("fem", mod.__name__),)
+    specs = [orchestrate.CaseSpec(ASYM, (f"rack.pressure_angle_drive_deg={a}", f"operating.pinion_torque_Nm={t}"), f"a{a}_t{t}")
+             for a in (24.0, 25.0, 26.0) for t in (50, 100, 200)]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            runs = orchestrate.run_cases(specs, tmp_path, tmp_path / "c", stages, client=client,
+                                         collect=lambda case, ctx, records: {"fem": records["fem"]})
+    assert all(r.ok for r in runs) and [r.name for r in runs] == [s.name for s in specs]
+    assert sorted(k for k, _, _ in computed) == sorted(cache) and len(computed) == 3
+    first, second = sorted(computed, key=lambda c: c[1])[:2]
+    assert second[1] < first[2]  # two designs computed side by side

@@ -62,11 +62,20 @@ class StageContext:
 
     runs : root of run folders; a stage writes ``<runs>/<case>/<stage>/``
     cache : path of the SQLite stiffness database
+    note : called with a line of progress inside a long stage (the FE prints one per body);
+        None drops them
     """
 
-    def __init__(self, runs: str | Path = DEFAULT_RUNS, cache: str | Path = DEFAULT_CACHE) -> None:
+    def __init__(self, runs: str | Path = DEFAULT_RUNS, cache: str | Path = DEFAULT_CACHE,
+                 note: Callable[[str], None] | None = None) -> None:
         self.runs = Path(runs)
         self.cache = Path(cache)
+        self._note = note
+
+    def note(self, line: str) -> None:
+        """Hand a progress line of a running stage to the caller's ``note`` (if any)."""
+        if self._note is not None:
+            self._note(line)
 
     @classmethod
     def from_args(cls, args: argparse.Namespace) -> "StageContext":

@@ -71,6 +71,8 @@ def _compute(case: Case, flank: str, ctx: common.StageContext) -> dict[str, np.n
     arrays: dict[str, dict[str, np.ndarray]] = {side: {} for side in FLANKS}
     for name in GEARS:
         run = compute_body(case, getattr(pair, name))
+        ctx.note(f"fem {name}: {run.dofs} dofs, mesh+assemble {run.mesh_s + run.assemble_s:.0f} s, "
+                 f"factor {run.factor_s:.0f} s, solve {run.solve_s:.0f} s, peak {run.peak_rss_MB:.0f} MB")
         for side, c in (("drive", run.compliance), ("coast", run.coast)):
             arrays[side].update({f"{name}.{k}": v for k, v in c.to_arrays().items()})
             arrays[side].update({f"{name}.{k}": np.asarray(getattr(run, k)) for k in _STATS})

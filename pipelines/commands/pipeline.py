@@ -44,7 +44,8 @@ def run_specs(specs: list[orchestrate.CaseSpec], args: argparse.Namespace, colle
     progress = CaseProgress(len(specs), [s.name for s in stages])
     try:
         return orchestrate.run_cases(
-            specs, args.out, args.cache, stages, client=client, collect=collect, force=args.force, progress=progress
+            specs, args.out, args.cache, stages, client=client, collect=collect, force=args.force, progress=progress,
+            note=progress.note,
         )
     finally:
         progress.close()
