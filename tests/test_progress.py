@@ -29,3 +29,20 @@ def test_cluster_runs_report_each_case_once() -> None:
     p("y", "")
     p.close()
     assert len(out.getvalue().splitlines()) == 2
+
+
+def test_a_log_gets_slow_stages_and_stage_notes(monkeypatch) -> None:
+    """In a log, a stage of SLOW_STAGE_S or more has its own line, and a running stage's notes
+    (the FE's per-body lines) appear as they come; a fast stage has none."""
+    import pipelines.progress as progress
+
+    clock = iter([0.0, 1.0, 20.0, 21.0])  # start, geometry done, fem done, ltca done
+    monkeypatch.setattr(progress.time, "perf_counter", lambda: next(clock))
+    out = io.StringIO()
+    p = CaseProgress(1, ["geometry", "fem", "ltca"], stream=out)
+    p("a", "geometry")
+    p.note("a", "fem pinion: 1000 dofs")
+    p("a", "fem")
+    p("a", "ltca")
+    p.close()
+    assert out.getvalue().splitlines() == ["  a: fem pinion: 1000 dofs", "  a: fem 19.0 s", "[1/1] a: 21.0 s; elapsed 0:21, ETA 0:00"]

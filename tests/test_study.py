@@ -143,3 +143,22 @@ def test_root_stress_limit_binds_the_optimum(tmp_path: Path) -> None:
                          ("[limits]\nroot_stress_max_MPa = -3.0\n", "limits.root_stress_max_MPa: expected a positive")):
         with pytest.raises(CaseError, match=needle):
             study.load_study(_write(tmp_path, '[study]\ncases = ["BASE"]\n' + text))
+
+
+def test_unchanged_result_leaves_the_study_files(tmp_path: Path) -> None:
+    """The outputs are rewritten exactly when the result changed or a file is missing."""
+    from pipelines.commands.study import write_outputs
+
+    spec = study.load_study(_write(tmp_path, '[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = [20.0, 25.0]\n'))
+    rows = [{**_row(20, 2.0), "over": False, "crash": None, "seconds": 0.0}, {**_row(25, 1.0), "over": False, "crash": None, "seconds": 0.0}]
+    result = {"study": spec.name, "file": spec.path, "axis": spec.axis, "rows": rows, "optimum": {"all": study.optimum(rows)}}
+    out = tmp_path / "out"
+    assert write_outputs(out, spec, result)
+    html = (out / "study.html").read_text()
+    assert not write_outputs(out, spec, result)
+    rows[1]["metrics"]["pp_displacement"] = 0.5
+    assert write_outputs(out, spec, result) and (out / "study.html").read_text() != html
+    (out / "study.csv").unlink()
+    assert write_outputs(out, spec, result) and (out / "study.csv").is_file()
+    (out / "study.html").write_text("edited")
+    assert write_outputs(out, spec, result)

@@ -2,23 +2,33 @@
 
 Writes ``study.json`` (every variant, its metrics or its failure, the optimum per series),
 ``study.csv`` and a self-contained ``study.html`` into ``--out`` (default
-``runs/studies/<name>``); the variants' run folders go there too.
+``runs/studies/<name>``); the variants' run folders go there too. A stamp beside them
+(:data:`REPORT_STAMP`) holds the digest of the result and of the code that writes them: a
+warm run whose result is unchanged leaves the three files as they are (no figures drawn).
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import hashlib
 import io
+import json
 import os
 import sys
 from dataclasses import replace
 from pathlib import Path
 
-from pipelines import report, study
+from pipelines import study
 from pipelines.commands import common
 from pipelines.commands.pipeline import add_batch_arguments, run_specs
 from pipelines.io import atomic_write_json, atomic_write_text
+from pipelines.orchestrate import read_stamp
+from pipelines.sources import code_digest
+
+#: Stamp of the written study files in ``--out``; see :func:`write_outputs`.
+REPORT_STAMP = ".stage-study.json"
+OUTPUTS = ("study.json", "study.csv", "study.html")
 
 
 def csv_text(rows: list[dict]) -> str:
@@ -58,9 +68,7 @@ def _run(args: argparse.Namespace) -> int:
     optima = {name: study.optimum(group) for name, group in study.by_series(rows).items()}
     out = Path(args.out)
     result = {"study": spec.name, "file": spec.path, "axis": spec.axis, "rows": rows, "optimum": optima}
-    atomic_write_json(out / "study.json", common.to_jsonable(result))
-    atomic_write_text(out / "study.csv", csv_text(rows))
-    atomic_write_text(out / "study.html", report.study_report(spec, rows, optima))
+    write_outputs(out, spec, result)
     if args.json:
         common.emit_json(result)
     else:
@@ -70,6 +78,23 @@ def _run(args: argparse.Namespace) -> int:
     for r in crashed:
         print(r["crash"], file=sys.stderr)
     return 1 if crashed else 0
+
+
+def write_outputs(out: Path, spec: study.Study, result: dict) -> bool:
+    """Write study.json, study.csv and study.html of ``result`` into ``out`` unless the stamp
+    says they hold this result from this code already; True when written."""
+    result = common.to_jsonable(result)
+    fingerprint = hashlib.sha256(json.dumps({"result": result, "code": code_digest(__name__)}, sort_keys=True).encode()).hexdigest()
+    if read_stamp(out / REPORT_STAMP, fingerprint) is not None:
+        return False
+    from pipelines import report  # matplotlib: only when there are figures to draw
+
+    atomic_write_json(out / "study.json", result)
+    atomic_write_text(out / "study.csv", csv_text(result["rows"]))
+    atomic_write_text(out / "study.html", report.study_report(spec, result["rows"], result["optimum"]))
+    files = {name: (out / name).stat().st_size for name in OUTPUTS}
+    atomic_write_json(out / REPORT_STAMP, {"fingerprint": fingerprint, "summary": {}, "files": files})
+    return True
 
 
 def register(sub: argparse._SubParsersAction) -> None:
