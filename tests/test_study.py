@@ -156,6 +156,8 @@ def test_unchanged_result_leaves_the_study_files(tmp_path: Path) -> None:
     assert write_outputs(out, spec, result)
     html = (out / "study.html").read_text()
     assert not write_outputs(out, spec, result)
+    rows[0]["seconds"] = 3.0  # a warm run's times alone rewrite nothing
+    assert not write_outputs(out, spec, result)
     rows[1]["metrics"]["pp_displacement"] = 0.5
     assert write_outputs(out, spec, result) and (out / "study.html").read_text() != html
     (out / "study.csv").unlink()

@@ -12,7 +12,7 @@ import os
 import time
 from pathlib import Path
 
-from pipelines import orchestrate, report
+from pipelines import orchestrate
 from pipelines.commands import common
 from pipelines.commands.run import add_run_options, report_failure, stages_until
 from pipelines.config import CaseError
@@ -58,6 +58,8 @@ def _run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     runs = run_specs(specs, args)
     stage_seconds = time.perf_counter() - start
+    from pipelines import report  # matplotlib: not needed by ``study``, which shares this module
+
     out = Path(args.out)
     start = time.perf_counter()
     ctx = common.StageContext(out, args.cache)

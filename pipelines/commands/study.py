@@ -82,9 +82,11 @@ def _run(args: argparse.Namespace) -> int:
 
 def write_outputs(out: Path, spec: study.Study, result: dict) -> bool:
     """Write study.json, study.csv and study.html of ``result`` into ``out`` unless the stamp
-    says they hold this result from this code already; True when written."""
+    says they hold this result from this code already (the variants' run times aside: the
+    files keep those of the run that wrote them); True when written."""
     result = common.to_jsonable(result)
-    fingerprint = hashlib.sha256(json.dumps({"result": result, "code": code_digest(__name__)}, sort_keys=True).encode()).hexdigest()
+    timeless = {**result, "rows": [{k: v for k, v in r.items() if k != "seconds"} for r in result["rows"]]}
+    fingerprint = hashlib.sha256(json.dumps({"result": timeless, "code": code_digest(__name__)}, sort_keys=True).encode()).hexdigest()
     if read_stamp(out / REPORT_STAMP, fingerprint) is not None:
         return False
     from pipelines import report  # matplotlib: only when there are figures to draw
