@@ -27,7 +27,6 @@ import os
 import statistics
 import subprocess
 import sys
-import tarfile
 import tempfile
 import time
 import tomllib
@@ -37,6 +36,7 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+from bench_fem import export  # noqa: E402  (benchmarks/ is on the path of a script run from it)
 from pipelines.config import toml_literal  # noqa: E402
 from pipelines.study import DEFAULT_AXIS  # noqa: E402
 
@@ -67,15 +67,6 @@ def cli(tree: Path, argv: list[str]) -> Run:
     if proc.returncode not in (0, 1):  # 1: a variant crashed, still a result
         raise SystemExit(f"{tree}: {' '.join(argv[:2])} failed with exit code {proc.returncode}:\n{log[-3000:]}")
     return Run(wall, usage.ru_maxrss / 1024.0, json.loads(text))
-
-
-def export(ref: str, into: Path) -> Path:
-    """``git archive ref`` of this repository unpacked into ``into``."""
-    tar = into / "baseline.tar"
-    subprocess.run(["git", "archive", "-o", str(tar), ref], cwd=ROOT, check=True)
-    with tarfile.open(tar) as t:
-        t.extractall(into / "tree", filter="data")
-    return into / "tree"
 
 
 def _toml_value(value: Any) -> str:
