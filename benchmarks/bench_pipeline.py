@@ -64,9 +64,11 @@ def cli(tree: Path, argv: list[str]) -> Run:
         proc.returncode = os.waitstatus_to_exitcode(status)
         out.seek(0), err.seek(0)
         text, log = out.read(), err.read()
-    if proc.returncode not in (0, 1):  # 1: a variant crashed, still a result
-        raise SystemExit(f"{tree}: {' '.join(argv[:2])} failed with exit code {proc.returncode}:\n{log[-3000:]}")
-    return Run(wall, usage.ru_maxrss / 1024.0, json.loads(text))
+    try:  # exit code 1 or 2 with a JSON result: a case crashed or failed (e.g. a mesh folds at a coarse --set)
+        result = json.loads(text)
+    except ValueError:
+        raise SystemExit(f"{tree}: {' '.join(argv[:2])} failed with exit code {proc.returncode}:\n{log[-3000:]}") from None
+    return Run(wall, usage.ru_maxrss / 1024.0, result)
 
 
 def _toml_value(value: Any) -> str:
@@ -137,6 +139,9 @@ def table(what: str, results: dict[str, tuple[Run, list[Run]]]) -> list[str]:
     names = [n for n in next(iter(cold.values()))] if what == "pipeline" else []
     for n in names:
         lines.append(f"    {n:<18}" + "".join(f"{cold[label].get(n, 0.0):16.1f}" for label in labels))
+    if what == "pipeline":
+        lines.append("  cases run through: " + ", ".join(
+            f"{label} {sum(c['ok'] for c in r[0].out['cases'])}/{len(r[0].out['cases'])}" for label, r in results.items()))
     if what == "study":
         for label, (run, _) in results.items():
             rows_ = run.out.get("rows", [])

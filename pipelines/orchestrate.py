@@ -434,7 +434,7 @@ def measure_case(
                 return _failed(run.name, run.path, run.stages, "collect", exc)
     if run.ok:
         atomic_write_json(stamp, {"fingerprint": fingerprint, "stages": names, "metrics": run.metrics})
-    elif run.input_error and run.stages:
+    elif run.input_error and run.stages and run.stages[-1].status == "failed":
         atomic_write_json(stamp, {"fingerprint": fingerprint, "stages": [s.stage for s in run.stages], "failure": _failure_stamp(run)})
     return run
 
