@@ -16,7 +16,7 @@ def gmsh_session(name: str = "asymgear", threads: int = 1) -> Iterator[None]:
     """
     if gmsh.isInitialized():
         raise RuntimeError("gmsh is already initialized: nested sessions are not supported")
-    gmsh.initialize(readConfigFiles=False)
+    gmsh.initialize(readConfigFiles=False, interruptible=False)  # no SIGINT handler: runs off the main thread (a Dask worker)
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.Verbosity", 1)

@@ -270,3 +270,25 @@ def test_on_a_cluster_the_torques_of_a_design_wait_for_its_fe(tmp_path: Path) ->
     assert sorted(k for k, _, _ in computed) == sorted(cache) and len(computed) == 3
     first, second = sorted(computed, key=lambda c: c[1])[:2]
     assert second[1] < first[2]  # two designs computed side by side
+
+
+def test_the_fe_mesher_runs_off_the_main_thread() -> None:
+    """A Dask worker runs its tasks in a thread that is not the main one: gmsh must not set a
+    signal handler there (``--dask local:N`` could not mesh any FE body)."""
+    import threading
+
+    from fem.gmsh_session import gmsh_session
+
+    errors: list[BaseException] = []
+
+    def work() -> None:
+        try:
+            with gmsh_session("off-main"):
+                pass
+        except Exception as exc:  # noqa: BLE001 - handed to the main thread's assert
+            errors.append(exc)
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    thread.join()
+    assert errors == []
