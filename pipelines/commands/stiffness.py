@@ -18,7 +18,9 @@ from ltca import tangent
 from ltca.fourier import fit_error as fourier_fit_error
 from ltca.analysis import LTCAModel
 from ltca.fourier import fit_periodic
+from ltca.flanks import back_phase
 from ltca.iso6336 import compare
+from ltca.plane import reference_angle
 from ltca.result import LTCAResult, StiffnessFit
 from pipelines import cache
 from pipelines.commands import common
@@ -31,7 +33,7 @@ from pipelines.io import atomic_write_json
 RECORD = {
     "stiffness_mean": "f", "stiffness_cos": "f H", "stiffness_sin": "f H",
     "transmission_error_mean": "f", "transmission_error_cos": "f H", "transmission_error_sin": "f H",
-    "tau_mesh_in": "f", "tangent_mean": "f", "tangent_cos": "f H", "tangent_sin": "f H",
+    "tau_mesh_in": "f", "tangent_mean": "f", "tangent_cos": "f H", "tangent_sin": "f H", "reference_angle": "f",
 }
 
 
@@ -45,7 +47,8 @@ def fit_of(case: Case, model: LTCAModel, res: LTCAResult) -> StiffnessFit:
     """The fits of an LTCA ``model`` and its result ``res`` (the stage's, or a modified design's)."""
     k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
     k_t = tangent.tangent_stiffness(model, res.tau)
-    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics))
+    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics),
+                        reference_angle(ltca_stage.loaded_pair(case)))
 
 
 def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
@@ -96,6 +99,9 @@ def coast_summary(case: Case, ctx: common.StageContext) -> dict[str, float]:
         "te_loaded_peak_to_peak_um": float(np.ptp(res.te_loaded)) * 1e6,
         "transverse_contact_ratio": res.transverse_contact_ratio,
         "ratio_K_m_transverse_to_c_gamma_alpha": iso_comparison(coast, res)["ratio_K_m_transverse_to_c_gamma_alpha"],
+        # the coast pattern's own phase at drive phase 0 (it runs backwards at unchanged rotation)
+        "phase_offset_periods": back_phase(reference_angle(ltca_stage.loaded_pair(case)), reference_angle(ltca_stage.loaded_pair(coast)),
+                                           ltca_stage.loaded_pair(case).pinion.teeth),
     }
 
 
