@@ -45,11 +45,12 @@ from fem.halfspace import shape_pair_compliance
 from fem.loads import SurfaceQuadrature, surface_quadrature
 from fem.memory import peak_rss_mb, reset_peak
 from fem.mesh import BodyMesh, mesh_solid
-from fem.options import MESH_KINDS, SOLVER_CHOICES, SUPPORTS
+from fem.options import MESH_KINDS, PRECISION_CHOICES, SOLVER_CHOICES, SUPPORTS
 from fem.quality import folded_elements
 from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
-from fem.static import FixedFactor
+from fem.static import FixedFactor, condense
+from fem.threads import fe_threads, numba_threads
 from fem.stress import StressInfluence, fillet_recovery
 from geometry import GearGeometry
 from geometry.errors import InputError
@@ -94,6 +95,7 @@ class FemSettings:
     max_offset : tooth offsets -max_offset..max_offset are measured
     teeth_each_side : the body carries teeth -m..m
     support : "bore" or "bore_shoulder" (see :func:`support_dofs`)
+    precision : factor precision, "double" or "single" (:mod:`fem.pardiso`)
     """
 
     refinement: float = 1.0
@@ -104,6 +106,7 @@ class FemSettings:
     max_offset: int = 2
     teeth_each_side: int = 3
     support: str = "bore"
+    precision: str = "double"
 
     def check(self, teeth: int) -> None:
         """Raise InputError for settings that cannot be meshed for a gear of ``teeth``."""
@@ -113,6 +116,10 @@ class FemSettings:
             raise InputError("fem.solver", f"must be one of {', '.join(SOLVER_CHOICES)}")
         if self.support not in SUPPORTS:
             raise InputError("fem.support", f"must be one of {', '.join(SUPPORTS)}")
+        if self.precision not in PRECISION_CHOICES:
+            raise InputError("fem.precision", f"must be one of {', '.join(PRECISION_CHOICES)}")
+        if self.precision != "double" and self.solver == "superlu":
+            raise InputError("fem.precision", "SuperLU factorizes in double precision only")
         if self.max_offset > self.teeth_each_side:
             raise InputError("fem.max_offset", f"{self.max_offset} exceeds fem.teeth_each_side = {self.teeth_each_side}")
         if 2 * self.teeth_each_side + 1 > teeth // 2:
@@ -401,7 +408,8 @@ def _near_field(gear: GearGeometry, grid: FlankGrid, youngs_modulus: float, pois
     out = np.empty((nr * nz, nr * nz))
     for steps, mask in ((NEAR_STEPS, near), (FAR_STEPS, ~near)):
         pi, pj = np.nonzero(mask)
-        out[pi, pj] = shape_pair_compliance(*_stair(gear, grid, steps), pi, pj, factor)
+        with numba_threads(fe_threads()):
+            out[pi, pj] = shape_pair_compliance(*_stair(gear, grid, steps), pi, pj, factor)
     return 0.5 * (out + out.T)
 
 
@@ -452,6 +460,10 @@ def compliance(
     basis = vector_basis(body.mesh, intorder=0)  # dof map and facet loads only
     k = stiffness(body.mesh, youngs_modulus, poisson_ratio)
     fixed = support_dofs(basis, body, settings.support)
+    t_k = time.perf_counter()
+    upper, free = condense(k, fixed, basis.doflocs[:, ::3].T)
+    del k  # only the free upper triangle is held while factorizing, and then only the factor
+    t_condense = time.perf_counter() - t_k
     measures = {side: flank_measures(gear, settings, basis, body, grids[side], side) for side in FLANKS}
     offsets = measures["drive"][0]
     centre = int(np.flatnonzero(offsets == 0)[0])
@@ -465,8 +477,8 @@ def compliance(
     recovery = fillet_recovery(basis, body, gear.teeth, gear.twist_rate, settings.max_offset,
                                youngs_modulus, poisson_ratio)
     t_rec = time.perf_counter()
-    factor = FixedFactor(k, fixed, basis.doflocs[:, ::3].T, settings.solver)
-    del k  # only the factor is held while solving
+    factor = FixedFactor(upper, free, settings.solver, settings.precision)
+    del upper
     t3 = time.perf_counter()
     matrix = {side: np.empty((len(offsets), n, n)) for side, n in n_points.items()}
     stress = np.empty((len(recovery.points.nodes), 3, n_points["drive"]))
@@ -480,7 +492,8 @@ def compliance(
                 if not own.any():
                     continue
                 columns = block[own] - first[f]
-                u = u_block[:, own]
+                # C order: a column mask gives a strided copy, which every sparse product would copy again
+                u = u_block if own.all() else np.ascontiguousarray(u_block[:, own])
                 for i, m in enumerate(measures[side][1]):
                     matrix[side][i][:, columns] = np.asarray(m.T @ u)
                 if side == "drive":  # the fillet stress is recovered for the drive loads only
@@ -507,6 +520,6 @@ def compliance(
     return FemRun(
         compliance=result["drive"], coast=result["coast"], stress=recovery.influence(gear.name, stress), body=body,
         grids=grids, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]), solver=factor.solver, mesh_s=t1 - t0,
-        assemble_s=t2 - t1, factor_s=t3 - t_rec, solve_s=t4 - t3 - products_s, near_field_s=t5 - t4,
+        assemble_s=t2 - t1 - t_condense, factor_s=t3 - t_rec + t_condense, solve_s=t4 - t3 - products_s, near_field_s=t5 - t4,
         stress_s=t_rec - t2 + products_s, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),
     )

@@ -53,6 +53,7 @@ from geometry import PairGeometry
 from geometry.errors import InputError
 from ltca.analysis import LTCAModel
 from ltca.edge import TipEdge
+from ltca.flanks import braking_phase
 from ltca.modifications import Modifications, transverse_deviation
 from ltca.plane import ContactPoints, PlaneOfAction
 from ltca.pulse import SAMPLES, Ramp, bounded_pulse
@@ -410,6 +411,22 @@ def at_speed(r: ImpactResult, pinion_speed: float) -> ImpactResult:
     parts = chain(r.model, point, r.ramp, r.impact_velocity * ratio, r.equivalent_mass, r.q_s, r.q_q, pinion_speed,
                   r.mesh_period / ratio, r.tau)
     return replace(r, **parts, impact_velocity=r.impact_velocity * ratio, pinion_speed=pinion_speed, mesh_period=r.mesh_period / ratio)
+
+
+def in_pinion_terms(r: ImpactResult, ratio: float) -> ImpactResult:
+    """A record of the exchanged view (the gear driving, ltca.flanks: the ramp in the gear's
+    rotation, its speed) in the pinion's terms: ramp angles and speed times ``ratio`` = z2 / z1,
+    so that :func:`at_speed` takes the pinion speed; forces, velocities, times, phases and the
+    points of the exchanged frame are unchanged."""
+    return replace(r, ramp_angle=r.ramp_angle * ratio, pinion_speed=r.pinion_speed * ratio)
+
+
+def on_loaded_phase(r: ImpactResult, tau_0: float, contact_ratio: float) -> ImpactResult:
+    """A braking-view impact record of the back flanks with its phases (pulse start and end,
+    B) carried onto the loaded flanks' tau (:func:`ltca.flanks.braking_phase`)."""
+    start = braking_phase(r.impact_start_tau, tau_0, contact_ratio)
+    return replace(r, impact_start_tau=start, impact_end_tau=start + r.impact_end_tau - r.impact_start_tau,
+                   tau=braking_phase(r.tau, tau_0, contact_ratio))
 
 
 def others_approach(model: LTCAModel, tau: float) -> float:

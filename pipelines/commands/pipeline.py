@@ -12,7 +12,7 @@ import os
 import time
 from pathlib import Path
 
-from pipelines import orchestrate, report
+from pipelines import orchestrate
 from pipelines.commands import common
 from pipelines.commands.run import add_run_options, report_failure, stages_until
 from pipelines.config import CaseError
@@ -44,7 +44,8 @@ def run_specs(specs: list[orchestrate.CaseSpec], args: argparse.Namespace, colle
     progress = CaseProgress(len(specs), [s.name for s in stages])
     try:
         return orchestrate.run_cases(
-            specs, args.out, args.cache, stages, client=client, collect=collect, force=args.force, progress=progress
+            specs, args.out, args.cache, stages, client=client, collect=collect, force=args.force, progress=progress,
+            note=progress.note,
         )
     finally:
         progress.close()
@@ -57,6 +58,8 @@ def _run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     runs = run_specs(specs, args)
     stage_seconds = time.perf_counter() - start
+    from pipelines import report  # matplotlib: not needed by ``study``, which shares this module
+
     out = Path(args.out)
     start = time.perf_counter()
     ctx = common.StageContext(out, args.cache)
