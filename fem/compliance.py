@@ -63,7 +63,7 @@ SIZES_IN_MODULE = {
     "body": 3.0,
 }
 #: Growth of the section's element size per unit distance from its boundary at refinement 1
-#: (divided by the refinement; :func:`fem.mesh.quad_section`): the body, the rim and the
+#: (divided by the refinement; not graded below refinement 1; :func:`fem.mesh.quad_section`): the body, the rim and the
 #: teeth coarsen away from the fine curves instead of keeping their size ("other"), more
 #: slowly within GRADING_REACH_IN_MODULE of tooth 0's involutes (the loaded tooth) and of
 #: the stress fillets (where the root stress is recovered).
@@ -287,7 +287,10 @@ def ring_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, dict
     sizes = RingSizes(**{k: v * h for k, v in SIZES_IN_MODULE.items()})
     depth = gear.root_radius - gear.inner_radius
     sizes = replace(sizes, body=max(sizes.body, BODY_SIZE_IN_DEPTH * depth / settings.refinement))
-    grading = {k: v / settings.refinement for k, v in GRADING.items()} | {"reach": GRADING_REACH_IN_MODULE * h}
+    # finer meshes grade more slowly (self-similar); coarser ones are not graded: with their
+    # few quads across the rim the graded sizes fold quads (the 20/40 spur pinion at 0.5)
+    grading = None if settings.refinement < 1.0 else (
+        {k: v / settings.refinement for k, v in GRADING.items()} | {"reach": GRADING_REACH_IN_MODULE * h})
     outline = ring_outline(
         gear, gear.profile(*PROFILE_POINTS), grids, settings.teeth_each_side, settings.max_offset, sizes, grading
     )

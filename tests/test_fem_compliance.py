@@ -110,9 +110,9 @@ def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
     tiles: identical on a finer FE mesh, so the split adds no mesh dependence, and the far
     field left (FE minus near field) changes little under refinement.
 
-    Measured (refinement 0.5 -> 0.8, 37311 -> 75102 dofs on the graded section, inner grid
-    points): far field 1.2-2.4 %, 3.9 % on the root row; the raw FE tile compliance changes
-    by the same m/N, the half-space part being exact. (With 9x smaller tiles, 12 x 12 instead of 4 x 4 on the 0.5 mesh, the far
+    Measured (refinement 0.5 -> 0.8, 32514 -> 86910 dofs, inner grid points): far field
+    1.6 %, raw FE tile compliance 0.5 %; both change by the same m/N, the half-space part
+    being exact. (With 9x smaller tiles, 12 x 12 instead of 4 x 4 on the 0.5 mesh, the far
     field changes by 30-40 %: this coarse mesh does not resolve such tiles.)
     """
     settings = FemSettings(**{**SMALL.__dict__, "refinement": 0.8})
@@ -126,10 +126,9 @@ def test_near_field_split_is_mesh_independent(pinion, small_run) -> None:
     a, b = small_run.compliance.diagonal(), fine.compliance.diagonal()
     inner = (slice(None, -1), slice(1, -1))  # away from the tip and the face ends
     # with the fillets at 0.15 m_n (for the root stress) the root row converges non-monotonically:
-    # on the graded section 4.026e-10 / 3.876e-10 / 3.930e-10 m/N at refinement 0.5 / 0.8 / 1.2
-    # (37k / 75k / 163k dofs), both coarse levels within 2.5 % of the finest, 3.9 % apart (the
-    # ungraded section: 3.749 / 3.635 / 3.680e-10, 3.1 % apart); the other rows within 2.4 %
-    assert np.abs(a[inner] / b[inner] - 1).max() < 0.045
+    # 3.749e-10 / 3.635e-10 / 3.680e-10 m/N at refinement 0.5 / 0.8 / 1.2, both coarse levels
+    # within 2 % of the finest; 1.3 % apart with 0.3 m_n fillets (which under-resolved the root row by 3 %)
+    assert np.abs(a[inner] / b[inner] - 1).max() < 0.035
 
 
 def test_one_more_tooth_each_side_changes_little(pinion, small_run) -> None:

@@ -1,5 +1,5 @@
 """The graded section: element sizes grow away from fine curves at the set rate, nodes stay on
-the tile kinks, and the grading refines with ``fem.refinement``."""
+the tile kinks, and the grading refines with ``fem.refinement`` (none below 1)."""
 
 from __future__ import annotations
 
@@ -59,10 +59,11 @@ def test_outline_grading_needs_a_positive_rate_per_curve() -> None:
 
 def test_graded_ring_keeps_the_tile_kinks_and_refines() -> None:
     pinion = build_pair(pair_spec(load_case(BASE, []))).pinion
-    small = FemSettings(refinement=0.5, teeth_each_side=2, max_offset=1, profile_points=6, axial_points=4)
-    body, grids = ring_mesh(pinion, small)
-    finer, _ = ring_mesh(pinion, FemSettings(**{**small.__dict__, "refinement": 0.8}))
-    assert finer.mesh.t.shape[1] > 1.5 * body.mesh.t.shape[1]
+    body, grids = ring_mesh(pinion, FemSettings())
+    finer, _ = ring_mesh(pinion, FemSettings(refinement=1.5))
+    coarse, _ = ring_mesh(pinion, FemSettings(refinement=0.8))  # not graded below 1
+    assert finer.mesh.t.shape[1] > 1.4 * body.mesh.t.shape[1]
+    assert coarse.mesh.t.shape[1] > body.mesh.t.shape[1]
     m = body.mesh
     for side in ("drive", "coast"):
         nodes = np.unique(m.facets[:, body.facets(f"{side}_flank_0")])
