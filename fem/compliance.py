@@ -50,7 +50,7 @@ from fem.quality import folded_elements
 from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
 from fem.static import FixedFactor
-from fem.stress import StressInfluence, fillet_recovery
+from fem.stress import StressInfluence, fillet_recovery, mirror_order
 from geometry import GearGeometry
 from geometry.errors import InputError
 
@@ -117,11 +117,8 @@ def mirror_grid(axial: np.ndarray, offsets: np.ndarray, matrix: np.ndarray) -> t
     centre line (:meth:`Compliance.mirrored`): offsets k -> -k (ascending again) and the axial
     grid index iz -> nz - 1 - iz of every point (point i = ir nz + iz), which is z -> -z on
     an axial grid symmetric about z = 0 (checked)."""
-    axial, offsets = np.asarray(axial, dtype=float), np.asarray(offsets)
-    if not np.allclose(axial, -axial[::-1], rtol=0.0, atol=1e-12 * max(float(np.ptp(axial)), 1e-300)):
-        raise ValueError("mirror_grid: the axial grid is not symmetric about z = 0")
-    nz = axial.size
-    order = np.arange(matrix.shape[1]).reshape(-1, nz)[:, ::-1].ravel()
+    offsets = np.asarray(offsets)
+    order = mirror_order(axial, matrix.shape[1])
     flip = np.argsort(-offsets)
     return -offsets[flip], matrix[flip][:, order][:, :, order]
 
@@ -201,7 +198,8 @@ class FemRun:
     """A computed compliance and what it took.
 
     compliance : the drive-flank result; coast : the coast-flank result
-    stress : the fillet stress per unit drive-flank load (:mod:`fem.stress`)
+    stresses : by flank, the fillet stress per unit load on that flank (:mod:`fem.stress`);
+        ``stress`` is the drive flank's
     body : the mesh; grid : the drive-flank grid (``grids`` has both)
     dofs, elements : model size; solver : backend used
     mesh_s, assemble_s, factor_s, solve_s, near_field_s, stress_s : wall seconds of each phase
@@ -213,7 +211,7 @@ class FemRun:
 
     compliance: Compliance
     coast: Compliance
-    stress: StressInfluence
+    stresses: dict[str, StressInfluence]
     body: BodyMesh
     grids: dict[str, FlankGrid]
     dofs: int
@@ -233,6 +231,11 @@ class FemRun:
     def grid(self) -> FlankGrid:
         """The drive-flank grid."""
         return self.grids["drive"]
+
+    @property
+    def stress(self) -> StressInfluence:
+        """The fillet stress per unit drive-flank load."""
+        return self.stresses["drive"]
 
 
 @dataclass(frozen=True)
@@ -461,7 +464,7 @@ def compliance(
     del k  # only the factor is held while solving
     t3 = time.perf_counter()
     matrix = {side: np.empty((len(offsets), n, n)) for side, n in n_points.items()}
-    stress = np.empty((len(recovery.points.nodes), 3, n_points["drive"]))
+    stress = {side: np.empty((len(recovery.points.nodes), 3, n)) for side, n in n_points.items()}
     products_s = 0.0
     try:
         for start in range(0, loads.shape[1], SOLVE_BLOCK):
@@ -475,10 +478,9 @@ def compliance(
                 u = u_block[:, own]
                 for i, m in enumerate(measures[side][1]):
                     matrix[side][i][:, columns] = np.asarray(m.T @ u)
-                if side == "drive":  # the fillet stress is recovered for the drive loads only
-                    ts = time.perf_counter()
-                    stress[:, :, columns] = recovery.stress(u)
-                    products_s += time.perf_counter() - ts
+                ts = time.perf_counter()
+                stress[side][:, :, columns] = recovery.stress(u)
+                products_s += time.perf_counter() - ts
                 if on_solved is not None:
                     on_solved(SolvedLoads(gear, body, side, grids[side], basis, fixed, columns, u,
                                           youngs_modulus, poisson_ratio))
@@ -497,7 +499,8 @@ def compliance(
         )
     t5 = time.perf_counter()
     return FemRun(
-        compliance=result["drive"], coast=result["coast"], stress=recovery.influence(gear.name, stress), body=body,
+        compliance=result["drive"], coast=result["coast"],
+        stresses={side: recovery.influence(gear.name, stress[side], side) for side in FLANKS}, body=body,
         grids=grids, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]), solver=factor.solver, mesh_s=t1 - t0,
         assemble_s=t2 - t1, factor_s=t3 - t_rec, solve_s=t4 - t3 - products_s, near_field_s=t5 - t4,
         stress_s=t_rec - t2 + products_s, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),

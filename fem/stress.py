@@ -27,7 +27,7 @@ component c of point p under unit load j of the loaded flank of tooth 0.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -152,16 +152,27 @@ def principal(stress: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return mean + radius, mean - radius
 
 
+def mirror_order(axial: np.ndarray, n_points: int) -> np.ndarray:
+    """Grid point order seen from the gear turned by pi about tooth 0's centre line: point
+    (ir, iz) becomes (ir, nz - 1 - iz), i.e. z -> -z, on an axial grid symmetric about z = 0
+    (checked; point i = ir nz + iz of ``n_points``). Its own inverse."""
+    axial = np.asarray(axial, dtype=float)
+    if not np.allclose(axial, -axial[::-1], rtol=0.0, atol=1e-12 * max(float(np.ptp(axial)), 1e-300)):
+        raise ValueError("mirror_order: the axial grid is not symmetric about z = 0")
+    return np.arange(n_points).reshape(-1, axial.size)[:, ::-1].ravel()
+
+
 @dataclass(frozen=True)
 class StressInfluence:
     """Fillet stress per unit load on one gear body (module docstring), SI.
 
-    gear : "pinion" or "gear"; loaded_flank : the flank the unit loads act on ("drive")
+    gear : "pinion" or "gear"; loaded_flank : the flank the unit loads act on ("drive" or "coast")
     points : (P, 3) m, each point in its own tooth's frame (turned back by its tooth offset
         and by the helix to z = 0: x, y of the transverse profile of tooth 0; z kept)
     tooth : (P,) int tooth offset; side : (P,) int index into :data:`SIDES`
     stress : (P, 3, np) Pa/N, components :data:`COMPONENTS` at point p under unit inward load j
-        (the grid points of :class:`fem.compliance.Compliance`, j = ir nz + iz) on tooth 0
+        (the grid points of that flank's :class:`fem.compliance.Compliance`, j = ir nz + iz)
+        on tooth 0
     """
 
     gear: str
@@ -185,6 +196,18 @@ class StressInfluence:
             gear=str(d["gear"]), loaded_flank=str(d["loaded_flank"]), points=np.asarray(d["points"], float),
             tooth=np.asarray(d["tooth"], int), side=np.asarray(d["side"], int), stress=np.asarray(d["stress"], float),
         )
+
+    def seen_mirrored(self, axial: np.ndarray) -> "StressInfluence":
+        """The same influence seen from the gear turned by pi about tooth 0's centre line (the
+        loaded view of a coast flank, :mod:`ltca.flanks`): points x -> -x, z -> -z in their
+        tooth's frame, tooth offsets k -> -k, load grid points in the mirrored order
+        (:func:`mirror_order` of the load grid's ``axial`` positions, m). The fillets and the
+        loaded flank keep their names (the coast fillet stays the coast fillet), and the
+        tangential components do not change: the frame (t, l, n) of a point turns with it
+        except that t and l both change sign."""
+        order = mirror_order(axial, self.stress.shape[-1])
+        return replace(self, points=self.points * np.array([-1.0, 1.0, -1.0]), tooth=-self.tooth,
+                       stress=self.stress[..., order])
 
     def aligned(self, side: str) -> "FilletField":
         """The influence of fillet ``side`` on every tooth offset, on the nodes of tooth 0.

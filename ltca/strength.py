@@ -3,7 +3,12 @@
 Inputs are the stage records (geometry, FE compliance grids and fillet stress influence,
 the LTCA); everything is SI. The loaded flank is a parameter: the unit loads of the FE
 influence act on it, its fillet is the tension side and the other fillet the compression
-side. Only the drive flank is computed by the FE stage so far.
+side. A coast-loaded pair is analysed in the loaded view of :mod:`ltca.flanks` (the pair
+turned by pi about its centre line, where the coast flanks are drive flanks): the pair, the
+compliance grids and the LTCA come in that view, and the coast-load influence is turned into
+it here (:meth:`fem.stress.StressInfluence.seen_mirrored`), so one superposition serves both
+flanks. Radii and ages do not depend on the view; axial positions of a coast result are in
+the mirrored frame (z -> -z), as the coast LTCA's are.
 """
 
 from __future__ import annotations
@@ -48,10 +53,14 @@ def strength(
     pair: PairGeometry, plane: PlaneOfAction, grids: dict[str, GridCompliance], influences: dict[str, StressInfluence],
     res: LTCAResult, pinion_torque: float, youngs_modulus: float, poisson_ratio: float, flank: str = "drive",
 ) -> Strength:
-    """Root stress (both bodies, both fillets), contact stress and ISO nominal stresses.
+    """Root stress (both bodies, both fillets), contact stress and ISO nominal stresses of the
+    pair loaded on ``flank`` (module docstring).
 
-    grids, influences : per body, the FE compliance grid (for the load stencil) and the
-        fillet stress influence; pinion_torque : N m; E (Pa), nu
+    pair, plane, grids, res : the loaded view (:func:`ltca.flanks.loaded_view`): the pair,
+        its plane of action, per body the compliance grid of ``flank`` (for the load
+        stencil) and the LTCA in that view
+    influences : per body, the fillet stress influence of unit loads on ``flank``, in the
+        gear's own frame (the FE record); pinion_torque : N m; E (Pa), nu
     """
     rolls = {"pinion": plane.pinion_roll, "gear": plane.gear_roll}
     check_flank(flank)
@@ -60,6 +69,8 @@ def strength(
     for body in BODIES:
         inf = influences[body]
         check_flank(flank, inf)
+        if flank == "coast":
+            inf = inf.seen_mirrored(grids[body].axial)
         tension, compression = inf.aligned(flank), inf.aligned(other)
         root[body] = (
             fillet_history(tension, grids[body], rolls[body], res, body, tension=True),

@@ -126,10 +126,39 @@ def test_cli_strength_keys_cache_and_bad_flank(small: tuple[Path, dict], capsys:
     assert cli.main(_argv(folder, ASYM, SMALL, "--json")) == 0
     again = json.loads(capsys.readouterr().out)
     assert again["source"] == "cache" and again["root_stress_MPa"] == out["root_stress_MPa"]
-    for flank in ("sideways", "coast"):
-        assert cli.main(_argv(folder, ASYM, SMALL, "--flank", flank)) == 2
+    for bad in (["--flank", "sideways"], ["--flank", "drive", "--set", "operating.loaded_flank=coast"]):
+        assert cli.main(_argv(folder, ASYM, SMALL, *bad)) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "flank" in err[0]
+
+
+def test_cli_strength_of_the_coast_loaded_pair(small: tuple[Path, dict], capsys: pytest.CaptureFixture) -> None:
+    """``--flank coast`` is the coast-loaded case (``--set operating.loaded_flank=coast``): the
+    coast fillets in tension, the drive fillets in compression, from the FE record of the same
+    run (no FE run) and the coast LTCA, whose contact stress it reports."""
+    from ltca.contactstress import contact_stress
+    from pipelines.commands import common, ltca as ltca_stage
+
+    folder, drive = small
+    capsys.readouterr()
+    assert cli.main(_argv(folder, ASYM, SMALL, "--json", "--flank", "coast")) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["flank"] == "coast" and out["source"] == "computed"  # the coast LTCA is new, the FE is cached
+    for body in ("pinion", "gear"):
+        r = out["root_stress_MPa"][body]
+        assert set(r) == {"coast_fillet_max", "drive_fillet_min", "location"}
+        assert r["coast_fillet_max"] > 0 > r["drive_fillet_min"]
+        assert set(r["location"]["coast_fillet_max"]) == {"radius_mm", "z_mm", "age_periods"}
+        # ISO 6336-3 method B of the coast-loaded pair (its 20-degree side loaded) within the FE/ISO scatter
+        assert abs(out["fe_over_iso"][f"root_{body}"] - 1.0) < SCATTER, out["fe_over_iso"]
+    assert set(out["iso6336"]["factors"]["pinion"]["theta_30deg_tangent_deg"]) == {"drive", "coast"}
+    case = load_case(ASYM, [*SMALL, "operating.loaded_flank=coast"])
+    res = ltca_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    assert out["contact_stress_MPa"]["line_max"] == pytest.approx(contact_stress(res).line_max * 1e-6, rel=1e-12)
+    assert out["contact_stress_MPa"]["line_max"] != pytest.approx(drive["contact_stress_MPa"]["line_max"], rel=1e-3)
+    assert cli.main(_argv(folder, ASYM, [*SMALL, "operating.loaded_flank=coast"], "--json")) == 0
+    same = json.loads(capsys.readouterr().out)
+    assert same["source"] == "cache" and same["root_stress_MPa"] == out["root_stress_MPa"]
 
 
 def test_edge_points_are_the_line_ends_and_the_tip_edges(small: tuple[Path, dict]) -> None:

@@ -2,8 +2,8 @@
 
 Stage module: ``result(case, ctx, flank)`` -> (pinion, gear) :class:`fem.compliance.Compliance`
 of the drive or coast flank from the cache (computed on a miss: one FE solve gives both flanks,
-stored as one cache entry per flank), ``stress_result(case, ctx)`` -> (pinion, gear)
-:class:`fem.stress.StressInfluence` of the drive-flank loads from the drive entry;
+stored as one cache entry per flank), ``stress_result(case, ctx, flank)`` -> (pinion, gear)
+:class:`fem.stress.StressInfluence` of that flank's loads from the same entry;
 ``run_stage(case, ctx)`` writes ``compliance_<gear>.npz`` (drive) and
 ``compliance_<gear>_coast.npz`` into ``ctx.stage_dir(case, "fem")``.
 """
@@ -75,7 +75,7 @@ def _compute(case: Case, flank: str, ctx: common.StageContext) -> dict[str, np.n
             arrays[side].update({f"{name}.{k}": v for k, v in c.to_arrays().items()})
             arrays[side].update({f"{name}.{k}": np.asarray(getattr(run, k)) for k in _STATS})
             arrays[side][f"{name}.solver"] = np.str_(run.solver)
-        arrays["drive"].update({f"{name}.{STRESS}{k}": v for k, v in run.stress.to_arrays().items()})
+            arrays[side].update({f"{name}.{STRESS}{k}": v for k, v in run.stresses[side].to_arrays().items()})
     for side in FLANKS:
         if side != flank:
             store(ctx.cache, KIND, cache_inputs(case, side), arrays[side], code=__name__,
@@ -89,16 +89,17 @@ def _split(arrays: dict[str, np.ndarray], name: str) -> dict[str, np.ndarray]:
 
 
 def _validate(arrays: dict[str, np.ndarray], flank: str = "drive") -> None:
-    """Raise ValueError unless ``arrays`` is the ``flank`` entry of both bodies (the drive
-    entry also holds the fillet stress arrays)."""
+    """Raise ValueError unless ``arrays`` is the ``flank`` entry of both bodies (compliance
+    and the fillet stress influence of that flank's loads)."""
     if {k.split(".", 1)[0] for k in arrays} != set(GEARS):
         raise ValueError(f"expected the arrays of {' and '.join(GEARS)}")
-    spec = _BODY if flank == "drive" else {k: v for k, v in _BODY.items() if not k.startswith(STRESS)}
     for name in GEARS:
-        check_record(_split(arrays, name), {**spec, "flank": "U"})  # each body on its own grid
+        check_record(_split(arrays, name), {**_BODY, "flank": "U"})  # each body on its own grid
         c = Compliance.from_arrays(_split(arrays, name))
         if c.gear != name or c.flank != flank or c.matrix.shape[1] != c.radii.size * c.axial.size:
             raise ValueError(f"{name}: not the {flank}-flank compliance of the {name} on its grid")
+        if str(arrays[f"{name}.{STRESS}loaded_flank"]) != flank:
+            raise ValueError(f"{name}: the fillet stress influence is not that of {flank}-flank loads")
 
 
 def _fetch(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[dict[str, np.ndarray], str]:
@@ -113,9 +114,10 @@ def result(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[
     return tuple(Compliance.from_arrays(_split(arrays, name)) for name in GEARS)  # type: ignore[return-value]
 
 
-def stress_result(case: Case, ctx: common.StageContext) -> tuple[StressInfluence, StressInfluence]:
-    """(pinion, gear) fillet stress influence of ``case`` (the FE cache entry); raises InputError."""
-    arrays, _ = _fetch(case, ctx)
+def stress_result(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[StressInfluence, StressInfluence]:
+    """(pinion, gear) fillet stress influence of unit loads on ``flank`` of ``case`` (the FE
+    cache entry of that flank), in each gear's own frame; raises InputError."""
+    arrays, _ = _fetch(case, ctx, flank)
     return tuple(StressInfluence.from_arrays(_split(_split(arrays, name), STRESS[:-1])) for name in GEARS)  # type: ignore[return-value]
 
 

@@ -1,7 +1,9 @@
-"""``asymgear strength CASE [--flank drive] [--json]``: root and contact stress over the mesh cycle, ISO 6336 beside them.
+"""``asymgear strength CASE [--flank drive|coast] [--json]``: root and contact stress over the mesh cycle, ISO 6336 beside them.
 
-Stage module: ``result(case, ctx)`` -> :class:`ltca.strength.Strength` from the cached FE
-records (compliance grids and fillet stress influence) and the cached LTCA (cheap: no
+The loaded flank is the case's ``operating.loaded_flank``; ``--flank F`` is the same as
+``--set operating.loaded_flank=F``. Stage module: ``result(case, ctx)`` ->
+:class:`ltca.strength.Strength` of the case's loaded flank from the cached FE records
+(compliance grids and fillet stress influence of that flank) and the cached LTCA (cheap: no
 cache entry of its own); ``run_stage(case, ctx)`` writes ``strength.json`` and the figures
 ``root_stress.png`` (fillet stress against the age of a tooth), ``fillet_map.png`` (its
 envelope over the fillets) and ``contact_stress.png`` into ``<runs>/<case>/strength/``.
@@ -16,6 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from geometry.errors import InputError
+from ltca.flanks import loaded_view
 from ltca.plane import plane_of_action
 from ltca.result import LTCAResult
 from ltca.rootstress import FilletHistory
@@ -24,27 +28,31 @@ from pipelines.commands import common
 from pipelines.commands import fem as fem_stage
 from pipelines.commands import geometry as geometry_stage
 from pipelines.commands import ltca as ltca_stage
-from pipelines.config import Case
+from pipelines.config import Case, load_case
+from pipelines.specs import pair_spec
 from pipelines.io import atomic_write_json
 
 MPA, MM = 1e-6, 1e3
 
 
-def result(case: Case, ctx: common.StageContext, flank: str = "drive") -> Strength:
-    """Root stress, contact stress and ISO values of ``case`` for loads on ``flank``; raises InputError."""
-    return from_ltca(case, ctx, ltca_stage.result(case, ctx), flank)
+def result(case: Case, ctx: common.StageContext) -> Strength:
+    """Root stress, contact stress and ISO values of ``case`` loaded on its ``operating.loaded_flank``; raises InputError."""
+    return from_ltca(case, ctx, ltca_stage.result(case, ctx))
 
 
-def from_ltca(case: Case, ctx: common.StageContext, res: LTCAResult, flank: str = "drive") -> Strength:
-    """The strength of ``case`` with the contact loads of an LTCA result ``res`` (the stage's
-    own, or a modified design's at the case torque: ``asymgear optimize``), from the cached
-    FE records (compliance grids and fillet stress influence; no FE run when cached)."""
-    pair = geometry_stage.result(case, ctx)
-    grids = dict(zip(BODIES, fem_stage.result(case, ctx)))
-    influences = dict(zip(BODIES, fem_stage.stress_result(case, ctx)))
+def from_ltca(case: Case, ctx: common.StageContext, res: LTCAResult) -> Strength:
+    """The strength of ``case`` with the contact loads of an LTCA result ``res`` on the case's
+    loaded flank (the stage's own, or a modified design's at the case torque: ``asymgear
+    optimize``), from the cached FE records of that flank (compliance grids and fillet stress
+    influence; no FE run when cached), in the loaded view of :mod:`ltca.flanks`."""
+    flank = case.operating.loaded_flank
+    geometry_stage.result(case, ctx)  # the pair as designed must pass its checks
+    pair, pinion, gear, _ = loaded_view(flank, pair_spec(case), *fem_stage.result(case, ctx, flank),
+                                        ltca_stage.modifications(case))
+    influences = dict(zip(BODIES, fem_stage.stress_result(case, ctx, flank)))
     m = case.material
-    return strength(pair, plane_of_action(pair), grids, influences, res, case.operating.pinion_torque,
-                    m.youngs_modulus, m.poisson_ratio, flank)
+    return strength(pair, plane_of_action(pair), {"pinion": pinion, "gear": gear}, influences, res,
+                    case.operating.pinion_torque, m.youngs_modulus, m.poisson_ratio, flank)
 
 
 def _where(h: FilletHistory) -> dict[str, float]:
@@ -71,7 +79,8 @@ def summary(s: Strength) -> dict[str, Any]:
         factors[body] = {
             "Y_F": r.Y_F, "Y_S": r.Y_S, "z_n": r.z_n, "s_Fn_mm": r.s_Fn * MM, "h_Fe_mm": r.h_Fe * MM,
             "rho_F_mm": r.rho_F * MM, "alpha_Fen_deg": math.degrees(r.alpha_Fen),
-            "theta_30deg_tangent_deg": {"drive": math.degrees(r.theta_drive), "coast": math.degrees(r.theta_coast)},
+            # the ISO factors of a coast run are those of the loaded view, whose drive side is the coast side
+            "theta_30deg_tangent_deg": {s.flank: math.degrees(r.theta_drive), other: math.degrees(r.theta_coast)},
         }
     c = s.contact
     return {
@@ -141,11 +150,10 @@ def figures(folder: Path, s: Strength, title: str) -> list[str]:
     return ["root_stress.png", "fillet_map.png", "contact_stress.png"]
 
 
-def run_strength(case: Case, ctx: common.StageContext, flank: str = "drive") -> dict[str, Any]:
-    """Strength of ``case``; writes strength.json and the figures (redrawn only when changed)."""
-    check_flank(flank)  # before any FE work
+def run_strength(case: Case, ctx: common.StageContext) -> dict[str, Any]:
+    """Strength of ``case`` on its loaded flank; writes strength.json and the figures (redrawn only when changed)."""
     _, source = ltca_stage.fetch(case, ctx)  # FE and LTCA from the cache, or computed now
-    s = result(case, ctx, flank)
+    s = result(case, ctx)
     out = summary(s)
     folder = ctx.stage_dir(case, "strength")
     out["figures"] = ["root_stress.png", "fillet_map.png", "contact_stress.png"]
@@ -158,20 +166,33 @@ def run_strength(case: Case, ctx: common.StageContext, flank: str = "drive") -> 
 
 
 def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
-    """Pipeline stage: strength for loads on the drive flank."""
+    """Pipeline stage: strength for loads on the case's loaded flank."""
     return run_strength(case, ctx)
 
 
+def load_with_flank(args: argparse.Namespace) -> Case:
+    """The case of ``args`` with ``--flank`` applied as ``operating.loaded_flank`` (validated
+    like the file); a ``--set operating.loaded_flank`` that contradicts it is an InputError."""
+    if args.flank is None:
+        return common.load(args)
+    check_flank(args.flank)
+    given = [v.strip().strip("\"'") for k, _, v in (o.partition("=") for o in args.overrides)
+             if k.strip() == "operating.loaded_flank"]
+    if any(g != args.flank for g in given):
+        raise InputError("strength.flank", f"--flank {args.flank} contradicts --set operating.loaded_flank={given[-1]}")
+    return load_case(args.case, [*args.overrides, f'operating.loaded_flank="{args.flank}"'])
+
+
 def _run(args: argparse.Namespace) -> int:
-    case = common.load(args)
-    out = run_strength(case, common.StageContext.from_args(args), args.flank)
+    case = load_with_flank(args)
+    out = run_strength(case, common.StageContext.from_args(args))
 
     def text(o: dict[str, Any]) -> str:
         lines = [f"{case.name} ({o['flank']} flank loaded):"]
         for body in BODIES:
             r = o["root_stress_MPa"][body]
-            top, low = (v for k, v in r.items() if k != "location")
-            lines.append(f"  {body}: fillet max {top:.1f} MPa, min {low:.1f} MPa; "
+            (top_key, top), (low_key, low) = ((k, v) for k, v in r.items() if k != "location")
+            lines.append(f"  {body}: {top_key.split('_')[0]} fillet max {top:.1f} MPa, {low_key.split('_')[0]} fillet min {low:.1f} MPa; "
                          f"ISO sigma_F0 {o['iso6336']['sigma_F0_MPa'][body]:.1f} MPa "
                          f"(FE/ISO {o['fe_over_iso']['root_' + body]:.2f})")
         cs = o["contact_stress_MPa"]
@@ -186,5 +207,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("strength", help="FE root stress and LTCA contact stress over the mesh cycle, ISO 6336-2/-3 beside them",
                        description=__doc__)
     common.add_case_arguments(p)
-    p.add_argument("--flank", default="drive", metavar="FLANK", help="loaded flank (default: drive)")
+    p.add_argument("--flank", metavar="FLANK",
+                   help="loaded flank, drive or coast: the same as --set operating.loaded_flank=FLANK (default: the case's)")
     p.set_defaults(func=_run)
