@@ -458,11 +458,27 @@ def fig_6(cases: Cases, ctx: Any) -> str:
     return section(title, fig, table(rows), notes)
 
 
+def loaded_root_stress(case: Any, ctx: Any) -> str:
+    """'pinion / gear' MPa: the largest tension on the loaded flank's fillets over the mesh cycle
+    (strength stage, from the cached FE and LTCA records), or '-' where the strength stage
+    refuses the case (no fillet stress on the FE body: the strength section gives the reason)."""
+    from geometry.errors import InputError
+    from pipelines.commands import strength as strength_stage
+
+    try:
+        s = strength_stage.result(case, ctx)
+    except InputError:
+        return "-"
+    return " / ".join(f"{s.root[body][0].extreme * 1e-6:.1f}" for body in ("pinion", "gear"))
+
+
 def flanks(cases: dict[float, Any], ctx: Any) -> str:
     """Both flanks: the drive and the coast flanks side by side (reverse torque of the same size)."""
     import json
 
     import numpy as np
+
+    from pipelines.config import with_values
 
     rows = []
     for a, case in sorted(cases.items()):
@@ -477,14 +493,19 @@ def flanks(cases: dict[float, Any], ctx: Any) -> str:
             f"{st['peak_to_peak_N_per_m']:.3g}", f"{c['peak_to_peak_N_per_m']:.3g}",
             f"{te_pp:.3f}", f"{c['te_loaded_peak_to_peak_um']:.3f}",
             f"{st['iso6336']['ratio_K_m_transverse_to_c_gamma_alpha']:.2f}", f"{c['ratio_K_m_transverse_to_c_gamma_alpha']:.2f}",
+            loaded_root_stress(case, ctx), loaded_root_stress(with_values(case, "operating", loaded_flank="coast"), ctx),
         ])
     header = ["case", "eps_alpha drive", "coast", "mean K_m drive (N/m)", "coast", "coast / drive",
-              "K_m p-p drive (N/m)", "coast", "TE p-p drive (um)", "coast", "K_m cos^2 beta_b / ISO c_gamma_alpha b drive", "coast"]
+              "K_m p-p drive (N/m)", "coast", "TE p-p drive (um)", "coast", "K_m cos^2 beta_b / ISO c_gamma_alpha b drive", "coast",
+              "root stress drive-loaded, pinion / gear (MPa)", "coast-loaded"]
     notes = [
         "The coast flanks carry a reverse torque of the same magnitude (engine braking, a reversing drive, the back "
         "side of a rattling mesh); the paper studies the drive side only. Coast = the drive-side analysis of the pair "
         "turned by pi about its centre line (docs/ltca.md).",
         "ISO 6336-1 method B with the coast pressure angle, base helix angle and contact ratio.",
+        "Root stress: the largest principal stress on the loaded flank's fillets over the mesh cycle (drive-loaded: "
+        "the drive fillets; coast-loaded: the coast fillets), LTCA forces superposed on the FE fillet influence of "
+        "that flank's loads (docs/strength.md).",
     ]
     return section("Both flanks: drive and coast side by side", None, plain_table(header, rows), notes)
 

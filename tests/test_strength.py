@@ -159,6 +159,12 @@ def test_cli_strength_of_the_coast_loaded_pair(small: tuple[Path, dict], capsys:
     assert cli.main(_argv(folder, ASYM, [*SMALL, "operating.loaded_flank=coast"], "--json")) == 0
     same = json.loads(capsys.readouterr().out)
     assert same["source"] == "cache" and same["root_stress_MPa"] == out["root_stress_MPa"]
+    # a study variant loaded on its coast flanks measures (and limits) the coast fillets' tension
+    from pipelines.commands import strength as strength_stage
+    from pipelines.study import strength_metrics
+
+    metrics = strength_metrics(case, strength_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite")))
+    assert metrics["root_stress_max"] * 1e-6 == pytest.approx(max(out["root_stress_MPa"][b]["coast_fillet_max"] for b in ("pinion", "gear")), rel=1e-12)
 
 
 def test_edge_points_are_the_line_ends_and_the_tip_edges(small: tuple[Path, dict]) -> None:
@@ -215,6 +221,25 @@ def test_report_strength_section_lists_fe_and_iso(small: tuple[Path, dict]) -> N
     assert "Tooth strength" in html and "<img" in html
     assert f"{out['root_stress_MPa']['pinion']['drive_fillet_max']:.1f}" in html
     assert f"{out['iso6336']['sigma_F0_MPa']['gear']:.1f}" in html
+
+
+def test_report_both_flanks_section_lists_the_root_stress_of_each_loaded_flank(small: tuple[Path, dict], capsys: pytest.CaptureFixture) -> None:
+    from pipelines import report
+    from pipelines.commands import common
+
+    folder, drive = small
+    argv = ["stiffness", str(ASYM), "--runs", str(folder / "runs"), "--cache", str(folder / "c.sqlite")]
+    for o in SMALL:
+        argv += ["--set", o]
+    assert cli.main(argv) == 0
+    capsys.readouterr()
+    assert cli.main(_argv(folder, ASYM, SMALL, "--json", "--flank", "coast")) == 0
+    coast = json.loads(capsys.readouterr().out)
+    html = report.flanks({25.0: load_case(ASYM, SMALL)}, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    assert "Both flanks" in html and "coast-loaded" in html
+    for out, key in ((drive, "drive_fillet_max"), (coast, "coast_fillet_max")):
+        cell = " / ".join(f"{out['root_stress_MPa'][b][key]:.1f}" for b in ("pinion", "gear"))
+        assert f"<td>{cell}</td>" in html, cell
 
 
 @pytest.mark.slow
