@@ -50,7 +50,8 @@ from fem.quality import folded_elements
 from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
 from fem.static import FixedFactor
-from fem.stress import StressInfluence, fillet_recovery, mirror_order
+from fem.record import FLANKS, Compliance
+from fem.stress import StressInfluence, fillet_recovery
 from geometry import GearGeometry
 from geometry.errors import InputError
 
@@ -72,8 +73,6 @@ FLANK_INTORDER = 4
 SOLVE_BLOCK = 48
 #: Profile resolution taken from the geometry for the outline splines (involute, fillet).
 PROFILE_POINTS = (60, 20)
-#: The flanks that get a load grid; their loads are solved in this order, drive columns first.
-FLANKS = ("drive", "coast")
 
 
 @dataclass(frozen=True)
@@ -110,87 +109,6 @@ class FemSettings:
             raise InputError("fem.max_offset", f"{self.max_offset} exceeds fem.teeth_each_side = {self.teeth_each_side}")
         if 2 * self.teeth_each_side + 1 > teeth // 2:
             raise InputError("fem.teeth_each_side", f"{2 * self.teeth_each_side + 1} teeth are more than half of {teeth}")
-
-
-def mirror_grid(axial: np.ndarray, offsets: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(offsets, matrix) of a grid compliance seen from the gear turned by pi about tooth 0's
-    centre line (:meth:`Compliance.mirrored`): offsets k -> -k (ascending again) and the axial
-    grid index iz -> nz - 1 - iz of every point (point i = ir nz + iz), which is z -> -z on
-    an axial grid symmetric about z = 0 (checked)."""
-    offsets = np.asarray(offsets)
-    order = mirror_order(axial, matrix.shape[1])
-    flip = np.argsort(-offsets)
-    return -offsets[flip], matrix[flip][:, order][:, :, order]
-
-
-@dataclass(frozen=True)
-class Compliance:
-    """FE far-field compliance of one gear body on the grid of one flank (docs/CONTRACTS.md).
-
-    gear : "pinion" or "gear"
-    flank : "drive" or "coast"; the record is in the gear's own frame (tooth offsets
-        counter-clockwise about +z, z as in the gear frame) whichever the flank
-    radii : (nr,) m; roll_angles : (nr,) rad (sqrt(r^2 - r_b^2) / r_b, that flank's base radius)
-    axial : (nz,) m in [-b/2, b/2]
-    offsets : (no,) int tooth offsets
-    matrix : (no, np, np) m/N, np = nr nz, point i = ir nz + iz; matrix[k, i, j] = inward
-        normal displacement at point i of tooth offsets[k] per newton inward at point j of
-        tooth 0, far field only
-    """
-
-    gear: str
-    flank: str
-    radii: np.ndarray
-    roll_angles: np.ndarray
-    axial: np.ndarray
-    offsets: np.ndarray
-    matrix: np.ndarray
-
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        """Plain arrays (the gear name as a 0-d string array)."""
-        return {
-            "gear": np.str_(self.gear),
-            "flank": np.str_(self.flank),
-            "radii": self.radii,
-            "roll_angles": self.roll_angles,
-            "axial": self.axial,
-            "offsets": self.offsets,
-            "matrix": self.matrix,
-        }
-
-    @classmethod
-    def from_arrays(cls, d: dict[str, np.ndarray]) -> "Compliance":
-        """Inverse of :meth:`to_arrays`."""
-        return cls(
-            gear=str(d["gear"]),
-            flank=str(d["flank"]),
-            radii=np.asarray(d["radii"], dtype=float),
-            roll_angles=np.asarray(d["roll_angles"], dtype=float),
-            axial=np.asarray(d["axial"], dtype=float),
-            offsets=np.asarray(d["offsets"], dtype=int),
-            matrix=np.asarray(d["matrix"], dtype=float),
-        )
-
-    def mirrored(self) -> "Compliance":
-        """The same compliance seen after turning the gear by pi about its tooth 0's centre
-        line (x -> -x, z -> -z: a rotation, so the helix hand is kept). The coast flank
-        becomes the drive flank of the gear with drive and coast data swapped (and the drive
-        flank that gear's coast flank): tooth offsets k -> -k, axial positions z -> -z.
-        The grid's axial positions are symmetric (equal tiles over [-b/2, b/2]), so only the
-        point order and the offsets change."""
-        offsets, matrix = mirror_grid(self.axial, self.offsets, self.matrix)
-        return replace(self, flank="coast" if self.flank == "drive" else "drive", offsets=offsets, matrix=matrix)
-
-    def diagonal(self) -> np.ndarray:
-        """(nr, nz) m/N: point compliance of tooth 0 (matrix[offset 0] diagonal)."""
-        k0 = int(np.flatnonzero(self.offsets == 0)[0])
-        return np.diag(self.matrix[k0]).reshape(len(self.radii), len(self.axial))
-
-    def point_compliance(self, radius: float, axial: float = 0.0) -> float:
-        """Diagonal compliance interpolated (bilinear in roll radius and z) at a flank point, m/N."""
-        d = self.diagonal()
-        along_z = np.array([np.interp(axial, self.axial, row) for row in d])
-        return float(np.interp(radius, self.radii, along_z))
 
 
 @dataclass(frozen=True)

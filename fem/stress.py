@@ -28,14 +28,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
-from skfem import Basis, MeshHex1
 
-from fem.elasticity import lame
-from fem.mesh import BodyMesh
+from fem.record import mirror_order
 from geometry.errors import InputError
+
+if TYPE_CHECKING:  # the recovery needs the FE packages; the records (read by ltca) do not
+    import scipy.sparse as sp
+    from skfem import Basis
+
+    from fem.mesh import BodyMesh
 
 #: Fillet groups of the body mesh and the side code stored per point.
 SIDES = ("drive", "coast")
@@ -45,6 +49,8 @@ COMPONENTS = ("tt", "ll", "tl")
 
 def _sampling(mesh) -> tuple[np.ndarray, np.ndarray]:
     """Reference sample points (3, ns) and the extrapolation matrix (ncorner, ns) to the corners."""
+    from skfem import MeshHex1
+
     corners = np.asarray(mesh.elem.doflocs, dtype=float)  # (nc, 3) reference vertices
     if isinstance(mesh, MeshHex1):
         a = 0.5 / math.sqrt(3.0)
@@ -74,6 +80,11 @@ def recovery_operator(
     Row 3 p + c is component :data:`COMPONENTS` [c] of point p, Gauss-point extrapolated and
     averaged over the elements that share the vertex.
     """
+    import scipy.sparse as sp
+    from skfem import Basis
+
+    from fem.elasticity import lame
+
     mesh = basis.mesh
     nodes = np.asarray(nodes, dtype=np.int64)
     where = np.full(mesh.p.shape[1], -1, dtype=np.int64)
@@ -150,16 +161,6 @@ def principal(stress: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     mean = 0.5 * (s[..., 0] + s[..., 1])
     radius = np.hypot(0.5 * (s[..., 0] - s[..., 1]), s[..., 2])
     return mean + radius, mean - radius
-
-
-def mirror_order(axial: np.ndarray, n_points: int) -> np.ndarray:
-    """Grid point order seen from the gear turned by pi about tooth 0's centre line: point
-    (ir, iz) becomes (ir, nz - 1 - iz), i.e. z -> -z, on an axial grid symmetric about z = 0
-    (checked; point i = ir nz + iz of ``n_points``). Its own inverse."""
-    axial = np.asarray(axial, dtype=float)
-    if not np.allclose(axial, -axial[::-1], rtol=0.0, atol=1e-12 * max(float(np.ptp(axial)), 1e-300)):
-        raise ValueError("mirror_order: the axial grid is not symmetric about z = 0")
-    return np.arange(n_points).reshape(-1, axial.size)[:, ::-1].ravel()
 
 
 @dataclass(frozen=True)

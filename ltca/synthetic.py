@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from fem.compliance import mirror_grid
+from fem.record import mirror_grid
 from geometry.errors import InputError
 
 

@@ -21,7 +21,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fem.compliance import Compliance, FemSettings, compliance, mirror_grid
+from fem.compliance import Compliance, FemSettings, compliance
+from fem.record import mirror_grid
 from geometry import build_pair
 from ltca.plane import contact_points, plane_of_action
 from pipelines import cache

@@ -84,12 +84,11 @@ def test_edited_source_recomputes_the_entry(monkeypatch: pytest.MonkeyPatch, tmp
     case = load_case(str(CASE))
     calls = []
 
-    def analyse(model, n):  # a stand-in LTCA record, so no FE runs
+    def analyse(case, ctx, n):  # a stand-in LTCA record, so no FE runs
         calls.append(n)
-        return _FakeResult(n)
+        return _FakeResult(n).to_arrays()
 
-    monkeypatch.setattr(ltca, "model", lambda case, ctx: None)
-    monkeypatch.setattr(ltca, "analyse", analyse)
+    monkeypatch.setattr(ltca, "_analyse", analyse)
     monkeypatch.setattr(ltca, "LTCAResult", _FakeResult)
     ctx = type("Ctx", (), {"cache": tmp_path / "c.sqlite"})()
     assert ltca.fetch(case, ctx, 4)[1] == "computed"

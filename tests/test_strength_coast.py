@@ -28,7 +28,8 @@ from fem.compliance import FemSettings, compliance, support_dofs
 from fem.elasticity import stiffness, vector_basis
 from fem.loads import surface_quadrature
 from fem.static import solve_fixed
-from fem.stress import fillet_stress, mirror_order, principal
+from fem.record import mirror_order
+from fem.stress import fillet_stress, principal
 from geometry import build_pair
 from ltca.analysis import LTCAModel, analyse
 from ltca.flanks import loaded_view

@@ -11,12 +11,12 @@ stored as one cache entry per flank), ``stress_result(case, ctx, flank)`` -> (pi
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from fem.compliance import FLANKS, Compliance, FemRun, FemSettings, compliance
 from fem.options import SOLVER_CHOICES
+from fem.record import FLANKS, Compliance
 from fem.stress import StressInfluence
 from geometry import GearGeometry, build_pair
 from pipelines.cache import check_record, fetch, store
@@ -24,6 +24,9 @@ from pipelines.commands import common
 from pipelines.config import Case, load_case
 from pipelines.io import atomic_write_npz
 from pipelines.specs import pair_spec
+
+if TYPE_CHECKING:  # the FE driver (mesher, solver) is imported only to compute: cache reads stay light
+    from fem.compliance import FemRun, FemSettings
 
 GEARS = ("pinion", "gear")
 #: Cache entry kind (its key also holds the digest of the code that computes it).
@@ -44,6 +47,8 @@ _BODY = {
 
 def settings(case: Case) -> FemSettings:
     """The FE settings of ``case`` (its ``[fem]`` section)."""
+    from fem.compliance import FemSettings
+
     f = case.fem
     return FemSettings(
         refinement=f.refinement, element=f.element, solver=f.solver, profile_points=f.profile_points,
@@ -61,6 +66,8 @@ def cache_inputs(case: Case, flank: str = "drive") -> dict[str, Any]:
 
 def compute_body(case: Case, gear: GearGeometry) -> FemRun:
     """The FE run of one body of ``case`` (no cache)."""
+    from fem.compliance import compliance
+
     m = case.material
     return compliance(gear, settings(case), m.youngs_modulus, m.poisson_ratio)
 

@@ -15,11 +15,9 @@ from typing import Any
 import numpy as np
 
 from geometry import LABELS, PairGeometry, build_pair
-from geometry.cad import step_bytes
 from geometry.errors import InputError
 from geometry.gear import SIDES, GearGeometry
 from geometry.pair import mesh_rotations, place
-from geometry.solid import solid_mesh, stl_bytes
 from pipelines.commands import common
 from pipelines.config import Case
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_text
@@ -154,6 +152,9 @@ def check_solid_size(case: Case) -> None:
 
 def write_outputs(case: Case, pair: PairGeometry, out: Path) -> dict[str, Any]:
     """Write profiles, solids, PNG and summary.json into ``out``; return the summary with file names."""
+    from geometry.cad import step_bytes  # the solid modelling (trimesh) only where solids are written
+    from geometry.solid import solid_mesh, stl_bytes
+
     cfg = case.geometry
     check_solid_size(case)
     files = []

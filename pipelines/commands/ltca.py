@@ -11,11 +11,10 @@ from __future__ import annotations
 import argparse
 import io
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ltca.analysis import LTCAModel, analyse
 from geometry import PairGeometry, build_pair
 from ltca.flanks import loaded_view
 from ltca.fourier import PeriodicFit, fit_periodic
@@ -28,6 +27,9 @@ from pipelines.commands import geometry as geometry_stage
 from pipelines.config import Case
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
 from pipelines.specs import pair_spec
+
+if TYPE_CHECKING:  # the contact solver (numba near field) is imported only to compute: cache reads stay light
+    from ltca.analysis import LTCAModel
 
 #: [ltca] keys that do not change an LTCA (only the fit or which LTCAs are run).
 _FIT_KEYS = ("positions", "dense_positions", "harmonics")
@@ -66,6 +68,8 @@ def loaded_pair(case: Case) -> PairGeometry:
 def model(case: Case, ctx: common.StageContext) -> LTCAModel:
     """The LTCA model of ``case`` on its loaded flank: geometry, FE compliances,
     modifications, load (the coast flank through the mirrored view of :mod:`ltca.flanks`)."""
+    from ltca.analysis import LTCAModel
+
     flank = case.operating.loaded_flank
     mods = modifications(case)  # bad [ltca] input fails before any FE work
     geometry_stage.result(case, ctx)  # the pair as designed must pass its checks
@@ -111,11 +115,18 @@ def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
     }
 
 
+def _analyse(case: Case, ctx: common.StageContext, positions: int) -> dict[str, np.ndarray]:
+    """The LTCA of ``case`` as arrays (the contact solver is imported here, on a cache miss only)."""
+    from ltca.analysis import analyse
+
+    return analyse(model(case, ctx), positions).to_arrays()
+
+
 def fetch(case: Case, ctx: common.StageContext, positions: int | None = None) -> tuple[LTCAResult, str]:
     """(LTCA at ``positions`` (default [ltca] positions), "cache" | "computed")."""
     n = positions or case.ltca.positions
     arrays, source = cache.fetch(
-        ctx.cache, "ltca", cache_inputs(case, n), lambda: analyse(model(case, ctx), n).to_arrays(), code=__name__, validate=_validate,
+        ctx.cache, "ltca", cache_inputs(case, n), lambda: _analyse(case, ctx, n), code=__name__, validate=_validate,
     )
     return LTCAResult.from_arrays(arrays), source
 
