@@ -154,7 +154,9 @@ def test_cli_strength_of_the_coast_loaded_pair(small: tuple[Path, dict], capsys:
     assert set(out["iso6336"]["factors"]["pinion"]["theta_30deg_tangent_deg"]) == {"drive", "coast"}
     case = load_case(ASYM, [*SMALL, "operating.loaded_flank=coast"])
     res = ltca_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite"))
-    assert out["contact_stress_MPa"]["line_max"] == pytest.approx(contact_stress(res).line_max * 1e-6, rel=1e-12)
+    cs = contact_stress(res)
+    assert out["contact_stress_MPa"]["line_max"] == pytest.approx(cs.line_max * 1e-6, rel=1e-12)
+    assert out["contact_stress_MPa"]["edge_max"] == pytest.approx(cs.edge_max * 1e-6, rel=1e-12)
     assert out["contact_stress_MPa"]["line_max"] != pytest.approx(drive["contact_stress_MPa"]["line_max"], rel=1e-3)
     assert cli.main(_argv(folder, ASYM, [*SMALL, "operating.loaded_flank=coast"], "--json")) == 0
     same = json.loads(capsys.readouterr().out)
