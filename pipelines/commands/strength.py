@@ -130,7 +130,7 @@ def figures(folder: Path, s: Strength, title: str) -> list[str]:
                                  cmap="inferno" if h.tension else "viridis")
             fig.colorbar(mesh, ax=ax, label="MPa")
             ax.plot([h.at_z * MM], [h.at_radius * MM], "c+", ms=12)
-            ax.set(xlabel="z (mm)", ylabel="radius (mm)",
+            ax.set(xlabel="z (mm)" + (", mirrored frame (z -> -z)" if s.flank == "coast" else ""), ylabel="radius (mm)",
                    title=f"{body} {h.side} fillet: {'max' if h.tension else 'min'} over the mesh cycle")
     fig.tight_layout()
     ltca_stage._png(fig, folder / "fillet_map.png")
