@@ -53,7 +53,7 @@ def settings(case: Case) -> FemSettings:
     return FemSettings(
         refinement=f.refinement, element=f.element, solver=f.solver, profile_points=f.profile_points,
         axial_points=f.axial_points, max_offset=f.max_offset, teeth_each_side=f.teeth_each_side,
-        support=f.support,
+        support=f.support, precision=f.precision,
     )
 
 
@@ -78,6 +78,8 @@ def _compute(case: Case, flank: str, ctx: common.StageContext) -> dict[str, np.n
     arrays: dict[str, dict[str, np.ndarray]] = {side: {} for side in FLANKS}
     for name in GEARS:
         run = compute_body(case, getattr(pair, name))
+        ctx.note(f"fem {name}: {run.dofs} dofs, mesh+assemble {run.mesh_s + run.assemble_s:.0f} s, "
+                 f"factor {run.factor_s:.0f} s, solve {run.solve_s:.0f} s, peak {run.peak_rss_MB:.0f} MB")
         for side, c in (("drive", run.compliance), ("coast", run.coast)):
             arrays[side].update({f"{name}.{k}": v for k, v in c.to_arrays().items()})
             arrays[side].update({f"{name}.{k}": np.asarray(getattr(run, k)) for k in _STATS})

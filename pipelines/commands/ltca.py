@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from geometry import PairGeometry, build_pair
-from ltca.flanks import loaded_view
+from ltca.flanks import loaded_view, view_spec
 from ltca.fourier import PeriodicFit, fit_periodic
 from ltca.modifications import Modifications, Relief
 from ltca.plane import normal_force, plane_of_action
@@ -25,6 +25,7 @@ from pipelines import cache
 from pipelines.commands import common
 from pipelines.commands import geometry as geometry_stage
 from pipelines.config import Case
+from pipelines.sections.ltca import COAST_KEYS
 from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
 from pipelines.specs import pair_spec
 
@@ -36,19 +37,27 @@ _FIT_KEYS = ("positions", "dense_positions", "harmonics")
 UM = 1e6
 
 
-def _relief(case: Case, name: str) -> Relief:
-    return Relief(getattr(case.ltca, f"{name}_relief"), getattr(case.ltca, f"{name}_relief_length"))
+def _flank_modifications(case: Case, prefix: str) -> Modifications:
+    """[ltca] deviations of one flank pair (SI): its own reliefs and crowning (keys with
+    ``prefix``: "" drive, "coast_" coast), the pair's helix slope and pitch deviations."""
+    s = case.ltca
+
+    def relief(name: str) -> Relief:
+        key = f"{prefix}{name}_relief"
+        return Relief(getattr(s, key), getattr(s, f"{key}_length"))
+
+    return Modifications(
+        pinion_tip=relief("pinion_tip"), gear_tip=relief("gear_tip"), pinion_root=relief("pinion_root"), gear_root=relief("gear_root"),
+        shape=s.relief_shape, crowning=getattr(s, f"{prefix}crowning"), helix_slope=s.helix_slope,
+        pitch_deviation=tuple(s.pitch_deviation), keys=f"ltca.{prefix}",
+    )
 
 
 def modifications(case: Case) -> Modifications:
-    """[ltca] deviations of ``case`` (SI)."""
-    s = case.ltca
-    return Modifications(
-        pinion_tip=_relief(case, "pinion_tip"), gear_tip=_relief(case, "gear_tip"),
-        pinion_root=_relief(case, "pinion_root"), gear_root=_relief(case, "gear_root"),
-        shape=s.relief_shape, crowning=s.crowning, helix_slope=s.helix_slope,
-        pitch_deviation=tuple(s.pitch_deviation),
-    )
+    """[ltca] deviations of ``case``'s loaded flank (SI); the other flank's are checked too,
+    so a bad coast relief fails a drive run as well."""
+    drive, coast = _flank_modifications(case, ""), _flank_modifications(case, "coast_")
+    return drive if case.operating.loaded_flank == "drive" else coast
 
 
 def compliances(case: Case, ctx: common.StageContext, flank: str = "drive") -> tuple[Any, Any]:
@@ -59,10 +68,13 @@ def compliances(case: Case, ctx: common.StageContext, flank: str = "drive") -> t
 
 
 def loaded_pair(case: Case) -> PairGeometry:
-    """The pair as the loaded flank sees it: the pair itself for the drive flank, the
-    mirrored pair (drive and coast data swapped, :mod:`ltca.flanks`) for the coast flank."""
-    spec = pair_spec(case)
-    return geometry_stage.result(case) if case.operating.loaded_flank == "drive" else build_pair(spec.mirrored())
+    """The pair as the loaded flank and the driver see it (:func:`ltca.flanks.view_spec`): the
+    pair itself for the drive flank driven by the pinion, else the mirrored (coast) and/or
+    exchanged (gear driving) pair."""
+    op = case.operating
+    if op.loaded_flank == "drive" and op.driver == "pinion":
+        return geometry_stage.result(case)
+    return build_pair(view_spec(op.loaded_flank, op.driver, pair_spec(case)))
 
 
 def model(case: Case, ctx: common.StageContext) -> LTCAModel:
@@ -74,11 +86,13 @@ def model(case: Case, ctx: common.StageContext) -> LTCAModel:
     mods = modifications(case)  # bad [ltca] input fails before any FE work
     geometry_stage.result(case, ctx)  # the pair as designed must pass its checks
     pinion, gear = compliances(case, ctx, flank)
-    pair, pinion, gear, mods = loaded_view(flank, pair_spec(case), pinion, gear, mods)
+    pair, pinion, gear, mods = loaded_view(flank, pair_spec(case), pinion, gear, mods, case.operating.driver)
     plane = plane_of_action(pair)
+    # the torque is the real pinion's: the view's gear when the gear drives (exchanged view)
+    pinion_radius = plane.gear_base_radius if case.operating.driver == "gear" else plane.pinion_base_radius
     return LTCAModel(
         plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
-        normal_force(case.operating.pinion_torque, plane.pinion_base_radius, plane.base_helix_angle), case.ltca.axial_points,
+        normal_force(case.operating.pinion_torque, pinion_radius, plane.base_helix_angle), case.ltca.axial_points,
         extended_contact=case.ltca.extended_contact, edge_radius=case.ltca.tip_edge_radius,
     )
 
@@ -105,11 +119,13 @@ def _validate(arrays: dict[str, np.ndarray]) -> None:
 def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
     """Every case value that changes an LTCA of ``case`` at ``positions`` positions (the
     code that computes it joins the key in :func:`fetch`)."""
-    ltca_keys = {k: v for k, v in case.raw["ltca"].items() if k not in _FIT_KEYS}
+    other_flank = set(COAST_KEYS) if case.operating.loaded_flank == "drive" else set(COAST_KEYS.values())
+    ltca_keys = {k: v for k, v in case.raw["ltca"].items() if k not in _FIT_KEYS and k not in other_flank}
     return {
         "upstream": case.fingerprint("pair", "rack", "material", "bodies", "geometry", "fem"),
         "torque_Nm": case.raw["operating"]["pinion_torque_Nm"],
         "loaded_flank": case.raw["operating"]["loaded_flank"],
+        "driver": case.raw["operating"]["driver"],
         "ltca": ltca_keys,
         "positions": positions,
     }
