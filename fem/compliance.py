@@ -49,6 +49,7 @@ from fem.options import MESH_KINDS, PRECISION_CHOICES, SOLVER_CHOICES, SUPPORTS
 from fem.quality import folded_elements
 from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
+from fem.record import FLANKS, Compliance
 from fem.static import FixedFactor, condense
 from fem.threads import fe_threads, numba_threads
 from fem.stress import StressInfluence, fillet_recovery
@@ -73,8 +74,6 @@ FLANK_INTORDER = 4
 SOLVE_BLOCK = 48
 #: Profile resolution taken from the geometry for the outline splines (involute, fillet).
 PROFILE_POINTS = (60, 20)
-#: The flanks that get a load grid; their loads are solved in this order, drive columns first.
-FLANKS = ("drive", "coast")
 
 
 @dataclass(frozen=True)
@@ -119,96 +118,13 @@ class FemSettings:
             raise InputError("fem.teeth_each_side", f"{2 * self.teeth_each_side + 1} teeth are more than half of {teeth}")
 
 
-def mirror_grid(axial: np.ndarray, offsets: np.ndarray, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(offsets, matrix) of a grid compliance seen from the gear turned by pi about tooth 0's
-    centre line (:meth:`Compliance.mirrored`): offsets k -> -k (ascending again) and the axial
-    grid index iz -> nz - 1 - iz of every point (point i = ir nz + iz), which is z -> -z on
-    an axial grid symmetric about z = 0 (checked)."""
-    axial, offsets = np.asarray(axial, dtype=float), np.asarray(offsets)
-    if not np.allclose(axial, -axial[::-1], rtol=0.0, atol=1e-12 * max(float(np.ptp(axial)), 1e-300)):
-        raise ValueError("mirror_grid: the axial grid is not symmetric about z = 0")
-    nz = axial.size
-    order = np.arange(matrix.shape[1]).reshape(-1, nz)[:, ::-1].ravel()
-    flip = np.argsort(-offsets)
-    return -offsets[flip], matrix[flip][:, order][:, :, order]
-
-
-@dataclass(frozen=True)
-class Compliance:
-    """FE far-field compliance of one gear body on the grid of one flank (docs/CONTRACTS.md).
-
-    gear : "pinion" or "gear"
-    flank : "drive" or "coast"; the record is in the gear's own frame (tooth offsets
-        counter-clockwise about +z, z as in the gear frame) whichever the flank
-    radii : (nr,) m; roll_angles : (nr,) rad (sqrt(r^2 - r_b^2) / r_b, that flank's base radius)
-    axial : (nz,) m in [-b/2, b/2]
-    offsets : (no,) int tooth offsets
-    matrix : (no, np, np) m/N, np = nr nz, point i = ir nz + iz; matrix[k, i, j] = inward
-        normal displacement at point i of tooth offsets[k] per newton inward at point j of
-        tooth 0, far field only
-    """
-
-    gear: str
-    flank: str
-    radii: np.ndarray
-    roll_angles: np.ndarray
-    axial: np.ndarray
-    offsets: np.ndarray
-    matrix: np.ndarray
-
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        """Plain arrays (the gear name as a 0-d string array)."""
-        return {
-            "gear": np.str_(self.gear),
-            "flank": np.str_(self.flank),
-            "radii": self.radii,
-            "roll_angles": self.roll_angles,
-            "axial": self.axial,
-            "offsets": self.offsets,
-            "matrix": self.matrix,
-        }
-
-    @classmethod
-    def from_arrays(cls, d: dict[str, np.ndarray]) -> "Compliance":
-        """Inverse of :meth:`to_arrays`."""
-        return cls(
-            gear=str(d["gear"]),
-            flank=str(d["flank"]),
-            radii=np.asarray(d["radii"], dtype=float),
-            roll_angles=np.asarray(d["roll_angles"], dtype=float),
-            axial=np.asarray(d["axial"], dtype=float),
-            offsets=np.asarray(d["offsets"], dtype=int),
-            matrix=np.asarray(d["matrix"], dtype=float),
-        )
-
-    def mirrored(self) -> "Compliance":
-        """The same compliance seen after turning the gear by pi about its tooth 0's centre
-        line (x -> -x, z -> -z: a rotation, so the helix hand is kept). The coast flank
-        becomes the drive flank of the gear with drive and coast data swapped (and the drive
-        flank that gear's coast flank): tooth offsets k -> -k, axial positions z -> -z.
-        The grid's axial positions are symmetric (equal tiles over [-b/2, b/2]), so only the
-        point order and the offsets change."""
-        offsets, matrix = mirror_grid(self.axial, self.offsets, self.matrix)
-        return replace(self, flank="coast" if self.flank == "drive" else "drive", offsets=offsets, matrix=matrix)
-
-    def diagonal(self) -> np.ndarray:
-        """(nr, nz) m/N: point compliance of tooth 0 (matrix[offset 0] diagonal)."""
-        k0 = int(np.flatnonzero(self.offsets == 0)[0])
-        return np.diag(self.matrix[k0]).reshape(len(self.radii), len(self.axial))
-
-    def point_compliance(self, radius: float, axial: float = 0.0) -> float:
-        """Diagonal compliance interpolated (bilinear in roll radius and z) at a flank point, m/N."""
-        d = self.diagonal()
-        along_z = np.array([np.interp(axial, self.axial, row) for row in d])
-        return float(np.interp(radius, self.radii, along_z))
-
-
 @dataclass(frozen=True)
 class FemRun:
     """A computed compliance and what it took.
 
     compliance : the drive-flank result; coast : the coast-flank result
-    stress : the fillet stress per unit drive-flank load (:mod:`fem.stress`)
+    stresses : by flank, the fillet stress per unit load on that flank (:mod:`fem.stress`);
+        ``stress`` is the drive flank's
     body : the mesh; grid : the drive-flank grid (``grids`` has both)
     dofs, elements : model size; solver : backend used
     mesh_s, assemble_s, factor_s, solve_s, near_field_s, stress_s : wall seconds of each phase
@@ -220,7 +136,7 @@ class FemRun:
 
     compliance: Compliance
     coast: Compliance
-    stress: StressInfluence
+    stresses: dict[str, StressInfluence]
     body: BodyMesh
     grids: dict[str, FlankGrid]
     dofs: int
@@ -240,6 +156,11 @@ class FemRun:
     def grid(self) -> FlankGrid:
         """The drive-flank grid."""
         return self.grids["drive"]
+
+    @property
+    def stress(self) -> StressInfluence:
+        """The fillet stress per unit drive-flank load."""
+        return self.stresses["drive"]
 
 
 @dataclass(frozen=True)
@@ -473,7 +394,7 @@ def compliance(
     del upper
     t3 = time.perf_counter()
     matrix = {side: np.empty((len(offsets), n, n)) for side, n in n_points.items()}
-    stress = np.empty((len(recovery.points.nodes), 3, n_points["drive"]))
+    stress = {side: np.empty((len(recovery.points.nodes), 3, n)) for side, n in n_points.items()}
     products_s = 0.0
     try:
         for start in range(0, loads.shape[1], SOLVE_BLOCK):
@@ -488,10 +409,9 @@ def compliance(
                 u = u_block if own.all() else np.ascontiguousarray(u_block[:, own])
                 for i, m in enumerate(measures[side][1]):
                     matrix[side][i][:, columns] = np.asarray(m.T @ u)
-                if side == "drive":  # the fillet stress is recovered for the drive loads only
-                    ts = time.perf_counter()
-                    stress[:, :, columns] = recovery.stress(u)
-                    products_s += time.perf_counter() - ts
+                ts = time.perf_counter()
+                stress[side][:, :, columns] = recovery.stress(u)
+                products_s += time.perf_counter() - ts
                 if on_solved is not None:
                     on_solved(SolvedLoads(gear, body, side, grids[side], basis, fixed, columns, u,
                                           youngs_modulus, poisson_ratio))
@@ -510,7 +430,8 @@ def compliance(
         )
     t5 = time.perf_counter()
     return FemRun(
-        compliance=result["drive"], coast=result["coast"], stress=recovery.influence(gear.name, stress), body=body,
+        compliance=result["drive"], coast=result["coast"],
+        stresses={side: recovery.influence(gear.name, stress[side], side) for side in FLANKS}, body=body,
         grids=grids, dofs=int(basis.N), elements=int(body.mesh.t.shape[1]), solver=factor.solver, mesh_s=t1 - t0,
         assemble_s=t2 - t1 - t_condense, factor_s=t3 - t_rec + t_condense, solve_s=t4 - t3 - products_s, near_field_s=t5 - t4,
         stress_s=t_rec - t2 + products_s, min_scaled_jacobian=float(body.scaled_jacobian.min()), peak_rss_MB=peak_rss_mb(),

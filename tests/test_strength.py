@@ -126,10 +126,47 @@ def test_cli_strength_keys_cache_and_bad_flank(small: tuple[Path, dict], capsys:
     assert cli.main(_argv(folder, ASYM, SMALL, "--json")) == 0
     again = json.loads(capsys.readouterr().out)
     assert again["source"] == "cache" and again["root_stress_MPa"] == out["root_stress_MPa"]
-    for flank in ("sideways", "coast"):
-        assert cli.main(_argv(folder, ASYM, SMALL, "--flank", flank)) == 2
+    for bad in (["--flank", "sideways"], ["--flank", "drive", "--set", "operating.loaded_flank=coast"]):
+        assert cli.main(_argv(folder, ASYM, SMALL, *bad)) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "flank" in err[0]
+
+
+def test_cli_strength_of_the_coast_loaded_pair(small: tuple[Path, dict], capsys: pytest.CaptureFixture) -> None:
+    """``--flank coast`` is the coast-loaded case (``--set operating.loaded_flank=coast``): the
+    coast fillets in tension, the drive fillets in compression, from the FE record of the same
+    run (no FE run) and the coast LTCA, whose contact stress it reports."""
+    from ltca.contactstress import contact_stress
+    from pipelines.commands import common, ltca as ltca_stage
+
+    folder, drive = small
+    capsys.readouterr()
+    assert cli.main(_argv(folder, ASYM, SMALL, "--json", "--flank", "coast")) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["flank"] == "coast" and out["source"] == "computed"  # the coast LTCA is new, the FE is cached
+    for body in ("pinion", "gear"):
+        r = out["root_stress_MPa"][body]
+        assert set(r) == {"coast_fillet_max", "drive_fillet_min", "location"}
+        assert r["coast_fillet_max"] > 0 > r["drive_fillet_min"]
+        assert set(r["location"]["coast_fillet_max"]) == {"radius_mm", "z_mm", "age_periods"}
+        # ISO 6336-3 method B of the coast-loaded pair (its 20-degree side loaded) within the FE/ISO scatter
+        assert abs(out["fe_over_iso"][f"root_{body}"] - 1.0) < SCATTER, out["fe_over_iso"]
+    assert set(out["iso6336"]["factors"]["pinion"]["theta_30deg_tangent_deg"]) == {"drive", "coast"}
+    case = load_case(ASYM, [*SMALL, "operating.loaded_flank=coast"])
+    res = ltca_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    cs = contact_stress(res)
+    assert out["contact_stress_MPa"]["line_max"] == pytest.approx(cs.line_max * 1e-6, rel=1e-12)
+    assert out["contact_stress_MPa"]["edge_max"] == pytest.approx(cs.edge_max * 1e-6, rel=1e-12)
+    assert out["contact_stress_MPa"]["line_max"] != pytest.approx(drive["contact_stress_MPa"]["line_max"], rel=1e-3)
+    assert cli.main(_argv(folder, ASYM, [*SMALL, "operating.loaded_flank=coast"], "--json")) == 0
+    same = json.loads(capsys.readouterr().out)
+    assert same["source"] == "cache" and same["root_stress_MPa"] == out["root_stress_MPa"]
+    # a study variant loaded on its coast flanks measures (and limits) the coast fillets' tension
+    from pipelines.commands import strength as strength_stage
+    from pipelines.study import strength_metrics
+
+    metrics = strength_metrics(case, strength_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite")))
+    assert metrics["root_stress_max"] * 1e-6 == pytest.approx(max(out["root_stress_MPa"][b]["coast_fillet_max"] for b in ("pinion", "gear")), rel=1e-12)
 
 
 def test_edge_points_are_the_line_ends_and_the_tip_edges(small: tuple[Path, dict]) -> None:
@@ -186,6 +223,25 @@ def test_report_strength_section_lists_fe_and_iso(small: tuple[Path, dict]) -> N
     assert "Tooth strength" in html and "<img" in html
     assert f"{out['root_stress_MPa']['pinion']['drive_fillet_max']:.1f}" in html
     assert f"{out['iso6336']['sigma_F0_MPa']['gear']:.1f}" in html
+
+
+def test_report_both_flanks_section_lists_the_root_stress_of_each_loaded_flank(small: tuple[Path, dict], capsys: pytest.CaptureFixture) -> None:
+    from pipelines import report
+    from pipelines.commands import common
+
+    folder, drive = small
+    argv = ["stiffness", str(ASYM), "--runs", str(folder / "runs"), "--cache", str(folder / "c.sqlite")]
+    for o in SMALL:
+        argv += ["--set", o]
+    assert cli.main(argv) == 0
+    capsys.readouterr()
+    assert cli.main(_argv(folder, ASYM, SMALL, "--json", "--flank", "coast")) == 0
+    coast = json.loads(capsys.readouterr().out)
+    html = report.flanks({25.0: load_case(ASYM, SMALL)}, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    assert "Both flanks" in html and "coast-loaded" in html
+    for out, key in ((drive, "drive_fillet_max"), (coast, "coast_fillet_max")):
+        cell = " / ".join(f"{out['root_stress_MPa'][b][key]:.1f}" for b in ("pinion", "gear"))
+        assert f"<td>{cell}</td>" in html, cell
 
 
 @pytest.mark.slow
