@@ -27,15 +27,19 @@ component c of point p under unit load j of the loaded flank of tooth 0.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
-from skfem import Basis, MeshHex1
 
-from fem.elasticity import lame
-from fem.mesh import BodyMesh
+from fem.record import mirror_order
 from geometry.errors import InputError
+
+if TYPE_CHECKING:  # the recovery needs the FE packages; the records (read by ltca) do not
+    import scipy.sparse as sp
+    from skfem import Basis
+
+    from fem.mesh import BodyMesh
 
 #: Fillet groups of the body mesh and the side code stored per point.
 SIDES = ("drive", "coast")
@@ -45,6 +49,8 @@ COMPONENTS = ("tt", "ll", "tl")
 
 def _sampling(mesh) -> tuple[np.ndarray, np.ndarray]:
     """Reference sample points (3, ns) and the extrapolation matrix (ncorner, ns) to the corners."""
+    from skfem import MeshHex1
+
     corners = np.asarray(mesh.elem.doflocs, dtype=float)  # (nc, 3) reference vertices
     if isinstance(mesh, MeshHex1):
         a = 0.5 / math.sqrt(3.0)
@@ -74,6 +80,11 @@ def recovery_operator(
     Row 3 p + c is component :data:`COMPONENTS` [c] of point p, Gauss-point extrapolated and
     averaged over the elements that share the vertex.
     """
+    import scipy.sparse as sp
+    from skfem import Basis
+
+    from fem.elasticity import lame
+
     mesh = basis.mesh
     nodes = np.asarray(nodes, dtype=np.int64)
     where = np.full(mesh.p.shape[1], -1, dtype=np.int64)
@@ -156,12 +167,13 @@ def principal(stress: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 class StressInfluence:
     """Fillet stress per unit load on one gear body (module docstring), SI.
 
-    gear : "pinion" or "gear"; loaded_flank : the flank the unit loads act on ("drive")
+    gear : "pinion" or "gear"; loaded_flank : the flank the unit loads act on ("drive" or "coast")
     points : (P, 3) m, each point in its own tooth's frame (turned back by its tooth offset
         and by the helix to z = 0: x, y of the transverse profile of tooth 0; z kept)
     tooth : (P,) int tooth offset; side : (P,) int index into :data:`SIDES`
     stress : (P, 3, np) Pa/N, components :data:`COMPONENTS` at point p under unit inward load j
-        (the grid points of :class:`fem.compliance.Compliance`, j = ir nz + iz) on tooth 0
+        (the grid points of that flank's :class:`fem.compliance.Compliance`, j = ir nz + iz)
+        on tooth 0
     """
 
     gear: str
@@ -185,6 +197,18 @@ class StressInfluence:
             gear=str(d["gear"]), loaded_flank=str(d["loaded_flank"]), points=np.asarray(d["points"], float),
             tooth=np.asarray(d["tooth"], int), side=np.asarray(d["side"], int), stress=np.asarray(d["stress"], float),
         )
+
+    def seen_mirrored(self, axial: np.ndarray) -> "StressInfluence":
+        """The same influence seen from the gear turned by pi about tooth 0's centre line (the
+        loaded view of a coast flank, :mod:`ltca.flanks`): points x -> -x, z -> -z in their
+        tooth's frame, tooth offsets k -> -k, load grid points in the mirrored order
+        (:func:`mirror_order` of the load grid's ``axial`` positions, m). The fillets and the
+        loaded flank keep their names (the coast fillet stays the coast fillet), and the
+        tangential components do not change: the frame (t, l, n) of a point turns with it
+        except that t and l both change sign."""
+        order = mirror_order(axial, self.stress.shape[-1])
+        return replace(self, points=self.points * np.array([-1.0, 1.0, -1.0]), tooth=-self.tooth,
+                       stress=self.stress[..., order])
 
     def aligned(self, side: str) -> "FilletField":
         """The influence of fillet ``side`` on every tooth offset, on the nodes of tooth 0.
