@@ -22,8 +22,13 @@ lint: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest
 
+# `make pipeline` runs the cases side by side on WORKERS local Dask worker processes (one core
+# and one FE model, <= 3 GB, each): 2 where the machine has 2 or more CPUs. WORKERS=1 runs them
+# one after the other in this process (each FE then uses every core).
+WORKERS ?= $(shell n=$$(nproc 2>/dev/null || echo 1); [ $$n -ge 2 ] && echo 2 || echo 1)
+
 pipeline: $(STAMP)
-	$(CLI) pipeline
+	$(CLI) pipeline $(if $(filter 1,$(WORKERS)),,--dask local:$(WORKERS))
 
 bench: $(STAMP)
 	for b in benchmarks/bench_*.py; do $(PY) $$b || exit 1; done
