@@ -9,12 +9,28 @@ tooth offsets k -> -k and axial grid index iz -> nz - 1 - iz.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
+from typing import Any, TypeVar
 
 import numpy as np
 
 #: The flanks that get a load grid (one record each); their loads are solved in this order, drive columns first.
 FLANKS = ("drive", "coast")
+
+
+R = TypeVar("R")
+
+
+def record_arrays(record: Any) -> dict[str, np.ndarray]:
+    """A record dataclass as plain arrays, field by field (str fields as 0-d string arrays)."""
+    values = {f.name: getattr(record, f.name) for f in fields(record)}
+    return {name: np.str_(v) if isinstance(v, str) else v for name, v in values.items()}
+
+
+def record_from_arrays(cls: type[R], d: dict[str, np.ndarray], dtypes: dict[str, type]) -> R:
+    """Inverse of :func:`record_arrays`: fields named in ``dtypes`` as arrays of that dtype, the others str."""
+    return cls(**{f.name: np.asarray(d[f.name], dtype=dtypes[f.name]) if f.name in dtypes else str(d[f.name])
+                  for f in fields(cls)})  # type: ignore[arg-type]
 
 
 def mirror_order(axial: np.ndarray, n_points: int) -> np.ndarray:
@@ -62,29 +78,14 @@ class Compliance:
     matrix: np.ndarray
 
     def to_arrays(self) -> dict[str, np.ndarray]:
-        """Plain arrays (the gear name as a 0-d string array)."""
-        return {
-            "gear": np.str_(self.gear),
-            "flank": np.str_(self.flank),
-            "radii": self.radii,
-            "roll_angles": self.roll_angles,
-            "axial": self.axial,
-            "offsets": self.offsets,
-            "matrix": self.matrix,
-        }
+        """Plain arrays (the names as 0-d string arrays)."""
+        return record_arrays(self)
 
     @classmethod
     def from_arrays(cls, d: dict[str, np.ndarray]) -> "Compliance":
         """Inverse of :meth:`to_arrays`."""
-        return cls(
-            gear=str(d["gear"]),
-            flank=str(d["flank"]),
-            radii=np.asarray(d["radii"], dtype=float),
-            roll_angles=np.asarray(d["roll_angles"], dtype=float),
-            axial=np.asarray(d["axial"], dtype=float),
-            offsets=np.asarray(d["offsets"], dtype=int),
-            matrix=np.asarray(d["matrix"], dtype=float),
-        )
+        return record_from_arrays(cls, d, {"radii": float, "roll_angles": float, "axial": float, "offsets": int,
+                                           "matrix": float})
 
     def mirrored(self) -> "Compliance":
         """The same compliance seen after turning the gear by pi about its tooth 0's centre

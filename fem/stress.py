@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fem.record import mirror_order
+from fem.record import mirror_order, record_arrays, record_from_arrays
 from geometry.errors import InputError
 
 if TYPE_CHECKING:  # the recovery needs the FE packages; the records (read by ltca) do not
@@ -185,18 +185,12 @@ class StressInfluence:
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         """Plain arrays (names as 0-d string arrays)."""
-        return {
-            "gear": np.str_(self.gear), "loaded_flank": np.str_(self.loaded_flank), "points": self.points,
-            "tooth": self.tooth, "side": self.side, "stress": self.stress,
-        }
+        return record_arrays(self)
 
     @classmethod
     def from_arrays(cls, d: dict[str, np.ndarray]) -> "StressInfluence":
         """Inverse of :meth:`to_arrays`."""
-        return cls(
-            gear=str(d["gear"]), loaded_flank=str(d["loaded_flank"]), points=np.asarray(d["points"], float),
-            tooth=np.asarray(d["tooth"], int), side=np.asarray(d["side"], int), stress=np.asarray(d["stress"], float),
-        )
+        return record_from_arrays(cls, d, {"points": float, "tooth": int, "side": int, "stress": float})
 
     def seen_mirrored(self, axial: np.ndarray) -> "StressInfluence":
         """The same influence seen from the gear turned by pi about tooth 0's centre line (the
