@@ -10,7 +10,7 @@ tooth offsets k -> -k and axial grid index iz -> nz - 1 - iz.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
-from typing import Any, TypeVar
+from typing import ClassVar, TypeVar
 
 import numpy as np
 
@@ -18,20 +18,26 @@ import numpy as np
 FLANKS = ("drive", "coast")
 
 
-R = TypeVar("R")
+R = TypeVar("R", bound="ArrayRecord")
 
 
-def record_arrays(record: Any) -> dict[str, np.ndarray]:
-    """A record dataclass as plain arrays, field by field (str fields as 0-d string arrays)."""
-    values = {f.name: getattr(record, f.name) for f in fields(record)}
-    return {name: np.str_(v) if isinstance(v, str) else v for name, v in values.items()}
+class ArrayRecord:
+    """Mixin for a record dataclass of str and array fields: to and from the plain arrays the
+    cache stores (str fields as 0-d string arrays). ``DTYPES`` names each array field's dtype."""
 
+    DTYPES: ClassVar[dict[str, type]] = {}
 
-def record_from_arrays(cls: type[R], d: dict[str, np.ndarray], dtypes: dict[str, type]) -> R:
-    """Inverse of :func:`record_arrays`: fields named in ``dtypes`` as arrays of that dtype, the others str."""
-    return cls(**{f.name: np.asarray(d[f.name], dtype=dtypes[f.name]) if f.name in dtypes else str(d[f.name])
-                  for f in fields(cls)})  # type: ignore[arg-type]
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """Plain arrays, field by field."""
+        values = {f.name: getattr(self, f.name) for f in fields(self)}  # type: ignore[arg-type]
+        return {name: np.str_(v) if isinstance(v, str) else v for name, v in values.items()}
 
+    @classmethod
+    def from_arrays(cls: type[R], d: dict[str, np.ndarray]) -> R:
+        """Inverse of :meth:`to_arrays`."""
+        dtypes = cls.DTYPES  # type: ignore[attr-defined]
+        return cls(**{f.name: np.asarray(d[f.name], dtype=dtypes[f.name]) if f.name in dtypes else str(d[f.name])
+                      for f in fields(cls)})  # type: ignore[arg-type]
 
 def mirror_order(axial: np.ndarray, n_points: int) -> np.ndarray:
     """Grid point order seen in the mirror: point (ir, iz) becomes (ir, nz - 1 - iz), i.e.
@@ -55,7 +61,7 @@ def mirror_grid(axial: np.ndarray, offsets: np.ndarray, matrix: np.ndarray) -> t
 
 
 @dataclass(frozen=True)
-class Compliance:
+class Compliance(ArrayRecord):
     """FE far-field compliance of one gear body on the grid of one flank (docs/CONTRACTS.md).
 
     gear : "pinion" or "gear"
@@ -77,15 +83,7 @@ class Compliance:
     offsets: np.ndarray
     matrix: np.ndarray
 
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        """Plain arrays (the names as 0-d string arrays)."""
-        return record_arrays(self)
-
-    @classmethod
-    def from_arrays(cls, d: dict[str, np.ndarray]) -> "Compliance":
-        """Inverse of :meth:`to_arrays`."""
-        return record_from_arrays(cls, d, {"radii": float, "roll_angles": float, "axial": float, "offsets": int,
-                                           "matrix": float})
+    DTYPES = {"radii": float, "roll_angles": float, "axial": float, "offsets": int, "matrix": float}
 
     def mirrored(self) -> "Compliance":
         """The same compliance seen after turning the gear by pi about its tooth 0's centre

@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fem.record import mirror_order, record_arrays, record_from_arrays
+from fem.record import ArrayRecord, mirror_order
 from geometry.errors import InputError
 
 if TYPE_CHECKING:  # the recovery needs the FE packages; the records (read by ltca) do not
@@ -164,7 +164,7 @@ def principal(stress: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 @dataclass(frozen=True)
-class StressInfluence:
+class StressInfluence(ArrayRecord):
     """Fillet stress per unit load on one gear body (module docstring), SI.
 
     gear : "pinion" or "gear"; loaded_flank : the flank the unit loads act on ("drive" or "coast")
@@ -183,14 +183,7 @@ class StressInfluence:
     side: np.ndarray
     stress: np.ndarray
 
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        """Plain arrays (names as 0-d string arrays)."""
-        return record_arrays(self)
-
-    @classmethod
-    def from_arrays(cls, d: dict[str, np.ndarray]) -> "StressInfluence":
-        """Inverse of :meth:`to_arrays`."""
-        return record_from_arrays(cls, d, {"points": float, "tooth": int, "side": int, "stress": float})
+    DTYPES = {"points": float, "tooth": int, "side": int, "stress": float}
 
     def seen_mirrored(self, axial: np.ndarray) -> "StressInfluence":
         """The same influence seen from the gear turned by pi about tooth 0's centre line (the
