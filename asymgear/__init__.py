@@ -15,14 +15,14 @@ from __future__ import annotations
 
 from typing import Sequence
 
-__version__ = "0.1.0"
+from asymgear._version import __version__ as __version__
 
-#: The top-level packages this distribution installs (pyproject lists the same).
-PACKAGES = ("asymgear", "geometry", "fem", "ltca", "dynamics", "pipelines")
+#: The top-level packages this distribution installs: one namespace.
+PACKAGES = ("asymgear",)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``asymgear`` command line with ``argv`` (default: ``sys.argv[1:]``); the exit code."""
-    from pipelines.cli import main as cli
+    from asymgear.pipelines.cli import main as cli
 
     return cli(argv)

@@ -27,9 +27,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from pipelines import cache  # noqa: E402
+from asymgear.pipelines import cache  # noqa: E402
 from timing import median_time  # noqa: E402
-from pipelines.io import npz_bytes, read_npz  # noqa: E402
+from asymgear.pipelines.io import npz_bytes, read_npz  # noqa: E402
 
 REPEAT = 7
 CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
@@ -60,7 +60,7 @@ def storage(folder: Path, old) -> None:
     ]:
         db, npz = folder / f"{label[:4]}.sqlite", folder / f"{label[:4]}.npz"
         counter = iter(range(10**9))
-        keyed = {"code": "pipelines.commands.fem", "validate": lambda a, r=record: cache.check_record(a, r)}
+        keyed = {"code": "asymgear.pipelines.stages.fem", "validate": lambda a, r=record: cache.check_record(a, r)}
         store = _median(lambda: cache.fetch(db, "bench", {"i": next(counter)}, lambda: arrays, **keyed))
         hit = _median(lambda: cache.fetch(db, "bench", {"i": 0}, lambda: arrays, **keyed))
         write = _median(lambda: npz.write_bytes(npz_bytes(arrays)))
@@ -86,17 +86,17 @@ def storage(folder: Path, old) -> None:
 _FILL = """
 import sys
 import numpy as np
-from ltca.plane import plane_of_action
-from ltca.synthetic import pair_compliances
-from pipelines.commands import common, geometry as geometry_stage, ltca as ltca_stage, stiffness
-from pipelines.config import load_case
+from asymgear.ltca.plane import plane_of_action
+from asymgear.ltca.synthetic import pair_compliances
+from asymgear.pipelines.context import StageContext; from asymgear.pipelines.stages import geometry as geometry_stage, ltca as ltca_stage, stiffness
+from asymgear.pipelines.case import load_case
 
 def synthetic(case, ctx, flank="drive"):
     return pair_compliances(plane_of_action(geometry_stage.result(case, ctx)), flank)
 
 if sys.argv[3] == "synthetic":
     ltca_stage.compliances = synthetic
-stiffness.run_stage(load_case(sys.argv[1]), common.StageContext(sys.argv[2] + "/runs", sys.argv[2] + "/c.sqlite"))
+stiffness.run_stage(load_case(sys.argv[1]), StageContext(sys.argv[2] + "/runs", sys.argv[2] + "/c.sqlite"))
 """
 
 

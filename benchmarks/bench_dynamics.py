@@ -28,13 +28,13 @@ import time
 import numba
 import numpy as np
 
-from dynamics import analysis
+from asymgear.dynamics import analysis
 from timing import median_time
-from dynamics.discretize import Numerics, discretize
-from dynamics.model import reduce
-from dynamics.simulate import reference, simulate, sweep
-from dynamics.stability import floquet_max
-from dynamics.synthetic import SPEED, pair
+from asymgear.dynamics.discretize import Numerics, discretize
+from asymgear.dynamics.model import reduce
+from asymgear.dynamics.simulate import reference, simulate, sweep
+from asymgear.dynamics.stability import floquet_max
+from asymgear.dynamics.synthetic import SPEED, pair
 
 DEFAULT = Numerics()
 
@@ -104,7 +104,7 @@ def sweep_bench(n_speeds: int, periods: int) -> None:
 
 def _record(model: str):
     """One impact record of a paper-like 25/20 pair (9 um approach, FE-like q_s, q_q) in ``model``."""
-    from ltca.impact import meshing_in_impact
+    from asymgear.ltca.impact import meshing_in_impact
 
     mn, beta, alpha_n = 2e-3, np.radians(21.5), np.radians(25.0)
     alpha_t = np.arctan(np.tan(alpha_n) / np.cos(beta))
@@ -116,7 +116,7 @@ def _record(model: str):
 
 
 def new_vs_old(n_speeds: int, periods: int) -> None:
-    from dynamics.impact import from_result
+    from asymgear.dynamics.impact import from_result
 
     rpm = np.linspace(1000.0, 21000.0, n_speeds)
     speeds = rpm * np.pi / 30

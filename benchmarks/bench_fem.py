@@ -43,11 +43,11 @@ _CHILD = r"""
 import json, resource, sys, time
 sys.path.insert(0, sys.argv[1])
 import numpy as np
-from fem.compliance import compliance
-from geometry import build_pair
-from pipelines.commands.fem import settings
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.fem.compliance import compliance
+from asymgear.geometry import build_pair
+from asymgear.pipelines.stages.fem import settings
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 case = load_case(sys.argv[2], json.loads(sys.argv[5]))
 gear = getattr(build_pair(pair_spec(case)), sys.argv[3])
 c0 = time.process_time()

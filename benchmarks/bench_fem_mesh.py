@@ -37,8 +37,8 @@ CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
 _CHILD = r"""
 import contextlib, io, json, resource, sys, time
 from dataclasses import replace
-import fem.compliance as fc
-from pipelines.cli import main
+import asymgear.fem.compliance as fc
+from asymgear.pipelines.cli import main
 case, body, s, l, cache, runs = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4]), sys.argv[5], sys.argv[6]
 plain, axial = fc.ring_mesh, fc.AXIAL_SIZE_IN_MODULE
 def refined(gear, settings):

@@ -11,12 +11,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from geometry import build_pair
+from asymgear.geometry import build_pair
 from timing import median_time
-from geometry.cad import step_bytes
-from geometry.solid import solid_mesh, stl_bytes
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.geometry.cad import step_bytes
+from asymgear.geometry.solid import solid_mesh, stl_bytes
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 REPEATS = 5

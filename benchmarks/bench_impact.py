@@ -22,15 +22,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from geometry.errors import InputError  # noqa: E402
+from asymgear.geometry.errors import InputError  # noqa: E402
 from timing import median_time  # noqa: E402
-from ltca import impact  # noqa: E402
-from ltca.plane import plane_of_action  # noqa: E402
-from ltca.synthetic import pair_compliances  # noqa: E402
-from pipelines.commands import common  # noqa: E402
-from pipelines.commands import geometry as geometry_stage  # noqa: E402
-from pipelines.commands import ltca as ltca_stage  # noqa: E402
-from pipelines.config import load_case  # noqa: E402
+from asymgear.ltca import impact  # noqa: E402
+from asymgear.ltca.plane import plane_of_action  # noqa: E402
+from asymgear.ltca.synthetic import pair_compliances  # noqa: E402
+from asymgear.pipelines.context import StageContext  # noqa: E402
+from asymgear.pipelines.stages import geometry as geometry_stage  # noqa: E402
+from asymgear.pipelines.stages import ltca as ltca_stage  # noqa: E402
+from asymgear.pipelines.case import load_case  # noqa: E402
 
 CASES = ["paper_symmetric_20", "paper_asymmetric_25", "paper_asymmetric_30", "paper_asymmetric_35", "paper_asymmetric_40"]
 PAPER_PEAK_N = {"paper_asymmetric_30": 713.41, "paper_asymmetric_35": 537.22, "paper_asymmetric_40": 1481.67}
@@ -109,7 +109,7 @@ def main() -> None:
     if "--fe" not in sys.argv:
         ltca_stage.compliances = synthetic
     with tempfile.TemporaryDirectory() as tmp:
-        ctx = common.StageContext(Path(tmp) / "runs", Path(tmp) / "c.sqlite") if "--fe" not in sys.argv else common.StageContext()
+        ctx = StageContext(Path(tmp) / "runs", Path(tmp) / "c.sqlite") if "--fe" not in sys.argv else StageContext()
         cases(ctx)
         resolution(ctx)
         cost(ctx)

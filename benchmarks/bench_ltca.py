@@ -31,19 +31,19 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import nnls
 
-from ltca import impact, nearfield
-from ltca.edge import tip_edges
-from ltca.plane import ENTERING_EDGE
+from asymgear.ltca import impact, nearfield
+from asymgear.ltca.edge import tip_edges
+from asymgear.ltca.plane import ENTERING_EDGE
 from timing import median_time
-from ltca.analysis import LTCAModel, analyse, edge_touch
-from ltca.fourier import fit_periodic
-from ltca.plane import contact_points, plane_of_action
-from ltca.solver import solve_contact
-from ltca.synthetic import exponential_compliance
-from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
-from pipelines.commands import ltca as ltca_stage
-from pipelines.config import load_case
+from asymgear.ltca.analysis import LTCAModel, analyse, edge_touch
+from asymgear.ltca.fourier import fit_periodic
+from asymgear.ltca.plane import contact_points, plane_of_action
+from asymgear.ltca.solver import solve_contact
+from asymgear.ltca.synthetic import exponential_compliance
+from asymgear.pipelines.context import DEFAULT_CACHE, StageContext
+from asymgear.pipelines.stages import geometry as geometry_stage
+from asymgear.pipelines.stages import ltca as ltca_stage
+from asymgear.pipelines.case import load_case
 
 
 def nnls_contact(A: np.ndarray, gap: np.ndarray, total: float) -> np.ndarray:
@@ -70,10 +70,10 @@ def main() -> None:
     parser.add_argument("--fe", action="store_true", help="use the fem stage's compliance")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE")
-    parser.add_argument("--cache", default=common.DEFAULT_CACHE, help="stiffness database holding the FE compliance")
+    parser.add_argument("--cache", default=DEFAULT_CACHE, help="stiffness database holding the FE compliance")
     args = parser.parse_args()
     case = load_case(args.case, args.overrides)
-    ctx = common.StageContext("runs", args.cache)
+    ctx = StageContext("runs", args.cache)
     start = time.perf_counter()
     model = ltca_stage.model(case, ctx) if args.fe else synthetic_model(case)
     print(f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}")

@@ -26,12 +26,12 @@ sys.path.insert(0, str(ROOT))
 
 from bench_impact import synthetic  # noqa: E402
 from timing import median_time  # noqa: E402
-from ltca.analysis import analyse  # noqa: E402
-from pipelines import optimize as opt  # noqa: E402
-from pipelines.commands import common  # noqa: E402
-from pipelines.commands import ltca as ltca_stage  # noqa: E402
-from pipelines.config import load_case  # noqa: E402
-from pipelines.sections.optimize import check  # noqa: E402
+from asymgear.ltca.analysis import analyse  # noqa: E402
+from asymgear.pipelines import optimize as opt  # noqa: E402
+from asymgear.pipelines.context import StageContext  # noqa: E402
+from asymgear.pipelines.stages import ltca as ltca_stage  # noqa: E402
+from asymgear.pipelines.case import load_case  # noqa: E402
+from asymgear.pipelines.sections.optimize import check  # noqa: E402
 
 SECTION = {
     "objectives": {"te_pp": 1.0, "impact_force": 1.0},
@@ -51,7 +51,7 @@ def main() -> None:
     case = load_case(path, overrides)
     _, spec = check(path, SECTION)
     with tempfile.TemporaryDirectory() as tmp:
-        ctx = common.StageContext() if "--fe" in sys.argv else common.StageContext(Path(tmp) / "runs", Path(tmp) / "c.sqlite")
+        ctx = StageContext() if "--fe" in sys.argv else StageContext(Path(tmp) / "runs", Path(tmp) / "c.sqlite")
         ev = opt.Evaluator(case, ctx, spec)
         design = opt.Design((10e-6, 10e-6, 2e-3, 2e-3), "linear")
         mods = ev.modifications(design)

@@ -37,8 +37,8 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from bench_fem import export  # noqa: E402  (benchmarks/ is on the path of a script run from it)
-from pipelines.config import toml_literal  # noqa: E402
-from pipelines.study import DEFAULT_AXIS  # noqa: E402
+from asymgear.pipelines.config import toml_literal  # noqa: E402
+from asymgear.pipelines.study import DEFAULT_AXIS  # noqa: E402
 
 STUDY = ROOT / "studies" / "pressure_angle.toml"
 TORQUE = "operating.pinion_torque_Nm"
@@ -58,7 +58,7 @@ def cli(tree: Path, argv: list[str]) -> Run:
     """``python -m pipelines.cli ARGV --json`` on ``tree``, timed, with its peak RSS."""
     start = time.perf_counter()
     with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
-        proc = subprocess.Popen([sys.executable, "-m", "pipelines.cli", *argv, "--json"], cwd=tree, stdout=out, stderr=err, text=True)
+        proc = subprocess.Popen([sys.executable, "-m", "asymgear.pipelines.cli", *argv, "--json"], cwd=tree, stdout=out, stderr=err, text=True)
         _, status, usage = os.wait4(proc.pid, 0)
         wall = time.perf_counter() - start
         proc.returncode = os.waitstatus_to_exitcode(status)
@@ -174,9 +174,9 @@ def main() -> None:
 
         def argv(what: str, tree: Path, folder: Path) -> list[str]:
             if what == "pipeline":
-                return ["pipeline", *(["--cases", *cases] if cases else []), "--out", str(folder / "runs"), *extra]
+                return ["pipeline", *(["--cases", *cases] if cases else []), "--runs", str(folder / "runs"), *extra]
             subset = subset_study(tree / study, numbers(args.angles), numbers(args.torques), folder)
-            return ["study", str(subset), "--out", str(folder / "runs"), *extra]
+            return ["study", str(subset), "--runs", str(folder / "runs"), *extra]
 
         jobs = [w for w, skip in (("pipeline", args.skip_pipeline), ("study", args.skip_study)) if not skip]
         angles = args.angles or "every angle"

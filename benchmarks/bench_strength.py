@@ -37,14 +37,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-import fem.compliance as fc  # noqa: E402
+import asymgear.fem.compliance as fc  # noqa: E402
 from timing import median_time  # noqa: E402
-from fem.compliance import FemSettings, compliance  # noqa: E402
-from fem.stress import principal  # noqa: E402
-from geometry import build_pair  # noqa: E402
-from pipelines.commands.fem import settings as case_settings  # noqa: E402
-from pipelines.config import load_case  # noqa: E402
-from pipelines.specs import pair_spec  # noqa: E402
+from asymgear.fem.compliance import FemSettings, compliance  # noqa: E402
+from asymgear.fem.stress import principal  # noqa: E402
+from asymgear.geometry import build_pair  # noqa: E402
+from asymgear.pipelines.stages.fem import settings as case_settings  # noqa: E402
+from asymgear.pipelines.case import load_case  # noqa: E402
+from asymgear.pipelines.specs import pair_spec  # noqa: E402
 
 CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
 SMALL = ["fem.refinement=0.5", "fem.profile_points=6", "fem.axial_points=4", "fem.max_offset=1",

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dynamics.integrate import STATS
+from asymgear.dynamics.integrate import STATS
 
 _Y_MIN, _Y_MAX, _Y_INT, _Y2_INT, _F_MAX, _F_INT, _F_MIN = range(len(STATS))
 

@@ -28,9 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dynamics.impact import Pulse
-from dynamics.model import System, back_damping, back_stiffness, fourier, harmonics, mesh_stiffness, modes, state_matrix
-from geometry.errors import InputError
+from asymgear.dynamics.impact import Pulse
+from asymgear.dynamics.model import System, back_damping, back_stiffness, fourier, harmonics, mesh_stiffness, modes, state_matrix
+from asymgear.geometry.errors import InputError
 
 #: Most RK4 steps in one mesh period (about 660 000 for the paper's pair at 1 rpm).
 MAX_STEPS_PER_PERIOD = 1_000_000

@@ -19,8 +19,8 @@ from typing import Protocol
 
 import numpy as np
 
-from geometry.errors import InputError
-from ltca.impact import ImpactResult, at_speed
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.impact import ImpactResult, at_speed
 
 
 #: Phases within this (mesh periods, relative) of a table pulse's end are its end node.

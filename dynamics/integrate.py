@@ -1,7 +1,7 @@
 """Compiled fixed-step RK4 for Eq. (15) (numba, cached compile), single runs and batches.
 
 State: scaled displacements ``x`` and velocities ``v`` (n DOF, any n >= 1). Each step
-uses the tabulated excitation of :mod:`dynamics.discretize` at its start node, midpoint
+uses the tabulated excitation of :mod:`asymgear.dynamics.discretize` at its start node, midpoint
 and end node. While integrating, the kernels reduce every mesh period to a few numbers
 (:data:`STATS`), so a batch never stores a time history:
 
@@ -30,7 +30,7 @@ def accel(x, v, t, kap, e, de, fx, kapb, fxb, ks, cs, mu, g, gb, f0, scal, a):
 
     kap, e, de, fx, kapb, fxb : excitation at this time (stiffness ratio, TE, its rate, impact
     force, back-flank stiffness ratio, back-flank impact force); ks, cs, mu, g, gb, f0 : (n,)
-    coefficients (g_b the back flanks' mesh vector); scal : :meth:`dynamics.discretize.Scaled.scalars`
+    coefficients (g_b the back flanks' mesh vector); scal : :meth:`asymgear.dynamics.discretize.Scaled.scalars`
     The meshing-in pulse of the flanks that carry the torque acts: the back flanks' own
     (fxb) while q(t) < 0 (with backlash), the loaded ones' (fx) otherwise.
     """

@@ -55,9 +55,9 @@ from typing import Protocol
 
 import numpy as np
 
-from dynamics.impact import MeshingInImpact
-from geometry.errors import InputError
-from ltca.plane import normal_force
+from asymgear.dynamics.impact import MeshingInImpact
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.plane import normal_force
 
 DOF_NAMES: tuple[str, ...] = ("x1", "y1", "z1", "x2", "y2", "z2", "p")
 

@@ -12,11 +12,11 @@ import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from dynamics import integrate
-from dynamics.discretize import ROWS, Discrete, Numerics, discretize, excitation_at
-from dynamics.model import System, static_state
-from dynamics.stability import floquet_max
-from geometry.errors import ConvergenceError, InputError
+from asymgear.dynamics import integrate
+from asymgear.dynamics.discretize import ROWS, Discrete, Numerics, discretize, excitation_at
+from asymgear.dynamics.model import System, static_state
+from asymgear.dynamics.stability import floquet_max
+from asymgear.geometry.errors import ConvergenceError, InputError
 
 #: Most stored time nodes of one run (periods x steps per period): about 1 GiB of history.
 MAX_NODES = 20_000_000
@@ -32,7 +32,7 @@ class Response:
     y : (N,) m, delta_12 (displacement along the line of action, Eq. 11)
     dy : (N,) m/s, its rate; force : (N,) N, normal mesh force (impact included)
     poincare : (periods, 2) (m, m/s), (y, y') at the start of every mesh period
-    stats : (periods, 7) per-period :data:`dynamics.integrate.STATS` in SI
+    stats : (periods, 7) per-period :data:`asymgear.dynamics.integrate.STATS` in SI
         (m, m, m s, m^2 s, N, N s, N)
     period : mesh period, s; discrete : the grid and tables used
     """

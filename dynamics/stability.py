@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from dynamics import integrate
-from dynamics.discretize import Discrete
+from asymgear.dynamics import integrate
+from asymgear.dynamics.discretize import Discrete
 
 
 def monodromy(d: Discrete) -> np.ndarray:

@@ -14,8 +14,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from dynamics.impact import HalfSineImpact
-from dynamics.model import GearPair
+from asymgear.dynamics.impact import HalfSineImpact
+from asymgear.dynamics.model import GearPair
 
 #: Pinion speed of the paper's case study, rad/s.
 SPEED = 10000 * math.pi / 30

@@ -15,5 +15,5 @@ __all__ = ["Compliance", "FemSettings"]
 
 def __getattr__(name: str) -> Any:
     if name in __all__:
-        return getattr(importlib.import_module("fem.compliance"), name)
+        return getattr(importlib.import_module("asymgear.fem.compliance"), name)
     raise AttributeError(f"module 'fem' has no attribute {name!r}")

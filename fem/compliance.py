@@ -4,13 +4,13 @@ Method (the split of Andersson & Vedmar, J. Sound Vib. 260 (2003), in the spirit
 Vijayakar's FE far field + analytic near field):
 
 1. The body is meshed as the full ring from its inner radius to the root circle carrying
-   teeth -m..m (:mod:`fem.ring`, :mod:`fem.mesh`) and clamped at the bore
+   teeth -m..m (:mod:`asymgear.fem.ring`, :mod:`asymgear.fem.mesh`) and clamped at the bore
    (``support = "bore"``; ``"bore_shoulder"`` frees the axial motion of the bore except at
    one face end). No cut faces: a 5-tooth sector with free cuts made the paper's gear
    16 times too compliant.
 2. Load j is an inward pressure of total force 1 N on tooth 0's flank around grid
    point j: uniform across its profile tile, a hat in z from the previous to the next grid
-   point (:class:`fem.ring.FlankGrid`). Mesh nodes lie on the tile edges and layer
+   point (:class:`asymgear.fem.ring.FlankGrid`). Mesh nodes lie on the tile edges and layer
    boundaries at every grid z, so the loads integrate exactly. The displacement is measured
    with the same weights (mean inward normal displacement under load shape i of tooth k),
    hence ``G_FE[k] = W_k^T K^-1 W_0``, and ``G_FE[0]`` is symmetric (Maxwell-Betti) to
@@ -19,7 +19,7 @@ Vijayakar's FE far field + analytic near field):
    blocks of :data:`SOLVE_BLOCK` on the same factorization, and each flank's loads are
    measured on the same flank of every tooth (a reverse torque loads only the coast flanks).
 3. The near field of ``G_FE[0]`` is the Boussinesq half-space response of the same load
-   shapes (:mod:`fem.halfspace`, closed form on rectangles, E and nu of the body); it is the
+   shapes (:mod:`asymgear.fem.halfspace`, closed form on rectangles, E and nu of the body); it is the
    part a mesh resolves worst and the part the contact model adds analytically. The result
    is the far field ``G[0] = G_FE[0] - G_hs`` (``G[k] = G_FE[k]`` for k != 0: other teeth
    have no near field). It converges under refinement (README table) and is smooth, so
@@ -40,31 +40,31 @@ import numpy as np
 import scipy.sparse as sp
 from skfem import Basis
 
-from fem.elasticity import stiffness, vector_basis
-from fem.halfspace import shape_pair_compliance
-from fem.loads import SurfaceQuadrature, surface_quadrature
-from fem.memory import peak_rss_mb, reset_peak
-from fem.mesh import BodyMesh, mesh_solid
-from fem.options import MESH_KINDS, PRECISION_CHOICES, SOLVER_CHOICES, SUPPORTS
-from fem.quality import folded_elements
-from fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
+from asymgear.fem.elasticity import stiffness, vector_basis
+from asymgear.fem.halfspace import shape_pair_compliance
+from asymgear.fem.loads import SurfaceQuadrature, surface_quadrature
+from asymgear.fem.memory import peak_rss_mb, reset_peak
+from asymgear.fem.mesh import BodyMesh, mesh_solid
+from asymgear.fem.options import MESH_KINDS, PRECISION_CHOICES, SOLVER_CHOICES, SUPPORTS
+from asymgear.fem.quality import folded_elements
+from asymgear.fem.ring import FlankGrid, RingSizes, flank_grid, region, ring_outline
 
-from fem.record import FLANKS, Compliance
-from fem.static import FixedFactor, condense
-from fem.threads import fe_threads, numba_threads
-from fem.stress import StressInfluence, fillet_recovery
-from geometry import GearGeometry
-from geometry.errors import InputError
+from asymgear.fem.record import FLANKS, Compliance
+from asymgear.fem.static import FixedFactor, condense
+from asymgear.fem.threads import fe_threads, numba_threads
+from asymgear.fem.stress import StressInfluence, fillet_recovery
+from asymgear.geometry import GearGeometry
+from asymgear.geometry.errors import InputError
 
 
 
-#: Element sizes at refinement 1, in normal modules (see :class:`fem.ring.RingSizes`).
+#: Element sizes at refinement 1, in normal modules (see :class:`asymgear.fem.ring.RingSizes`).
 SIZES_IN_MODULE = {
     "loaded_flank": 0.25, "loaded_tooth": 0.3, "measured": 0.6, "other": 1.0, "fillet": 0.3, "stress_fillet": 0.15,
     "body": 3.0,
 }
 #: Growth of the section's element size per unit distance from its boundary at refinement 1
-#: (divided by the refinement; not graded below refinement 1; :func:`fem.mesh.quad_section`): the body, the rim and the
+#: (divided by the refinement; not graded below refinement 1; :func:`asymgear.fem.mesh.quad_section`): the body, the rim and the
 #: teeth coarsen away from the fine curves instead of keeping their size ("other"), more
 #: slowly within GRADING_REACH_IN_MODULE of tooth 0's involutes (the loaded tooth) and of
 #: the stress fillets (where the root stress is recovered).
@@ -94,7 +94,7 @@ class FemSettings:
     max_offset : tooth offsets -max_offset..max_offset are measured
     teeth_each_side : the body carries teeth -m..m
     support : "bore" or "bore_shoulder" (see :func:`support_dofs`)
-    precision : factor precision, "double" or "single" (:mod:`fem.pardiso`)
+    precision : factor precision, "double" or "single" (:mod:`asymgear.fem.pardiso`)
     """
 
     refinement: float = 1.0
@@ -130,7 +130,7 @@ class FemRun:
     """A computed compliance and what it took.
 
     compliance : the drive-flank result; coast : the coast-flank result
-    stresses : by flank, the fillet stress per unit load on that flank (:mod:`fem.stress`);
+    stresses : by flank, the fillet stress per unit load on that flank (:mod:`asymgear.fem.stress`);
         ``stress`` is the drive flank's
     body : the mesh; grid : the drive-flank grid (``grids`` has both)
     dofs, elements : model size; solver : backend used
@@ -178,7 +178,7 @@ class SolvedLoads:
     the hook sees every grid point of each flank once, in blocks.
 
     gear, body : the model; flank : "drive" or "coast"; grid : that flank's grid
-    basis : its vector dof map (:func:`fem.elasticity.vector_basis` with a one-point
+    basis : its vector dof map (:func:`asymgear.fem.elasticity.vector_basis` with a one-point
         quadrature: build a basis with the quadrature you need on ``body.mesh``)
     fixed : (k,) int, the supported dofs (zero displacement)
     columns : (c,) int, the grid points j of this block (point j = ir nz + iz)
@@ -223,7 +223,7 @@ def ring_mesh(gear: GearGeometry, settings: FemSettings) -> tuple[BodyMesh, dict
 
 def check_folds(gear: GearGeometry, body: BodyMesh) -> None:
     """Raise InputError (naming the body and where) if an element of ``body`` folds: its
-    scaled Jacobian is <= 0 at a corner or a Gauss point (:mod:`fem.quality`)."""
+    scaled Jacobian is <= 0 at a corner or a Gauss point (:mod:`asymgear.fem.quality`)."""
     folded = folded_elements(body.scaled_jacobian)
     if len(folded) == 0:
         return
@@ -248,7 +248,7 @@ def _tile_weights(quad: SurfaceQuadrature, grid: FlankGrid, turn: float) -> sp.c
     """(Q, np) sparse load shapes p_j(q), 1/m^2, of the tooth turned by ``turn``.
 
     Point j = ir nz + iz: hat in roll angle (row ir) times hat in z (column iz), normalized
-    to a total of 1 over the flank (:class:`fem.ring.FlankGrid`).
+    to a total of 1 over the flank (:class:`asymgear.fem.ring.FlankGrid`).
     """
     c, s = math.cos(-turn), math.sin(-turn)
     x, y, z = quad.points.T

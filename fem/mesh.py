@@ -11,7 +11,7 @@ Two element layouts, one refinement parameter each way:
 
 The meshes are linear in geometry (corner nodes on the true surfaces); the quadratic
 fields live in the finite element (20-node serendipity hexahedra, 10-node tetrahedra) that
-:mod:`fem.elasticity` puts on them. Every outline curve becomes a physical group (its
+:mod:`asymgear.fem.elasticity` puts on them. Every outline curve becomes a physical group (its
 lateral surface), plus the two end faces ``face_minus`` (z = -b/2) and ``face_plus``.
 """
 
@@ -27,9 +27,9 @@ import numpy as np
 from skfem import MeshHex1, MeshTet1
 from skfem.io.meshio import from_meshio
 
-from fem.gmsh_session import gmsh_session
-from fem.options import MESH_KINDS
-from fem.quality import quad_corner_quality, scaled_jacobians
+from asymgear.fem.gmsh_session import gmsh_session
+from asymgear.fem.options import MESH_KINDS
+from asymgear.fem.quality import quad_corner_quality, scaled_jacobians
 
 CurveKind = Literal["spline", "line", "arc"]
 MeshKind = Literal["hex", "tet"]
@@ -87,7 +87,7 @@ class BodyMesh:
         ``mesh.boundaries`` maps each physical group name to its boundary facets
     kind : "hex" or "tet"
     scaled_jacobian : (nel,) smallest scaled Jacobian of each element over its corners and
-        Gauss points (:func:`fem.quality.scaled_jacobians`; <= 0: the element folds)
+        Gauss points (:func:`asymgear.fem.quality.scaled_jacobians`; <= 0: the element folds)
     """
 
     mesh: MeshHex1 | MeshTet1

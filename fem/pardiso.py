@@ -8,7 +8,7 @@ nothing here: it is off (``iparm[7] = 0``). The matrix is passed once, zero-base
 (``iparm[34] = 1``), and never copied or hashed again.
 
 Threads: every call runs on ``threads`` OpenMP threads (MKL's thread-local setting, restored
-after the call), so the caller decides (:func:`fem.threads.fe_threads`).
+after the call), so the caller decides (:func:`asymgear.fem.threads.fe_threads`).
 
 Precision: ``"double"`` factorizes in float64. ``"single"`` (``iparm[27] = 1``) factorizes
 and solves in float32: half the factor's memory and about two thirds of its time. Its bare
@@ -46,7 +46,7 @@ IPARM = {
     17: -1,  # report the factor's non-zeros in iparm[17]
     34: 1,  # zero-based ia, ja
 }
-#: Factor precisions (:data:`fem.options.PRECISION_CHOICES`) -> (iparm[27], numpy dtype
+#: Factor precisions (:data:`asymgear.fem.options.PRECISION_CHOICES`) -> (iparm[27], numpy dtype
 #: of the matrix, right-hand sides and solutions).
 PRECISIONS: dict[str, tuple[int, type]] = {"double": (0, np.float64), "single": (1, np.float32)}
 #: Double-precision refinement steps after each single-precision solve.

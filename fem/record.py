@@ -3,7 +3,7 @@ after fem read these records from the cache without loading the mesher or the so
 
 The mirror is the gear turned by pi about tooth 0's centre line (x -> -x, z -> -z in the
 tooth's frame): a rotation, so the helix hand is kept, and the coast flank becomes the drive
-flank of the gear with drive and coast data swapped (:mod:`ltca.flanks`). On grid data it is
+flank of the gear with drive and coast data swapped (:mod:`asymgear.ltca.flanks`). On grid data it is
 tooth offsets k -> -k and axial grid index iz -> nz - 1 - iz.
 """
 

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fem.mesh import Outline
-from geometry import LABELS, GearGeometry, Profile
+from asymgear.fem.mesh import Outline
+from asymgear.geometry import LABELS, GearGeometry, Profile
 
 #: Points per tile on a split involute (spline control points, tile ends included).
 _TILE_POINTS = 6
@@ -177,7 +177,7 @@ def ring_outline(
         split at their tile edges
     measured : teeth -measured..measured (other than 0) get the ``measured`` size on both
         involutes
-    grading : growth of the section's element size per unit distance (:class:`fem.mesh.Outline`)
+    grading : growth of the section's element size per unit distance (:class:`asymgear.fem.mesh.Outline`)
         from tooth 0's involutes (``"loaded_flank"``) and the stress fillets
         (``"stress_fillet"``) up to the distance ``"reach"`` (m) and ``"other"`` beyond, and
         from every other curve (``"other"``); None: gmsh extends the boundary sizes

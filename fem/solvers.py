@@ -6,7 +6,7 @@ right-hand side and returns the solution of the same shape (factorize once, solv
 load as block right-hand sides); ``Factor.release()`` frees the factor's memory.
 
 - ``"superlu"``: SciPy's SuperLU (always available), symmetric minimum-degree ordering;
-- ``"pardiso"``: Intel MKL PARDISO (:mod:`fem.pardiso`, Cholesky), where MKL is
+- ``"pardiso"``: Intel MKL PARDISO (:mod:`asymgear.fem.pardiso`, Cholesky), where MKL is
   installed; several times faster on 3D quadratic models.
 
 ``"auto"`` picks PARDISO when it imports, else SuperLU.
@@ -21,9 +21,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from fem.options import SOLVER_CHOICES
-from fem.pardiso import PRECISIONS, Pardiso, PardisoError, available
-from fem.threads import fe_threads
+from asymgear.fem.options import SOLVER_CHOICES
+from asymgear.fem.pardiso import PRECISIONS, Pardiso, PardisoError, available
+from asymgear.fem.threads import fe_threads
 
 
 class SingularMatrixError(RuntimeError):
@@ -54,8 +54,8 @@ def superlu(upper: sp.spmatrix) -> Factor:
 
 def pardiso(upper: sp.spmatrix, precision: str = "double") -> Factor:
     """Factorize the SPD matrix whose upper triangle is ``upper`` with MKL PARDISO
-    (:mod:`fem.pardiso`: Cholesky, METIS ordering, no iterative refinement) on
-    :func:`fem.threads.fe_threads` threads, in ``precision``."""
+    (:mod:`asymgear.fem.pardiso`: Cholesky, METIS ordering, no iterative refinement) on
+    :func:`asymgear.fem.threads.fe_threads` threads, in ``precision``."""
     solver = Pardiso(sp.csr_matrix(upper), threads=fe_threads(), precision=precision)
     try:
         solver.analyse()
@@ -73,7 +73,7 @@ def pardiso_available() -> bool:
 
 def backend(name: str, precision: str = "double") -> tuple[str, Backend]:
     """(resolved name, factorize function) for ``name`` in :data:`SOLVER_CHOICES` and a
-    factor ``precision`` in :data:`fem.pardiso.PRECISIONS` (SuperLU: double only).
+    factor ``precision`` in :data:`asymgear.fem.pardiso.PRECISIONS` (SuperLU: double only).
 
     Raises ValueError for an unknown name or precision, when ``"pardiso"`` is asked for but
     missing, or for a single-precision SuperLU.

@@ -8,10 +8,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from fem.elasticity import rigid_body_modes, upper_free
-from fem.memory import release_free_heap
-from fem.solvers import SingularMatrixError, backend
-from geometry.errors import InputError
+from asymgear.fem.elasticity import rigid_body_modes, upper_free
+from asymgear.fem.memory import release_free_heap
+from asymgear.fem.solvers import SingularMatrixError, backend
+from asymgear.geometry.errors import InputError
 
 #: Smallest singular value (relative) of the rigid-body modes on the fixed dofs that
 #: still counts as a support: below it some rigid motion is left free.
@@ -53,7 +53,7 @@ def check_support(points: np.ndarray, fixed: np.ndarray, field: str = "fem.suppo
 
 def condense(stiffness: sp.spmatrix, fixed: np.ndarray, points: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray]:
     """(upper, free): the upper triangle of the stiffness of the free dofs (U = 0 on
-    ``fixed``, :func:`fem.elasticity.upper_free`) and the (N,) bool mask of the free dofs,
+    ``fixed``, :func:`asymgear.fem.elasticity.upper_free`) and the (N,) bool mask of the free dofs,
     after :func:`check_support`. The caller may drop ``stiffness`` before factorizing."""
     check_support(points, fixed)
     free = np.ones(stiffness.shape[0], dtype=bool)
@@ -64,8 +64,8 @@ def condense(stiffness: sp.spmatrix, fixed: np.ndarray, points: np.ndarray) -> t
 class FixedFactor:
     """The factorized stiffness of the free dofs (U = 0 on the fixed ones).
 
-    upper, free : from :func:`condense`; solver : backend name (:func:`fem.solvers.backend`)
-    precision : "double" or "single" (PARDISO only, :mod:`fem.pardiso`)
+    upper, free : from :func:`condense`; solver : backend name (:func:`asymgear.fem.solvers.backend`)
+    precision : "double" or "single" (PARDISO only, :mod:`asymgear.fem.pardiso`)
     factor_s : wall seconds of the ordering and factorization
     :meth:`solve` takes loads on all N dofs and returns displacements on all N dofs;
     :meth:`release` frees the factor.

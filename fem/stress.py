@@ -32,14 +32,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fem.record import ArrayRecord, mirror_order
-from geometry.errors import InputError
+from asymgear.fem.record import ArrayRecord, mirror_order
+from asymgear.geometry.errors import InputError
 
 if TYPE_CHECKING:  # the recovery needs the FE packages; the records (read by ltca) do not
     import scipy.sparse as sp
     from skfem import Basis
 
-    from fem.mesh import BodyMesh
+    from asymgear.fem.mesh import BodyMesh
 
 #: Fillet groups of the body mesh and the side code stored per point.
 SIDES = ("drive", "coast")
@@ -83,7 +83,7 @@ def recovery_operator(
     import scipy.sparse as sp
     from skfem import Basis
 
-    from fem.elasticity import lame
+    from asymgear.fem.elasticity import lame
 
     mesh = basis.mesh
     nodes = np.asarray(nodes, dtype=np.int64)
@@ -172,7 +172,7 @@ class StressInfluence(ArrayRecord):
         and by the helix to z = 0: x, y of the transverse profile of tooth 0; z kept)
     tooth : (P,) int tooth offset; side : (P,) int index into :data:`SIDES`
     stress : (P, 3, np) Pa/N, components :data:`COMPONENTS` at point p under unit inward load j
-        (the grid points of that flank's :class:`fem.compliance.Compliance`, j = ir nz + iz)
+        (the grid points of that flank's :class:`asymgear.fem.compliance.Compliance`, j = ir nz + iz)
         on tooth 0
     """
 
@@ -187,7 +187,7 @@ class StressInfluence(ArrayRecord):
 
     def seen_mirrored(self, axial: np.ndarray) -> "StressInfluence":
         """The same influence seen from the gear turned by pi about tooth 0's centre line (the
-        loaded view of a coast flank, :mod:`ltca.flanks`): points x -> -x, z -> -z in their
+        loaded view of a coast flank, :mod:`asymgear.ltca.flanks`): points x -> -x, z -> -z in their
         tooth's frame, tooth offsets k -> -k, load grid points in the mirrored order
         (:func:`mirror_order` of the load grid's ``axial`` positions, m). The fillets and the
         loaded flank keep their names (the coast fillet stays the coast fillet), and the

@@ -11,11 +11,11 @@ import importlib
 from typing import Any
 
 _EXPORTS = {
-    "LABELS": "geometry.gear",
-    "GearGeometry": "geometry.gear",
-    "Profile": "geometry.gear",
-    "PairGeometry": "geometry.pair",
-    "build_pair": "geometry.pair",
+    "LABELS": "asymgear.geometry.gear",
+    "GearGeometry": "asymgear.geometry.gear",
+    "Profile": "asymgear.geometry.gear",
+    "PairGeometry": "asymgear.geometry.pair",
+    "build_pair": "asymgear.geometry.pair",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -11,8 +11,8 @@ from typing import Iterator, Sequence
 
 import numpy as np
 
-from geometry.gear import LABELS, GearGeometry
-from geometry.involute import rotate
+from asymgear.geometry.gear import LABELS, GearGeometry
+from asymgear.geometry.involute import rotate
 
 
 @contextlib.contextmanager

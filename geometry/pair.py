@@ -8,10 +8,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import brentq
 
-from geometry.errors import GeometricLimitError, InputError
-from geometry.gear import SIDES, GearGeometry, Side, check_spec, gear_geometry
-from geometry.involute import inv, rotate
-from geometry.spec import GearSpec, PairSpec
+from asymgear.geometry.errors import GeometricLimitError, InputError
+from asymgear.geometry.gear import SIDES, GearGeometry, Side, check_spec, gear_geometry
+from asymgear.geometry.involute import inv, rotate
+from asymgear.geometry.spec import GearSpec, PairSpec
 
 
 @dataclass(frozen=True)
@@ -138,7 +138,7 @@ def _active_start(length: float, rb: float, name: str, side: str, form: float, m
 def build_pair(spec: PairSpec) -> PairGeometry:
     """Derived geometry of the pair; runs every check and raises :class:`InputError`.
 
-    Checks: each gear (:func:`geometry.gear.gear_geometry`: inputs, rack tip rounds, undercut,
+    Checks: each gear (:func:`asymgear.geometry.gear.gear_geometry`: inputs, rack tip rounds, undercut,
     hub and rim, tip land >= spec.min_tip_thickness), matching racks and hands, a zero-backlash
     centre distance, tip clearance, interference of each tip with the mating fillet (start of
     active profile below the form radius) per flank, and total contact ratio >= 1 per flank.

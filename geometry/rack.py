@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from geometry.involute import rotate
+from asymgear.geometry.involute import rotate
 
 
 def contact_roll(points: np.ndarray, normals: np.ndarray, pitch_radius: float) -> np.ndarray:

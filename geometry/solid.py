@@ -14,9 +14,9 @@ from typing import Sequence
 import numpy as np
 import trimesh
 
-from geometry.errors import InputError
-from geometry.gear import GearGeometry
-from geometry.involute import rotate
+from asymgear.geometry.errors import InputError
+from asymgear.geometry.gear import GearGeometry
+from asymgear.geometry.involute import rotate
 
 
 def sector_chain(gear: GearGeometry, offsets: Sequence[int], n_involute: int, n_fillet: int) -> np.ndarray:

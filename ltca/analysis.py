@@ -21,14 +21,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geometry.errors import GeometricLimitError, InputError
-from ltca import hertz, nearfield
-from ltca.compliance import TOOTH_DIRECTION, GridCompliance, body_matrix
-from ltca.edge import DEFAULT_EDGE_RADIUS, edge_set
-from ltca.modifications import Modifications, gaps
-from ltca.plane import ENTERING_EDGE, LEAVING_EDGE, ZONE, ContactPoints, ContactSet, PlaneOfAction, contact_points, zone_set
-from ltca.result import PAD_PAIR, LTCAResult
-from ltca.solver import ContactSolution
+from asymgear.geometry.errors import GeometricLimitError, InputError
+from asymgear.ltca import hertz, nearfield
+from asymgear.ltca.compliance import TOOTH_DIRECTION, GridCompliance, body_matrix
+from asymgear.ltca.edge import DEFAULT_EDGE_RADIUS, edge_set
+from asymgear.ltca.modifications import Modifications, gaps
+from asymgear.ltca.plane import ENTERING_EDGE, LEAVING_EDGE, ZONE, ContactPoints, ContactSet, PlaneOfAction, contact_points, zone_set
+from asymgear.ltca.result import PAD_PAIR, LTCAResult
+from asymgear.ltca.solver import ContactSolution
 
 #: Edge points with a gap below this times the approach join the problem.
 EDGE_BOUND = 1.1

@@ -4,7 +4,7 @@ Each LTCA point carries the Hertz peak pressure of its line load (``LTCAResult.p
 A contact line ends either at a face end (|z| = b/2) or where it leaves the zone of action
 at a tip corner; the end pieces of every line inside the zone of action are **edge contact**
 (on unmodified flanks the half-space near field concentrates load there), and so is every
-tip-edge point outside the zone (the extended contact of :mod:`ltca.edge`, Hertz of the edge
+tip-edge point outside the zone (the extended contact of :mod:`asymgear.ltca.edge`, Hertz of the edge
 round on the flank); the other pieces are the **line pressure**. Both are reported apart, so
 that one corner does not stand for the working stress.
 """
@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ltca.plane import ZONE
-from ltca.result import LTCAResult
+from asymgear.ltca.plane import ZONE
+from asymgear.ltca.result import LTCAResult
 
 
 def edge_points(res: LTCAResult) -> np.ndarray:

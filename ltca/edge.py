@@ -39,9 +39,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from geometry.errors import InputError
-from ltca.modifications import Modifications, profile_deviation
-from ltca.plane import ENTERING_EDGE, LEAVING_EDGE, MIN_PIECE, ContactPoints, ContactSet, PlaneOfAction, axial_edges, pieces, segment
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.modifications import Modifications, profile_deviation
+from asymgear.ltca.plane import ENTERING_EDGE, LEAVING_EDGE, MIN_PIECE, ContactPoints, ContactSet, PlaneOfAction, axial_edges, pieces, segment
 
 #: Relative tolerance of the touching-position root, on the roll distance.
 ROOT_RTOL = 1e-13

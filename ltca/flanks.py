@@ -7,8 +7,8 @@ change sign. The whole pair turned by pi about its centre line therefore meshes 
 coast flanks exactly as the swapped pair meshes on its drive flanks. So the coast-side
 plane of action, contact lines, loaded TE, load sharing, K_m and the meshing-in impact are
 those of the drive-side code run on the mirrored view: the swapped pair geometry
-(:meth:`geometry.spec.PairSpec.mirrored`), the coast-flank FE compliances turned with it
-(:meth:`fem.Compliance.mirrored`) and the modifications seen in that frame (a helix slope
+(:meth:`asymgear.geometry.spec.PairSpec.mirrored`), the coast-flank FE compliances turned with it
+(:meth:`asymgear.fem.Compliance.mirrored`) and the modifications seen in that frame (a helix slope
 changes sign with z; crowning, reliefs and pitch deviations do not).
 
 Conventions of the coast view (documented in docs/ltca.md):
@@ -49,10 +49,10 @@ import math
 from dataclasses import replace
 from typing import Any
 
-from geometry import PairGeometry, build_pair
-from geometry.errors import InputError
-from geometry.spec import PairSpec
-from ltca.modifications import Modifications
+from asymgear.geometry import PairGeometry, build_pair
+from asymgear.geometry.errors import InputError
+from asymgear.geometry.spec import PairSpec
+from asymgear.ltca.modifications import Modifications
 
 FLANKS: tuple[str, ...] = ("drive", "coast")
 #: Which member drives: the pinion, or the gear (braking: torque reversed at unchanged rotation).

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from geometry.errors import InputError
+from asymgear.geometry.errors import InputError
 
 #: Spline evaluation points per sample for the Fourier coefficients.
 OVERSAMPLE = 64

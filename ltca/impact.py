@@ -49,15 +49,15 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from geometry import PairGeometry
-from geometry.errors import InputError
-from ltca.analysis import LTCAModel
-from ltca.edge import TipEdge
-from ltca.flanks import braking_phase
-from ltca.modifications import Modifications, transverse_deviation
-from ltca.plane import ContactPoints, PlaneOfAction
-from ltca.pulse import SAMPLES, Ramp, bounded_pulse
-from ltca.result import LTCAResult
+from asymgear.geometry import PairGeometry
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.analysis import LTCAModel
+from asymgear.ltca.edge import TipEdge
+from asymgear.ltca.flanks import braking_phase
+from asymgear.ltca.modifications import Modifications, transverse_deviation
+from asymgear.ltca.plane import ContactPoints, PlaneOfAction
+from asymgear.ltca.pulse import SAMPLES, Ramp, bounded_pulse
+from asymgear.ltca.result import LTCAResult
 
 @dataclass(frozen=True)
 class MeshInPoint:
@@ -423,7 +423,7 @@ def in_pinion_terms(r: ImpactResult, ratio: float) -> ImpactResult:
 
 def on_loaded_phase(r: ImpactResult, tau_0: float, contact_ratio: float) -> ImpactResult:
     """A braking-view impact record of the back flanks with its phases (pulse start and end,
-    B) carried onto the loaded flanks' tau (:func:`ltca.flanks.braking_phase`)."""
+    B) carried onto the loaded flanks' tau (:func:`asymgear.ltca.flanks.braking_phase`)."""
     start = braking_phase(r.impact_start_tau, tau_0, contact_ratio)
     return replace(r, impact_start_tau=start, impact_end_tau=start + r.impact_end_tau - r.impact_start_tau,
                    tau=braking_phase(r.tau, tau_0, contact_ratio))

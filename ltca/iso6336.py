@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from geometry.pair import PairGeometry
+from asymgear.geometry.pair import PairGeometry
 
 #: Coefficients C1..C9 of the minimum flexibility q' (mm um / N) of ISO 6336-1 method B.
 Q_COEFFS = (0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182)

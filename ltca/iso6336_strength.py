@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from geometry import GearGeometry, PairGeometry
+from asymgear.geometry import GearGeometry, PairGeometry
 
 
 def _inv(a: float) -> float:

@@ -21,9 +21,9 @@ does not.
 
 from __future__ import annotations
 
-from geometry.errors import InputError
-from ltca.plane import PlaneOfAction
-from ltca.result import LTCAResult
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.plane import PlaneOfAction
+from asymgear.ltca.result import LTCAResult
 
 
 def active_length(plane: PlaneOfAction) -> float:

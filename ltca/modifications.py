@@ -28,8 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from geometry.errors import InputError
-from ltca.plane import ContactPoints, PlaneOfAction
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.plane import ContactPoints, PlaneOfAction
 
 SHAPES = ("linear", "parabolic")
 

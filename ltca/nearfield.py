@@ -26,10 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fem.halfspace import patch_compliance
-from geometry.errors import ConvergenceError
-from ltca import hertz
-from ltca.solver import ContactSolution, solve_contact
+from asymgear.fem.halfspace import patch_compliance
+from asymgear.geometry.errors import ConvergenceError
+from asymgear.ltca import hertz
+from asymgear.ltca.solver import ContactSolution, solve_contact
 
 #: Uniform strip width per Hertz half-width (module docstring).
 STRIP_WIDTH = math.e / 2.0

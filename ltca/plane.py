@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geometry.errors import InputError
-from geometry.pair import PairGeometry
+from asymgear.geometry.errors import InputError
+from asymgear.geometry.pair import PairGeometry
 
 #: Line pieces shorter than this fraction of an axial cell carry no point.
 MIN_PIECE = 1e-3

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from geometry.errors import InputError
+from asymgear.geometry.errors import InputError
 
 #: Samples of the force history over [t_D, t_B].
 SAMPLES = 257

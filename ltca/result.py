@@ -14,7 +14,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ltca.fourier import PeriodicFit
+from asymgear.ltca.fourier import PeriodicFit
 
 ARCSEC = math.pi / (180.0 * 3600.0)
 #: point_pair of padding entries (pair -1 is a real pair: the one entering next).

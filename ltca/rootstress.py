@@ -1,13 +1,13 @@
 """Root stress over the mesh cycle: LTCA contact forces superposed on the FE fillet influence.
 
 The FE stage gives, per body, the tangential stress at the fillet nodes of teeth -m..m per
-unit load at each grid point of the loaded flank of tooth 0 (:class:`fem.stress.FilletField`).
+unit load at each grid point of the loaded flank of tooth 0 (:class:`asymgear.fem.stress.FilletField`).
 At an LTCA position the force of each contact point is spread onto the grid by the same
 bilinear stencil the LTCA used to interpolate the compliance (its transpose: the work-
 conjugate grid loads), so the stress is exactly what the FE model gives under the loads the
 LTCA compliance saw. Teeth are identical: a load on tooth m stresses tooth n as a load on
 tooth 0 stresses tooth n - m. Pair k loads pinion tooth -k and gear tooth +k
-(:data:`ltca.compliance.TOOTH_DIRECTION`).
+(:data:`asymgear.ltca.compliance.TOOTH_DIRECTION`).
 
 Age: the tooth seen as tooth T at LTCA phase tau is, in mesh periods since it entered the
 mesh, ``tau + T / d`` (d = -1 pinion, +1 gear); one physical tooth's stress history is
@@ -21,9 +21,9 @@ from typing import Callable
 
 import numpy as np
 
-from fem.stress import FilletField, principal
-from ltca.compliance import TOOTH_DIRECTION, GridCompliance, grid_stencil
-from ltca.result import LTCAResult
+from asymgear.fem.stress import FilletField, principal
+from asymgear.ltca.compliance import TOOTH_DIRECTION, GridCompliance, grid_stencil
+from asymgear.ltca.result import LTCAResult
 
 
 def pair_grid_loads(

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geometry.errors import ConvergenceError, InputError
+from asymgear.geometry.errors import ConvergenceError, InputError
 
 #: Allowed penetration of inactive points, relative to the elastic approach.
 RTOL = 1e-10

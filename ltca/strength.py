@@ -3,10 +3,10 @@
 Inputs are the stage records (geometry, FE compliance grids and fillet stress influence,
 the LTCA); everything is SI. The loaded flank is a parameter: the unit loads of the FE
 influence act on it, its fillet is the tension side and the other fillet the compression
-side. A coast-loaded pair is analysed in the loaded view of :mod:`ltca.flanks` (the pair
+side. A coast-loaded pair is analysed in the loaded view of :mod:`asymgear.ltca.flanks` (the pair
 turned by pi about its centre line, where the coast flanks are drive flanks): the pair, the
 compliance grids and the LTCA come in that view, and the coast-load influence is turned into
-it here (:meth:`fem.stress.StressInfluence.seen_mirrored`), so one superposition serves both
+it here (:meth:`asymgear.fem.stress.StressInfluence.seen_mirrored`), so one superposition serves both
 flanks. Radii and ages do not depend on the view; axial positions of a coast result are in
 the mirrored frame (z -> -z), as the coast LTCA's are.
 """
@@ -15,15 +15,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from fem.stress import SIDES, StressInfluence
-from geometry import PairGeometry
-from geometry.errors import InputError
-from ltca.compliance import GridCompliance
-from ltca.contactstress import ContactStress, contact_stress
-from ltca.iso6336_strength import IsoStrength, nominal_stresses
-from ltca.plane import PlaneOfAction
-from ltca.result import LTCAResult
-from ltca.rootstress import FilletHistory, fillet_history
+from asymgear.fem.stress import SIDES, StressInfluence
+from asymgear.geometry import PairGeometry
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.compliance import GridCompliance
+from asymgear.ltca.contactstress import ContactStress, contact_stress
+from asymgear.ltca.iso6336_strength import IsoStrength, nominal_stresses
+from asymgear.ltca.plane import PlaneOfAction
+from asymgear.ltca.result import LTCAResult
+from asymgear.ltca.rootstress import FilletHistory, fillet_history
 
 BODIES = ("pinion", "gear")
 
@@ -56,7 +56,7 @@ def strength(
     """Root stress (both bodies, both fillets), contact stress and ISO nominal stresses of the
     pair loaded on ``flank`` (module docstring).
 
-    pair, plane, grids, res : the loaded view (:func:`ltca.flanks.loaded_view`): the pair,
+    pair, plane, grids, res : the loaded view (:func:`asymgear.ltca.flanks.loaded_view`): the pair,
         its plane of action, per body the compliance grid of ``flank`` (for the load
         stencil) and the LTCA in that view
     influences : per body, the fillet stress influence of unit loads on ``flank``, in the

@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from fem.record import mirror_grid
-from geometry.errors import InputError
+from asymgear.fem.record import mirror_grid
+from asymgear.geometry.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class SyntheticCompliance:
     flank: str = "drive"
 
     def mirrored(self) -> "SyntheticCompliance":
-        """As :meth:`fem.Compliance.mirrored`: offsets and z reversed, the other flank's label."""
+        """As :meth:`asymgear.fem.Compliance.mirrored`: offsets and z reversed, the other flank's label."""
         offsets, matrix = mirror_grid(self.axial, self.offsets, self.matrix)
         return replace(self, offsets=offsets, matrix=matrix, flank="coast" if self.flank == "drive" else "drive")
 

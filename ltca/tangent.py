@@ -16,8 +16,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from geometry.errors import InputError
-from ltca.analysis import LTCAModel
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.analysis import LTCAModel
 
 #: Relative load step of the central difference.
 STEP = 0.01

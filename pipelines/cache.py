@@ -5,7 +5,7 @@ cache file from elsewhere cannot run code) plus JSON metadata, keyed by
 :func:`make_key`: the SHA-256 of the canonical JSON of ``{schema, kind, inputs}``.
 Callers put every input that affects an entry into ``inputs``, and name the module that
 computes it (``code``): the digest of that module's source and of every module it imports
-(:func:`pipelines.sources.code_digest`) joins the inputs, so an edit of the code that
+(:func:`asymgear.pipelines.sources.code_digest`) joins the inputs, so an edit of the code that
 computes an entry makes a new key and the entry is recomputed.
 
 Safety:
@@ -38,8 +38,8 @@ from urllib.parse import quote
 
 import numpy as np
 
-from pipelines.io import npz_bytes, read_npz
-from pipelines.sources import PLUMBING, code_digest
+from asymgear.pipelines.io import npz_bytes, read_npz
+from asymgear.pipelines.sources import PLUMBING, code_digest
 
 #: 2: the checksum covers key, kind, inputs and metadata beside the blob.
 SCHEMA_VERSION = 2
@@ -350,17 +350,18 @@ def _writable(path: Path) -> bool:
 
 
 def fetch(
-    path: str | Path, kind: str, inputs: Mapping[str, Any], compute: Callable[[], Mapping[str, Any]],
+    path: str | Path | None, kind: str, inputs: Mapping[str, Any], compute: Callable[[], Mapping[str, Any]],
     *, code: str | None = None, validate: Validate | None = None,
 ) -> tuple[Arrays, Source]:
     """Arrays for ``(kind, inputs, code)`` from the database at ``path``, or ``compute()`` them and store.
 
-    path : the SQLite file, created (with its folder) when missing; read-only when it cannot be written
+    path : the SQLite file, created (with its folder) when missing; read-only when it cannot be
+        written; None: no cache (computed, validated, not stored)
     kind : what the entry holds, e.g. "fem.compliance"
     inputs : JSON-serializable mapping of every input that affects the result
     compute : returns a mapping of name -> array (numeric or str dtypes, no objects)
     code : dotted module that computes the entry; the digest of its source and of the
-        modules it imports (:func:`pipelines.sources.code_digest`, plumbing skipped) joins
+        modules it imports (:func:`asymgear.pipelines.sources.code_digest`, plumbing skipped) joins
         the key as ``inputs["code"]``
     validate : raises ValueError/KeyError/TypeError/IndexError for arrays that are not a
         valid ``kind`` record (names, shapes, dtypes, finite values); run on what the cache
@@ -369,6 +370,11 @@ def fetch(
     raises : CacheError for a corrupt, foreign or other-schema file
     """
     key, inputs_json = _keyed(kind, inputs, code)
+    if path is None:
+        arrays = _check_arrays(kind, compute())
+        if validate is not None:
+            validate(arrays)
+        return arrays, "computed"
     rows = _query(path, f"SELECT {_ROW} FROM entries WHERE key=?", (key,))
     if rows:
         arrays = _decode(rows[0], validate)
@@ -384,13 +390,15 @@ def fetch(
 
 
 def store(
-    path: str | Path, kind: str, inputs: Mapping[str, Any], arrays: Mapping[str, Any],
+    path: str | Path | None, kind: str, inputs: Mapping[str, Any], arrays: Mapping[str, Any],
     *, code: str | None = None, validate: Validate | None = None,
 ) -> None:
     """Store ``arrays`` under ``(kind, inputs, code)`` unless an entry is there already (an
     entry computed beside another one, e.g. the second flank of one FE solve). Keyed, bound
     and validated as :func:`fetch` does, so :func:`fetch` with the same arguments serves it;
-    nothing is stored in a cache that cannot be written."""
+    nothing is stored in a cache that cannot be written, or when ``path`` is None (no cache)."""
+    if path is None:
+        return
     key, inputs_json = _keyed(kind, inputs, code)
     checked = _check_arrays(kind, arrays)
     if validate is not None:

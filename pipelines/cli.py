@@ -22,11 +22,11 @@ import re  # noqa: E402
 import sys  # noqa: E402
 from typing import NoReturn, Sequence  # noqa: E402
 
-from asymgear import __version__  # noqa: E402
-from geometry.errors import GearError  # noqa: E402
-from pipelines import commands  # noqa: E402
-from pipelines.cache import CacheError  # noqa: E402
-from pipelines.config import CaseError  # noqa: E402
+from asymgear._version import __version__  # noqa: E402
+from asymgear.geometry.errors import GearError  # noqa: E402
+from asymgear.pipelines import commands  # noqa: E402
+from asymgear.pipelines.cache import CacheError  # noqa: E402
+from asymgear.pipelines.config import CaseError  # noqa: E402
 
 
 def command_names() -> list[str]:
@@ -81,7 +81,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"asymgear {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in [only] if only else command_names():
-        importlib.import_module(f"pipelines.commands.{name}").register(sub)
+        importlib.import_module(f"asymgear.pipelines.commands.{name}").register(sub)
     return parser
 
 

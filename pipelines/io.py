@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from geometry.errors import InputError
+from asymgear.geometry.errors import InputError
 
 
 def _umask_mode() -> int:
@@ -92,3 +92,29 @@ def read_npz(path_or_bytes: str | Path | bytes) -> dict[str, np.ndarray]:
     src = io.BytesIO(path_or_bytes) if isinstance(path_or_bytes, bytes) else path_or_bytes
     with np.load(src, allow_pickle=False) as data:
         return {k: data[k] for k in data.files}
+
+
+def to_jsonable(obj: Any) -> Any:
+    """``obj`` with numpy arrays and scalars turned into lists and Python numbers."""
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, np.integer, np.bool_)):
+        return obj.item()
+    return obj
+
+
+def unchanged(json_path: Path, summary: dict[str, Any], *files: Path, ignore: tuple[str, ...] = ("source",)) -> bool:
+    """True when ``json_path`` already holds ``summary`` (less the ``ignore`` keys) and every
+    file in ``files`` exists: figures drawn from that summary need no redrawing."""
+    if not json_path.is_file() or not all(f.is_file() for f in files):
+        return False
+    try:
+        old = json.loads(json_path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    new = to_jsonable(summary)
+    return {k: v for k, v in old.items() if k not in ignore} == {k: v for k, v in new.items() if k not in ignore}

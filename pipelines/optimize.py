@@ -2,9 +2,9 @@
 
 A design is the values of the [optimize] variables ([ltca] keys, SI) and a relief shape.
 Its objectives compose the stages after the FE: the LTCA on the case's cached FE compliance
-(``ltca.analysis``), the meshing-in impact through the impact stage (``commands.impact.from_ltca``),
-the root stress through the strength stage (``commands.strength.from_ltca``) and the dynamics
-through the dynamics stage's model (``commands.dynamics.gear_pair``).
+(``ltca.analysis``), the meshing-in impact through the impact stage (``stages.impact.from_ltca``),
+the root stress through the strength stage (``stages.strength.from_ltca``) and the dynamics
+through the dynamics stage's model (``stages.dynamics.gear_pair``).
 
 Search: a coarse grid over the unit cube of the bounds seeds Nelder-Mead (scipy, with
 bounds). Nelder-Mead needs no derivatives, copes with the kinks of a peak-to-peak of
@@ -27,19 +27,20 @@ from typing import Any, Callable, Sequence
 import numpy as np
 from scipy.optimize import minimize
 
-from geometry.errors import InputError
-from ltca import microgeometry
-from ltca.analysis import LTCAModel, analyse
-from ltca.modifications import Modifications, Relief
-from ltca.plane import plane_of_action
-from ltca.result import LTCAResult
-from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
-from pipelines.commands import impact as impact_stage
-from pipelines.commands import ltca as ltca_stage
-from pipelines.commands import strength as strength_stage
-from pipelines.config import UNITS, Case
-from pipelines.sections.optimize import CONSTRAINTS, OBJECTIVES, OptimizeSpec
+from asymgear.geometry.errors import InputError
+from asymgear.ltca import microgeometry
+from asymgear.ltca.analysis import LTCAModel, analyse
+from asymgear.ltca.modifications import Modifications, Relief
+from asymgear.ltca.plane import plane_of_action
+from asymgear.ltca.result import LTCAResult
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines.io import to_jsonable
+from asymgear.pipelines.stages import geometry as geometry_stage
+from asymgear.pipelines.stages import impact as impact_stage
+from asymgear.pipelines.stages import ltca as ltca_stage
+from asymgear.pipelines.stages import strength as strength_stage
+from asymgear.pipelines.config import UNITS, Case
+from asymgear.pipelines.sections.optimize import CONSTRAINTS, OBJECTIVES, OptimizeSpec
 
 #: Added per unit of relative constraint violation.
 PENALTY = 100.0
@@ -147,7 +148,7 @@ class Evaluator:
     A design's LTCA at each torque is run once (memo by flank deviations and torque).
     """
 
-    def __init__(self, case: Case, ctx: common.StageContext, spec: OptimizeSpec, progress: Progress | None = None) -> None:
+    def __init__(self, case: Case, ctx: StageContext, spec: OptimizeSpec, progress: Progress | None = None) -> None:
         self.case, self.ctx, self.spec, self.progress = case, ctx, spec, progress
         self.pair = geometry_stage.result(case, ctx)
         self.model = ltca_stage.model(case, ctx)
@@ -233,11 +234,11 @@ def _impact_force(ev: Evaluator, mods: Modifications) -> float:
 
 def _dynamic_load(ev: Evaluator, mods: Modifications) -> float:
     """Largest dynamic mesh load (N) over the speeds: the dynamics stage's model with this design's fit and impact."""
-    from dynamics import analysis
-    from dynamics.model import reduce
-    from dynamics.simulate import DIVERGED, sweep
-    from pipelines.commands import dynamics as dynamics_stage
-    from pipelines.commands import stiffness as stiffness_stage
+    from asymgear.dynamics import analysis
+    from asymgear.dynamics.model import reduce
+    from asymgear.dynamics.simulate import DIVERGED, sweep
+    from asymgear.pipelines.stages import dynamics as dynamics_stage
+    from asymgear.pipelines.stages import stiffness as stiffness_stage
 
     model, res = ev.ltca(mods)
     imp = impact_stage.from_ltca(ev.case, ev.ctx, model, res)
@@ -480,7 +481,7 @@ def record(outcome: Outcome, harris: dict[str, Any], objective: dict[str, Any] |
     ev = outcome.evaluator
     units = [b.unit for b in ev.spec.variables]
     best_values = ev.measure(outcome.best)
-    return common.to_jsonable({
+    return to_jsonable({
         "best": values_in_units(ev.names, units, outcome.best),
         "before_design": values_in_units(ev.names, units, outcome.before),
         "objectives": {"before": in_units(ev.measure(outcome.before)), "after": in_units(best_values)},
@@ -502,7 +503,7 @@ def record(outcome: Outcome, harris: dict[str, Any], objective: dict[str, Any] |
     })
 
 
-def check_design_space(case: Case, ctx: common.StageContext, spec: OptimizeSpec) -> None:
+def check_design_space(case: Case, ctx: StageContext, spec: OptimizeSpec) -> None:
     """Bad input (InputError naming the key), found from the geometry before any FE or LTCA:
     a relief length bound longer than the active profile, or a varied relief amount
     without a length (varied with a lower bound > 0, or set in [ltca])."""

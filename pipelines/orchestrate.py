@@ -1,6 +1,6 @@
 """Run cases through the stages: resumable, timed, serial or on a Dask cluster.
 
-A stage is a command module of ``pipelines.commands`` with ``run_stage(case, ctx) -> dict``.
+A stage is a module of ``asymgear.pipelines.stages`` with ``run_stage(case, ctx) -> dict``.
 After a stage returns, a stamp ``.stage-<name>.json`` is written atomically into its folder:
 the fingerprint of its inputs (the case sections it reads and the source it runs), its
 summary, and the size of every file it wrote. A later run skips a stage whose stamp matches,
@@ -29,11 +29,14 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from geometry.errors import GearError, GeometricLimitError, InputError
-from pipelines.commands.common import StageContext, to_jsonable
-from pipelines.config import Case, CaseError, load_case
-from pipelines.io import atomic_write_json
-from pipelines.sources import code_digest
+from asymgear.geometry.errors import GearError, GeometricLimitError, InputError
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines.io import to_jsonable
+from asymgear.pipelines.config import Case, CaseError
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.io import atomic_write_json
+from asymgear.pipelines.sources import code_digest
+from asymgear.pipelines.stages import FE_SECTIONS, GEOMETRY_SECTIONS
 
 
 @dataclass(frozen=True)
@@ -80,27 +83,25 @@ STAMP_PREFIX = ".stage-"
 #: The stages in pipeline order (each reads its predecessors via their cached results).
 #: ``mesh`` writes the FE meshes into the fem folder; the stages after it need only fem's result.
 STAGES: tuple[Stage, ...] = (
-    Stage("geometry", "pipelines.commands.geometry"),
-    Stage("mesh", "pipelines.commands.mesh", "fem", record=False),
-    *(Stage(name, f"pipelines.commands.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics", "strength")),
+    Stage("geometry", "asymgear.pipelines.stages.geometry"),
+    Stage("mesh", "asymgear.pipelines.stages.mesh", "fem", record=False),
+    *(Stage(name, f"asymgear.pipelines.stages.{name}") for name in ("fem", "ltca", "stiffness", "impact", "dynamics", "strength")),
 )
 
 #: Run after the pipeline by ``asymgear run`` when the case has an [optimize] section.
-OPTIMIZE = Stage("optimize", "pipelines.commands.optimize")
+OPTIMIZE = Stage("optimize", "asymgear.pipelines.stages.optimize")
 
 
 def source_fingerprint(stage: Stage) -> str:
-    """Digest of the source ``stage`` runs (:func:`pipelines.sources.code_digest` of its
+    """Digest of the source ``stage`` runs (:func:`asymgear.pipelines.sources.code_digest` of its
     module, plumbing included: the files it writes depend on it too)."""
     return code_digest(stage.module)
 
 
-#: Sections that the FE compliance depends on; cases equal on these share its cache entry.
-FE_SECTIONS = ("pair", "rack", "material", "bodies", "geometry", "fem")
 #: Case sections each stage reads (directly or through the stages before it); a stage not
 #: listed depends on every section ([optimize] only for the optimize stage).
 STAGE_SECTIONS: dict[str, tuple[str, ...]] = {
-    "geometry": ("pair", "rack", "material", "bodies", "geometry"),
+    "geometry": GEOMETRY_SECTIONS,
     "mesh": FE_SECTIONS,
     "fem": FE_SECTIONS,
     "ltca": (*FE_SECTIONS, "operating", "ltca"),
@@ -191,8 +192,8 @@ class CaseRun:
     error : None when every stage ran; else "<stage>: <reason>" of the first failure
     input_error : True when the failure is expected (a GearError or CaseError: bad input, an
         infeasible design, a non-converged iteration), False for a crash (traceback in ``detail``)
-    limit : the geometric limit's name (:data:`geometry.errors.LIMITS`) when the failure is a
-        :class:`~geometry.errors.GeometricLimitError`, else None
+    limit : the geometric limit's name (:data:`asymgear.geometry.errors.LIMITS`) when the failure is a
+        :class:`~asymgear.geometry.errors.GeometricLimitError`, else None
     metrics : what :func:`measure_case`'s ``collect`` returned (empty otherwise)
     """
 
@@ -398,7 +399,7 @@ def measure_case(
     stamp = ctx.runs / case.name / METRICS_STAMP
     names = [s.name for s in stages]
     fingerprint = hashlib.sha256(
-        json.dumps({"stages": names, "case": case.raw, "study": code_digest("pipelines.study"),
+        json.dumps({"stages": names, "case": case.raw, "study": code_digest("asymgear.pipelines.study"),
                     "source": [source_fingerprint(s) for s in stages]}, sort_keys=True).encode()
     ).hexdigest()
     stored: Any = None
@@ -574,3 +575,13 @@ def time_table(runs: Sequence[CaseRun]) -> str:
     lines.append(f"{'total':<{width}}  " + "  ".join(f"{t:>9.2f}" for t in totals) + f"  {sum(totals):>9.2f}")
     lines.append("seconds per stage; s = skipped (output up to date), ! = failed")
     return "\n".join(lines)
+
+
+def stages_until(last: str | None) -> tuple[Stage, ...]:
+    """The pipeline's stages up to and including ``last`` (all when None)."""
+    names = [s.name for s in STAGES]
+    if last is None:
+        return STAGES
+    if last not in names:
+        raise CaseError("--until", last, f"unknown stage (known: {', '.join(names)})")
+    return STAGES[: names.index(last) + 1]

@@ -11,6 +11,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+#: The paper's five cases (other files in cases/, e.g. an optimized design, are not the paper's).
+PAPER_CASES = tuple(f"cases/paper_{name}.toml" for name in ("symmetric_20", "asymmetric_25", "asymmetric_30", "asymmetric_35", "asymmetric_40"))
+
 
 @dataclass(frozen=True)
 class PaperValue:

@@ -27,7 +27,7 @@ def _clock(seconds: float) -> str:
 
 
 class CaseProgress:
-    """Callable ``(case name, stage name)`` for :func:`pipelines.orchestrate.run_cases`.
+    """Callable ``(case name, stage name)`` for :func:`asymgear.pipelines.orchestrate.run_cases`.
 
     Serial runs call it after each stage: a case is finished after its last stage, or when
     the next case starts (it failed early). Cluster runs call it once per finished case with

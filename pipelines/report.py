@@ -1,7 +1,7 @@
 """Self-contained HTML reports: figures embedded as base64 PNG, a comparison table beside each.
 
 :func:`paper_report` builds the paper case-study report (Table 3 and Figs. 3-15 of the
-paper, ours beside the paper's numbers from :mod:`pipelines.paper`, and every assumption).
+paper, ours beside the paper's numbers from :mod:`asymgear.pipelines.paper`, and every assumption).
 The helpers (:class:`Row`, :func:`figure_uri`, :func:`section`, :func:`page`) also serve
 the study report.
 """
@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from pipelines import paper  # noqa: E402
+from asymgear.pipelines import paper  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,7 @@ class Row:
     """One line of a comparison table (values in SI; shown in ``paper.QUANTITIES`` units).
 
     label : what is compared, e.g. "mean stiffness, 25 deg"
-    quantity : key of :data:`pipelines.paper.QUANTITIES` (gives unit and scale)
+    quantity : key of :data:`asymgear.pipelines.paper.QUANTITIES` (gives unit and scale)
     ours : our value, SI (None when not computed)
     paper : the paper's value, SI (None when the paper gives none)
     source : where the paper states it
@@ -193,9 +193,9 @@ def _study_figure(title: str, metrics: Sequence[str], groups: dict[str, list[dic
 def study_report(spec: Any, rows: Sequence[dict[str, Any]], optima: dict[str, dict[str, Any]]) -> str:
     """The study's HTML: the optimum, each comparison figure with its table, the failures.
 
-    spec : :class:`pipelines.study.Study`; rows and optima as from :mod:`pipelines.study`
+    spec : :class:`asymgear.pipelines.study.Study`; rows and optima as from :mod:`asymgear.pipelines.study`
     """
-    from pipelines.study import by_series
+    from asymgear.pipelines.study import by_series
 
     groups = by_series(rows)
     present = {m for r in rows for m in r["metrics"]}
@@ -308,7 +308,7 @@ def by_label(cases: Sequence[Any]) -> Cases:
 
 
 def shown(figure: str, cases: Cases) -> Cases:
-    """The cases a paper figure shows (:data:`pipelines.paper.FIGURE_ANGLES`), sorted by drive
+    """The cases a paper figure shows (:data:`asymgear.pipelines.paper.FIGURE_ANGLES`), sorted by drive
     angle; every case when the figure shows all or when none has one of its angles."""
     angles = paper.FIGURE_ANGLES.get(figure)
     chosen = {k: c for k, c in cases.items() if angles is None or any(abs(drive_angle_deg(c) - a) < 1e-9 for a in angles)}
@@ -335,8 +335,8 @@ def _paper_series(quantity: str, impact: bool = False, scale: float = 1.0) -> tu
 
 def table_3(cases: Cases, ctx: Any) -> str:
     """Table 3: total and transverse contact ratio of the drive flank against the paper's."""
-    from pipelines.commands import geometry as geometry_stage
-    from pipelines.study import geometry_metrics
+    from asymgear.pipelines.stages import geometry as geometry_stage
+    from asymgear.pipelines.study import geometry_metrics
 
     chosen = shown("Table 3", cases)
     ours = {k: geometry_metrics(c, geometry_stage.result(c, ctx)) for k, c in chosen.items()}
@@ -375,9 +375,9 @@ def _stiffness_figure(title: str, cases: Cases, ctx: Any) -> tuple[Figure, list[
     """Fitted K_m(tau) of each case with its LTCA samples; rows of mean and peak-to-peak; metrics by label."""
     import numpy as np
 
-    from pipelines.commands import ltca as ltca_stage
-    from pipelines.commands import stiffness as stiffness_stage
-    from pipelines.study import stiffness_metrics
+    from asymgear.pipelines.stages import ltca as ltca_stage
+    from asymgear.pipelines.stages import stiffness as stiffness_stage
+    from asymgear.pipelines.study import stiffness_metrics
 
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
     tau = np.linspace(0.0, STIFFNESS_PERIODS, 200 * STIFFNESS_PERIODS)
@@ -416,7 +416,7 @@ def iso_note(cases: Cases, ctx: Any) -> str:
 
 def extended_note(cases: Cases, ctx: Any) -> str:
     """The LTCA's tip-edge contact outside the zone of action (in K_m above), per case; '' when switched off."""
-    from pipelines.commands import ltca as ltca_stage
+    from asymgear.pipelines.stages import ltca as ltca_stage
 
     parts = []
     for case in cases.values():
@@ -462,8 +462,8 @@ def loaded_root_stress(case: Any, ctx: Any) -> str:
     """'pinion / gear' MPa: the largest tension on the loaded flank's fillets over the mesh cycle
     (strength stage, from the cached FE and LTCA records), or '-' where the strength stage
     refuses the case (no fillet stress on the FE body: the strength section gives the reason)."""
-    from geometry.errors import InputError
-    from pipelines.commands import strength as strength_stage
+    from asymgear.geometry.errors import InputError
+    from asymgear.pipelines.stages import strength as strength_stage
 
     try:
         s = strength_stage.result(case, ctx)
@@ -478,7 +478,7 @@ def flanks(cases: dict[float, Any], ctx: Any) -> str:
 
     import numpy as np
 
-    from pipelines.config import with_values
+    from asymgear.pipelines.case import with_values
 
     rows = []
     for a, case in sorted(cases.items()):
@@ -539,7 +539,7 @@ def motion(case: Any, ctx: Any, impact: bool) -> Motion:
     """
     import json
 
-    from pipelines.io import read_npz
+    from asymgear.pipelines.io import read_npz
 
     folder = ctx.stage_dir(case, "dynamics")
     summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
@@ -604,7 +604,7 @@ def fig_11_14(cases: Cases, ctx: Any) -> str:
 
 def fig_10(cases: Cases, ctx: Any) -> str:
     """Fig. 10: dynamic mesh load with impact; F_s against the paper's peak impact load."""
-    from pipelines.commands import impact as impact_stage
+    from asymgear.pipelines.stages import impact as impact_stage
 
     title = "Fig. 10: dynamic mesh load with the meshing-in impact"
     fig, ax = plt.subplots(figsize=(8.0, 4.2))
@@ -655,7 +655,7 @@ def fig_15(cases: Cases, ctx: Any) -> str:
 
 def meshing_in_section(cases: Cases, ctx: Any) -> str:
     """Meshing-in models: peak dynamic mesh load and p-p displacement at the case speed, no impact and each [impact] model."""
-    from pipelines.commands import dynamics as dynamics_stage
+    from asymgear.pipelines.stages import dynamics as dynamics_stage
 
     rows = []
     for label, c in cases.items():
@@ -678,7 +678,7 @@ def meshing_in_section(cases: Cases, ctx: Any) -> str:
 
 def strength_section(cases: Cases, ctx: Any) -> str:
     """Tooth strength: FE root stress and LTCA contact stress against the drive pressure angle, ISO 6336 beside them."""
-    from pipelines.commands import strength as strength_stage
+    from asymgear.pipelines.stages import strength as strength_stage
 
     chosen = list(shown("Tooth strength", cases).values())
     angles = [drive_angle_deg(c) for c in chosen]
@@ -734,7 +734,7 @@ PAPER_SECTIONS: tuple[tuple[Callable[[Cases, Any], str], tuple[str, ...]], ...] 
 def paper_report(cases: Sequence[Any], runs: Sequence[Any], ctx: Any) -> str:
     """The paper case-study report (HTML) for the cases that ran through.
 
-    cases : loaded cases; runs : their :class:`pipelines.orchestrate.CaseRun`; ctx : StageContext.
+    cases : loaded cases; runs : their :class:`asymgear.pipelines.orchestrate.CaseRun`; ctx : StageContext.
     A section whose stages were not run is listed as not built; a section that fails shows
     its error and the others are still built.
     """

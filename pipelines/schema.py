@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from pipelines.config import UNITS, Case, CaseError, Field, show, si_name
-from pipelines.sections import dynamics, fem, impact, ltca, optimize
+from asymgear.pipelines.config import UNITS, Case, CaseError, Field, show, si_name
+from asymgear.pipelines.sections import dynamics, fem, impact, ltca, optimize
 
 PAIR = {
     "pinion_teeth": Field(int, ge=5, le=1000, doc="number of pinion teeth z1"),

@@ -26,17 +26,29 @@ import re
 from functools import lru_cache
 from pathlib import Path
 
+#: The folder that holds the stage packages (the repository root; in an installed wheel, the
+#: ``asymgear`` package folder itself).
 ROOT = Path(__file__).resolve().parents[1]
+#: The packages of the ``asymgear`` namespace that live in their own top-level folder of the
+#: repository (``asymgear.ltca`` is ``ltca/``: pyproject's package-dir).
+MAPPED = frozenset({"geometry", "fem", "ltca", "dynamics", "pipelines"})
+#: The namespace package's own folder (``asymgear/`` in the repository, ROOT when installed).
+_TOP = ROOT / "asymgear" if (ROOT / "asymgear" / "__init__.py").is_file() else ROOT
 
 #: Modules a cache key does not follow: they read, validate and write, they compute nothing.
 PLUMBING: frozenset[str] = frozenset({
-    "pipelines.cache", "pipelines.config", "pipelines.schema", "pipelines.io", "pipelines.commands.common",
+    "asymgear.pipelines.cache", "asymgear.pipelines.config", "asymgear.pipelines.schema", "asymgear.pipelines.io",
+    "asymgear.pipelines.case", "asymgear.pipelines.context",
 })
 
 
 def module_file(name: str) -> Path | None:
-    """The file of the dotted module ``name`` in this repository, or None (third-party, stdlib)."""
-    base = ROOT.joinpath(*name.split("."))
+    """The file of the dotted module ``name`` of the ``asymgear`` namespace, or None
+    (third-party, stdlib): ``asymgear.ltca.plane`` is ``ltca/plane.py``."""
+    top, *rest = name.split(".")
+    if top != "asymgear":
+        return None
+    base = (ROOT if rest and rest[0] in MAPPED else _TOP).joinpath(*rest)
     for path in (base.with_suffix(".py"), base / "__init__.py"):
         if path.is_file():
             return path
@@ -52,7 +64,7 @@ _DOTTED = re.compile(r"""["']([A-Za-z_]\w*(?:\.[A-Za-z_]\w*)+)["']""")
 def _imports(path: Path, package: str) -> frozenset[str]:
     """Dotted names of the modules that ``path`` (a module of ``package``) imports, anywhere in
     it (function bodies too); a dotted string naming a module counts too (lazy
-    ``importlib.import_module("fem.compliance")``). Read with regular expressions, not
+    ``importlib.import_module("asymgear.fem.compliance")``). Read with regular expressions, not
     imported; a name that is no module of the repository is dropped later."""
     text = path.read_text(encoding="utf-8")
     names = {m.split(" as ")[0].strip() for line in _IMPORT.findall(text) for m in line.split(",")}
@@ -81,7 +93,8 @@ def source_files(module: str, skip: frozenset[str] = frozenset()) -> tuple[str, 
             continue
         seen[name] = path
         package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-        parents = [".".join(name.split(".")[:i]) for i in range(1, name.count(".") + 1)]
+        # the enclosing packages, less the bare namespace (its __init__ is the API's lazy face)
+        parents = [".".join(name.split(".")[:i]) for i in range(2, name.count(".") + 1)]
         todo.extend(parents + sorted(_imports(path, package)))
     return tuple(sorted({str(p.relative_to(ROOT)) for p in seen.values()}))
 

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from geometry.spec import GearSpec, PairSpec
-from pipelines.config import Case
+from asymgear.geometry.spec import GearSpec, PairSpec
+from asymgear.pipelines.config import Case
 
 
 def gear_spec(case: Case, name: str) -> GearSpec:

@@ -34,11 +34,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from geometry.errors import LIMITS
-from pipelines.commands.common import StageContext
-from pipelines.config import Case, CaseError, read_toml, toml_literal
-from pipelines.orchestrate import CaseRun, CaseSpec
-from pipelines.schema import SCHEMA
+from asymgear.geometry.errors import LIMITS
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines.config import Case, CaseError, read_toml, toml_literal
+from asymgear.pipelines.orchestrate import CaseRun, CaseSpec
+from asymgear.pipelines.schema import SCHEMA
 
 DEFAULT_AXIS = "rack.pressure_angle_drive_deg"
 #: Most values of one grid axis, and most variants of a study (each is a pipeline run).
@@ -197,9 +197,9 @@ class Collector:
 
 def limit_of(run: CaseRun) -> str | None:
     """The geometric limit a failed variant hit, as reports show it ('tip thickness',
-    'contact ratio', ...; :data:`geometry.errors.LIMITS`), or None.
+    'contact ratio', ...; :data:`asymgear.geometry.errors.LIMITS`), or None.
 
-    Only a :class:`~geometry.errors.GeometricLimitError` is a limit: bad input, a
+    Only a :class:`~asymgear.geometry.errors.GeometricLimitError` is a limit: bad input, a
     non-converged iteration or a crash is not.
     """
     return None if run.ok or run.limit is None else LIMITS[run.limit]
@@ -342,7 +342,7 @@ def dynamics_metrics(case: Case, res: Any) -> dict[str, float]:
 
 def strength_metrics(case: Case, s: Any) -> dict[str, float]:
     """Root stress (Pa): largest tension of either body and each body's, largest compression;
-    contact stress (Pa): line and edge maxima, of a :class:`ltca.strength.Strength`."""
+    contact stress (Pa): line and edge maxima, of a :class:`asymgear.ltca.strength.Strength`."""
     tension = {body: float(t.extreme) for body, (t, _) in s.root.items()}
     return {
         "root_stress_max": max(tension.values()),

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipelines import cache
-from pipelines.cache import CacheError, fetch, make_key
-from pipelines.cli import main
+from asymgear.pipelines import cache
+from asymgear.pipelines.cache import CacheError, fetch, make_key
+from asymgear.pipelines.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 INPUTS = {"pair": {"teeth": 26, "module": 0.002, "hand": "right"}, "mesh": [0.5, 0.25], "order": 2}
@@ -105,7 +105,7 @@ _KILLED_WRITER = textwrap.dedent(
     """
     import os, signal, sys
     import numpy as np
-    from pipelines import cache
+    from asymgear.pipelines import cache
     original = cache._insert
     def insert_then_die(conn, row, replace):
         original(conn, row, replace)
@@ -147,7 +147,7 @@ _WRITER = textwrap.dedent(
     import sys, time
     from pathlib import Path
     import numpy as np
-    from pipelines import cache
+    from asymgear.pipelines import cache
     db, me = sys.argv[1], sys.argv[2]
     Path(db + "." + me).touch()
     while not all(Path(db + "." + n).exists() for n in "ab"):
@@ -351,16 +351,16 @@ def test_stored_entry_is_bound_like_a_fetched_one(tmp_path: Path) -> None:
     another code or none misses it, and an invalid record is refused before it is stored."""
     db = tmp_path / "c.sqlite"
     spec = {"matrix": "f r c", "gear": "U", "n": "i"}
-    cache.store(db, "fem.compliance", INPUTS, _arrays(2.0), code="ltca.fourier", validate=lambda a: cache.check_record(a, spec))
+    cache.store(db, "fem.compliance", INPUTS, _arrays(2.0), code="asymgear.ltca.fourier", validate=lambda a: cache.check_record(a, spec))
     counter = Counter()
-    arrays, source = fetch(db, "fem.compliance", INPUTS, counter, code="ltca.fourier",
+    arrays, source = fetch(db, "fem.compliance", INPUTS, counter, code="asymgear.ltca.fourier",
                            validate=lambda a: cache.check_record(a, spec))
     assert source == "cache" and counter.calls == 0
     _same(arrays, _arrays(2.0))
     (entry,) = cache.entries(db)
-    assert entry.inputs["code"]["module"] == "ltca.fourier"
+    assert entry.inputs["code"]["module"] == "asymgear.ltca.fourier"
     assert fetch(db, "fem.compliance", INPUTS, counter)[1] == "computed"
-    assert fetch(db, "fem.compliance", INPUTS, counter, code="ltca.plane")[1] == "computed"
+    assert fetch(db, "fem.compliance", INPUTS, counter, code="asymgear.ltca.plane")[1] == "computed"
     with pytest.raises(ValueError, match="NaN"):
         cache.store(db, "other", INPUTS, {**_arrays(), "matrix": np.full((3, 4), np.nan)},
                     validate=lambda a: cache.check_record(a, spec))

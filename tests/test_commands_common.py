@@ -9,20 +9,21 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipelines.commands import common
+from asymgear.pipelines.commands import common
+from asymgear.pipelines.io import to_jsonable, unchanged
 
 
 def test_unchanged_needs_same_summary_and_files(tmp_path: Path) -> None:
     summary = {"mean_N_per_m": np.float64(4.8e8), "K": np.array([1.0, 2.0]), "source": "computed"}
     js, fig = tmp_path / "s.json", tmp_path / "f.png"
-    assert not common.unchanged(js, summary, fig)  # nothing written yet
-    js.write_text(json.dumps(common.to_jsonable(summary)))
-    assert not common.unchanged(js, summary, fig)  # figure missing
+    assert not unchanged(js, summary, fig)  # nothing written yet
+    js.write_text(json.dumps(to_jsonable(summary)))
+    assert not unchanged(js, summary, fig)  # figure missing
     fig.write_bytes(b"png")
-    assert common.unchanged(js, {**summary, "source": "cache"}, fig)  # where it came from does not matter
-    assert not common.unchanged(js, {**summary, "K": np.array([1.0, 2.0000001])}, fig)
+    assert unchanged(js, {**summary, "source": "cache"}, fig)  # where it came from does not matter
+    assert not unchanged(js, {**summary, "K": np.array([1.0, 2.0000001])}, fig)
     js.write_text("{not json")
-    assert not common.unchanged(js, summary, fig)
+    assert not unchanged(js, summary, fig)
 
 
 def test_report_prints_json_or_text(capsys: pytest.CaptureFixture[str]) -> None:

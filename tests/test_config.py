@@ -7,9 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from pipelines.cli import main
-from pipelines.commands.pipeline import PAPER_CASES
-from pipelines.config import CaseError, load_case
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.paper import PAPER_CASES
+from asymgear.pipelines.config import CaseError
+from asymgear.pipelines.case import load_case
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 PAPER = [CASES.parent / c for c in PAPER_CASES]

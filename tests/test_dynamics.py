@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from dynamics import analysis, integrate
-from dynamics.discretize import ROWS, Numerics, discretize, period_grid, pulse_train
-from dynamics.impact import HalfSineImpact, HalfSinePulse
-from dynamics.model import modes, reduce, stiffness_matrix
-from dynamics.simulate import reference, simulate, sweep
-from dynamics.synthetic import SPEED, fit, pair
-from geometry.errors import InputError
+from asymgear.dynamics import analysis, integrate
+from asymgear.dynamics.discretize import ROWS, Numerics, discretize, period_grid, pulse_train
+from asymgear.dynamics.impact import HalfSineImpact, HalfSinePulse
+from asymgear.dynamics.model import modes, reduce, stiffness_matrix
+from asymgear.dynamics.simulate import reference, simulate, sweep
+from asymgear.dynamics.synthetic import SPEED, fit, pair
+from asymgear.geometry.errors import InputError
 
 
 def test_constant_stiffness_steady_force_is_static_normal_load() -> None:

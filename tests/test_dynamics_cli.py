@@ -16,13 +16,13 @@ import pytest
 
 from test_dynamics_stability import OVERFLOW
 
-from dynamics.synthetic import pair
-from ltca.fourier import PeriodicFit
-from ltca.result import StiffnessFit
-from pipelines.cli import main
-from pipelines.commands import impact as impact_stage
-from pipelines.commands import stiffness as stiffness_stage
-from pipelines.commands import sweep as sweep_stage
+from asymgear.dynamics.synthetic import pair
+from asymgear.ltca.fourier import PeriodicFit
+from asymgear.ltca.result import StiffnessFit
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.stages import impact as impact_stage
+from asymgear.pipelines.stages import stiffness as stiffness_stage
+from asymgear.pipelines.stages import sweep as sweep_stage
 
 CASE = str(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
 ISSUE_KEYS = {

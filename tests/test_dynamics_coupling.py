@@ -8,14 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from dynamics import analysis
-from dynamics.discretize import Numerics
-from dynamics.impact import BoundedImpact
-from dynamics.model import reduce, static_state
-from dynamics.simulate import simulate
-from dynamics.stability import floquet_max
-from dynamics.synthetic import SPEED, fit, pair
-from ltca import impact as im
+from asymgear.dynamics import analysis
+from asymgear.dynamics.discretize import Numerics
+from asymgear.dynamics.impact import BoundedImpact
+from asymgear.dynamics.model import reduce, static_state
+from asymgear.dynamics.simulate import simulate
+from asymgear.dynamics.stability import floquet_max
+from asymgear.dynamics.synthetic import SPEED, fit, pair
+from asymgear.ltca import impact as im
 from test_impact import A, BETA_B, PB, RA2, RB1, RB2
 
 

@@ -16,12 +16,12 @@ import math
 import numpy as np
 import pytest
 
-from dynamics.discretize import Numerics
-from dynamics.impact import HalfSineImpact
-from dynamics.model import BackMesh, TorqueHistory, fourier, reduce, static_state, stiffness_matrix
-from dynamics.simulate import simulate
-from dynamics.synthetic import SPEED, STIFFNESS, fit, pair
-from geometry.errors import InputError
+from asymgear.dynamics.discretize import Numerics
+from asymgear.dynamics.impact import HalfSineImpact
+from asymgear.dynamics.model import BackMesh, TorqueHistory, fourier, reduce, static_state, stiffness_matrix
+from asymgear.dynamics.simulate import simulate
+from asymgear.dynamics.synthetic import SPEED, STIFFNESS, fit, pair
+from asymgear.geometry.errors import InputError
 
 
 def _mirror_back(p) -> BackMesh:

@@ -9,14 +9,14 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from dynamics import analysis
-from dynamics.discretize import Numerics, discretize, mesh_frequency
-from dynamics.impact import HalfSineImpact
-from dynamics.model import modes, reduce, state_matrix
-from dynamics.simulate import simulate, sweep
-from dynamics.stability import floquet_max
-from dynamics.synthetic import SPEED, fit, pair
-from geometry.errors import InputError
+from asymgear.dynamics import analysis
+from asymgear.dynamics.discretize import Numerics, discretize, mesh_frequency
+from asymgear.dynamics.impact import HalfSineImpact
+from asymgear.dynamics.model import modes, reduce, state_matrix
+from asymgear.dynamics.simulate import simulate, sweep
+from asymgear.dynamics.stability import floquet_max
+from asymgear.dynamics.synthetic import SPEED, fit, pair
+from asymgear.geometry.errors import InputError
 
 RPM = math.pi / 30
 #: A +-36 % stiffness variation, light damping: the first parametric tongue near 54000 rpm.

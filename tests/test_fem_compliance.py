@@ -10,14 +10,14 @@ import meshio
 import numpy as np
 import pytest
 
-import fem.compliance as fc
-from fem.compliance import Compliance, FemSettings, compliance, ring_mesh
-from fem.solvers import pardiso_available
-from geometry import build_pair
-from geometry.errors import InputError
-from pipelines.cli import main
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+import asymgear.fem.compliance as fc
+from asymgear.fem.compliance import Compliance, FemSettings, compliance, ring_mesh
+from asymgear.fem.solvers import pardiso_available
+from asymgear.geometry import build_pair
+from asymgear.geometry.errors import InputError
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml"
 E, NU = 206e9, 0.3
@@ -213,8 +213,8 @@ def test_flank_quadrature_on_thin_elements() -> None:
     integrates the flank area and keeps the shape functions a partition of unity."""
     from skfem import FacetBasis
 
-    from fem.elasticity import vector_basis
-    from fem.loads import surface_quadrature
+    from asymgear.fem.elasticity import vector_basis
+    from asymgear.fem.loads import surface_quadrature
 
     gear = build_pair(pair_spec(load_case(CASE.parent / "paper_symmetric_20.toml"))).pinion
     body, _ = ring_mesh(gear, FemSettings())
@@ -243,7 +243,7 @@ def test_flank_quadrature_on_thin_elements() -> None:
 
 def test_torque_never_triggers_a_new_fe() -> None:
     """The FE cache key holds what shapes the bodies, not the load: one FE serves every torque."""
-    from pipelines.commands.fem import cache_inputs
+    from asymgear.pipelines.stages.fem import cache_inputs
 
     base = cache_inputs(load_case(CASE))
     assert cache_inputs(load_case(CASE, ["operating.pinion_torque_Nm=200.0"])) == base

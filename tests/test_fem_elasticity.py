@@ -10,13 +10,13 @@ import pytest
 from skfem import MeshHex, asm
 from skfem.models.elasticity import linear_elasticity
 
-from fem.elasticity import lame, stiffness, vector_basis
-from fem.halfspace import patch_compliance, rectangle_integral
-from fem.loads import surface_quadrature
-from fem.mesh import Outline, mesh_solid
-from fem.solvers import pardiso_available
-from fem.static import solve_fixed
-from geometry.errors import InputError
+from asymgear.fem.elasticity import lame, stiffness, vector_basis
+from asymgear.fem.halfspace import patch_compliance, rectangle_integral
+from asymgear.fem.loads import surface_quadrature
+from asymgear.fem.mesh import Outline, mesh_solid
+from asymgear.fem.solvers import pardiso_available
+from asymgear.fem.static import solve_fixed
+from asymgear.geometry.errors import InputError
 
 E, NU = 200e9, 0.3
 W, H, L = 0.01, 0.01, 0.1  # cantilever cross-section (x, y) and length (z), m

@@ -21,14 +21,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fem.compliance import Compliance, FemSettings, compliance
-from fem.record import mirror_grid
-from geometry import build_pair
-from ltca.plane import contact_points, plane_of_action
-from pipelines import cache
-from pipelines.cli import main
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.fem.compliance import Compliance, FemSettings, compliance
+from asymgear.fem.record import mirror_grid
+from asymgear.geometry import build_pair
+from asymgear.ltca.plane import contact_points, plane_of_action
+from asymgear.pipelines import cache
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 SMALL = FemSettings(refinement=0.5, profile_points=4, axial_points=4, max_offset=1, teeth_each_side=2)

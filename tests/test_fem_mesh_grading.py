@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fem.compliance import FemSettings, ring_mesh
-from fem.mesh import Outline, quad_section
-from geometry import build_pair
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.fem.compliance import FemSettings, ring_mesh
+from asymgear.fem.mesh import Outline, quad_section
+from asymgear.geometry import build_pair
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 BASE = Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml"
 

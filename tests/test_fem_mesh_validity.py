@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fem.compliance import FemSettings, check_folds, ring_mesh
-from fem.mesh import smooth_poor_quads
-from fem.quality import quad_corner_quality, scaled_jacobians
-from geometry import build_pair
-from geometry.errors import InputError
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.fem.compliance import FemSettings, check_folds, ring_mesh
+from asymgear.fem.mesh import smooth_poor_quads
+from asymgear.fem.quality import quad_corner_quality, scaled_jacobians
+from asymgear.geometry import build_pair
+from asymgear.geometry.errors import InputError
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 CASES = sorted((Path(__file__).resolve().parents[1] / "cases").glob("paper_*.toml"))
 BASE = Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml"

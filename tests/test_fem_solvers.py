@@ -9,14 +9,14 @@ import numpy as np
 import pytest
 from skfem import MeshHex
 
-import fem.pardiso as pardiso
-from fem.compliance import FemSettings
-from fem.elasticity import stiffness, vector_basis
-from fem.solvers import pardiso_available
-from fem.static import FixedFactor, condense
-from fem.halfspace import shape_pair_compliance
-from fem.threads import fe_threads, numba_threads
-from geometry.errors import InputError
+import asymgear.fem.pardiso as pardiso
+from asymgear.fem.compliance import FemSettings
+from asymgear.fem.elasticity import stiffness, vector_basis
+from asymgear.fem.solvers import pardiso_available
+from asymgear.fem.static import FixedFactor, condense
+from asymgear.fem.halfspace import shape_pair_compliance
+from asymgear.fem.threads import fe_threads, numba_threads
+from asymgear.geometry.errors import InputError
 
 E, NU = 200e9, 0.3
 

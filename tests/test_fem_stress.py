@@ -12,18 +12,18 @@ import pytest
 import scipy.sparse as sp
 from skfem import MeshHex
 
-import fem.compliance as fc
-from fem.compliance import FemSettings, compliance, support_dofs
-from fem.elasticity import stiffness, vector_basis
-from fem.loads import surface_quadrature
-from fem.mesh import Outline, mesh_solid
-from fem.static import solve_fixed
-from fem.stress import StressInfluence, fillet_points, fillet_stress, principal, recovery_operator, surface_nodes, tangent_frames
-from geometry import build_pair
-from geometry.errors import InputError
-from ltca.rootstress import observed_stress
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+import asymgear.fem.compliance as fc
+from asymgear.fem.compliance import FemSettings, compliance, support_dofs
+from asymgear.fem.elasticity import stiffness, vector_basis
+from asymgear.fem.loads import surface_quadrature
+from asymgear.fem.mesh import Outline, mesh_solid
+from asymgear.fem.static import solve_fixed
+from asymgear.fem.stress import StressInfluence, fillet_points, fillet_stress, principal, recovery_operator, surface_nodes, tangent_frames
+from asymgear.geometry import build_pair
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.rootstress import observed_stress
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 E, NU = 200e9, 0.3
 CASE = Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml"

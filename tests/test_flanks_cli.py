@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipelines import cli
-from pipelines.commands import ltca as ltca_stage
+from asymgear.pipelines import cli
+from asymgear.pipelines.stages import ltca as ltca_stage
 from test_ltca_cli import synthetic_compliances
 from test_mesh_phase import gear_route_phase, spec_of
 
@@ -202,8 +202,8 @@ def test_exchanged_view_phase_runs_backwards_from_the_contact_ratio(tmp_path: Pa
     (ltca.flanks.braking_phase's premise): same approach to 1e-9 at three phases, and not at tau.
     On the zone of action (extended contact off); with the tip edges on the two differ by 8e-4
     (the edge pairs each view enumerates, -1 .. K from its own entering pair, are not the same)."""
-    from pipelines.commands.common import StageContext
-    from pipelines.config import load_case, with_values
+    from asymgear.pipelines.commands.common import StageContext
+    from asymgear.pipelines.case import load_case, with_values
 
     monkeypatch.setattr(ltca_stage, "compliances", synthetic_compliances)
     ctx = StageContext(tmp_path / "runs", tmp_path / "c.sqlite")

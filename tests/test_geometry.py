@@ -10,14 +10,14 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq, minimize_scalar
 
-from geometry import LABELS, build_pair
-from geometry.gear import SIDES
-from geometry.involute import rotate
-from geometry.pair import mesh_rotations, place
-from geometry.solid import sector_chain, solid_mesh
-from geometry.spec import PairSpec
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.geometry import LABELS, build_pair
+from asymgear.geometry.gear import SIDES
+from asymgear.geometry.involute import rotate
+from asymgear.geometry.pair import mesh_rotations, place
+from asymgear.geometry.solid import sector_chain, solid_mesh
+from asymgear.geometry.spec import PairSpec
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 REL = 1e-9
@@ -61,7 +61,7 @@ def test_involute_normal_tangent_to_base_circle(asym, which, side) -> None:
 @pytest.mark.parametrize("side", SIDES)
 def test_rack_flank_envelope_is_the_involute(asym, side) -> None:
     """The straight rack flank, rolled on the pitch circle (Willis), generates flank()."""
-    from geometry.rack import envelope
+    from asymgear.geometry.rack import envelope
 
     g = asym.pinion
     s = g.spec
@@ -336,7 +336,7 @@ def test_step_sector_volume(asym, tmp_path) -> None:
     """STEP of a 3-tooth sector (gmsh OCC loft), read back, has the volume of the triangulated sector."""
     import gmsh
 
-    from geometry.cad import step_bytes
+    from asymgear.geometry.cad import step_bytes
 
     g = asym.pinion
     data = step_bytes(g, 16, 8, offsets=(-1, 0, 1))
@@ -354,7 +354,7 @@ def test_step_sector_volume(asym, tmp_path) -> None:
 
 
 def test_spec_checks_raise_input_error() -> None:
-    from geometry.errors import InputError
+    from asymgear.geometry.errors import InputError
 
     spec = pair_spec(load_case(CASES / "paper_asymmetric_25.toml"))
     bad = PairSpec(pinion=replace(spec.pinion, face_width=-1.0), gear=spec.gear, min_tip_thickness=spec.min_tip_thickness)

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from geometry.errors import GeometricLimitError, InputError
-from pipelines.cli import main
-from pipelines.commands import geometry as geometry_stage
-from pipelines.config import load_case
+from asymgear.geometry.errors import GeometricLimitError, InputError
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.stages import geometry as geometry_stage
+from asymgear.pipelines.case import load_case
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 CASE = str(CASES / "paper_asymmetric_25.toml")
@@ -112,9 +112,9 @@ def test_bad_design_one_line_exit_2(capsys, tmp_path, command, overrides, needle
 
 
 def test_run_stage_writes_into_the_stage_folder(tmp_path: Path) -> None:
-    from pipelines.commands import geometry as stage
-    from pipelines.commands.common import StageContext
-    from pipelines.config import load_case
+    from asymgear.pipelines.stages import geometry as stage
+    from asymgear.pipelines.commands.common import StageContext
+    from asymgear.pipelines.case import load_case
 
     case = load_case(CASE, ["pair.gear_teeth=27", "bodies.gear_hub_radius_mm=10"])
     ctx = StageContext(tmp_path / "runs", tmp_path / "cache.sqlite")

@@ -11,7 +11,7 @@ from decimal import Decimal, getcontext
 import numpy as np
 import pytest
 
-from fem.halfspace import rectangle_integral
+from asymgear.fem.halfspace import rectangle_integral
 
 
 def _asinh(x: Decimal) -> Decimal:
@@ -50,7 +50,7 @@ def test_compiled_shape_pairs_equal_the_array_form() -> None:
     patch_compliance summed over the same rectangles, on random shapes and pairs."""
     import math
 
-    from fem.halfspace import patch_compliance, shape_pair_compliance
+    from asymgear.fem.halfspace import patch_compliance, shape_pair_compliance
 
     rng = np.random.default_rng(3)
     ns, m = 5, 9

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from geometry.errors import InputError
-from ltca import impact as im
-from ltca.edge import TipEdge
+from asymgear.geometry.errors import InputError
+from asymgear.ltca import impact as im
+from asymgear.ltca.edge import TipEdge
 
 # The paper's 25/20 pair, transverse drive-side data from the standard formulas.
 MN, BETA, ALPHA_N = 2e-3, math.radians(21.5), math.radians(25.0)

@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ltca.plane import plane_of_action
-from ltca.synthetic import pair_compliances
-from pipelines.cli import main
-from pipelines.commands import geometry as geometry_stage
-from pipelines.commands import ltca as ltca_stage
+from asymgear.ltca.plane import plane_of_action
+from asymgear.ltca.synthetic import pair_compliances
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.stages import geometry as geometry_stage
+from asymgear.pipelines.stages import ltca as ltca_stage
 
 CASE = str(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
 KEYS = {"impact_velocity_m_per_s", "impact_force_N", "impact_duration_s", "kinetic_energy_J", "theta_deg",

@@ -10,14 +10,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import geometry
-from ltca import impact as im
-from ltca.analysis import LTCAModel, analyse
-from ltca.modifications import Modifications, Relief
-from ltca.plane import plane_of_action
-from ltca.synthetic import exponential_compliance
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear import geometry
+from asymgear.ltca import impact as im
+from asymgear.ltca.analysis import LTCAModel, analyse
+from asymgear.ltca.modifications import Modifications, Relief
+from asymgear.ltca.plane import plane_of_action
+from asymgear.ltca.synthetic import exponential_compliance
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 CASE = load_case(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
 PAIR = geometry.build_pair(pair_spec(CASE))
@@ -94,7 +94,7 @@ def test_entry_deviation_is_at_the_entering_corner() -> None:
 @pytest.mark.parametrize("sign", [1, -1])
 def test_entering_corner_is_where_the_first_contact_line_appears(sign: int) -> None:
     """ltca.plane's own contact lines just after tau = 0 start at the corner entry_deviation uses."""
-    from ltca.plane import contact_points
+    from asymgear.ltca.plane import contact_points
 
     plane = replace(PLANE, helix_sign=sign)
     pts = contact_points(plane, 1e-4, 400)

@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from ltca import impact as im
-from ltca.edge import TipEdge
-from ltca.pulse import Ramp, bounded_pulse
+from asymgear.ltca import impact as im
+from asymgear.ltca.edge import TipEdge
+from asymgear.ltca.pulse import Ramp, bounded_pulse
 from test_impact import A, BETA_B, INERTIA, PB, RA2, RB1, RB2
 
 M = 0.35  # kg, normal equivalent mass of the order of the paper's pair

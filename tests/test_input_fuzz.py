@@ -17,9 +17,10 @@ from typing import Any, Iterator
 
 import pytest
 
-from pipelines.cli import main
-from pipelines.config import CaseError, Field, load_case
-from pipelines.schema import SCHEMA
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.config import CaseError, Field
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.schema import SCHEMA
 from test_dynamics_cli import synthetic  # noqa: F401 - the fixture: stiffness and impact without FE
 
 CASE = str(Path(__file__).resolve().parents[1] / "cases" / "paper_asymmetric_25.toml")
@@ -184,8 +185,8 @@ def test_broken_pipe_ends_quietly(capsys: pytest.CaptureFixture[str], monkeypatc
 
 
 def test_no_nan_or_infinity_reaches_a_result(tmp_path: Path) -> None:
-    from geometry.errors import InputError
-    from pipelines.io import atomic_write_json
+    from asymgear.geometry.errors import InputError
+    from asymgear.pipelines.io import atomic_write_json
 
     for bad in (math.nan, math.inf):
         with pytest.raises(InputError, match="stats.rms is"):

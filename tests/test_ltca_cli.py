@@ -10,17 +10,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ltca.iso6336 import method_b
-from ltca.plane import plane_of_action
-from ltca.result import StiffnessFit
-from ltca.synthetic import pair_compliances
-from pipelines import cache, cli
-from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
-from pipelines.commands import ltca as ltca_stage
-from pipelines.commands import stiffness as stiffness_stage
-from pipelines.config import load_case
-from pipelines.io import npz_bytes, read_npz
+from asymgear.ltca.iso6336 import method_b
+from asymgear.ltca.plane import plane_of_action
+from asymgear.ltca.result import StiffnessFit
+from asymgear.ltca.synthetic import pair_compliances
+from asymgear.pipelines import cache, cli
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines.stages import geometry as geometry_stage
+from asymgear.pipelines.stages import ltca as ltca_stage
+from asymgear.pipelines.stages import stiffness as stiffness_stage
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.io import npz_bytes, read_npz
 
 CASE = "cases/paper_symmetric_20.toml"
 KEYS = {"mean_N_per_m", "peak_to_peak_N_per_m", "positions_rad", "K_m_N_per_m", "load_share", "fourier",
@@ -84,7 +84,7 @@ def test_ltca_and_stiffness_commands(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert (tmp_path / "runs" / "paper_symmetric_20" / "stiffness" / "mesh_stiffness.png").stat().st_size > 0
 
     case = load_case(CASE, ["ltca.axial_points=12", "ltca.dense_positions=64"])
-    ctx = common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    ctx = StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
     fit = stiffness_stage.result(case, ctx)
     assert isinstance(fit, StiffnessFit) and fit.tau_mesh_in == 0.0
     assert fit.stiffness.mean == pytest.approx(st["fourier"]["mean"])

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.optimize import nnls
 
-from fem.halfspace import patch_compliance
-from ltca import hertz, nearfield
-from ltca.solver import RTOL, solve_contact
+from asymgear.fem.halfspace import patch_compliance
+from asymgear.ltca import hertz, nearfield
+from asymgear.ltca.solver import RTOL, solve_contact
 
 E, NU = 206e9, 0.3
 

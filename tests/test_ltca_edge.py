@@ -18,15 +18,15 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-import geometry
-from ltca import impact as im
-from ltca.analysis import LTCAModel, analyse, edge_touch
-from ltca.edge import TipEdge, quadratic_gap_coefficient, tip_edges
-from ltca.modifications import Modifications, Relief
-from ltca.plane import ENTERING_EDGE, LEAVING_EDGE, plane_of_action
-from ltca.synthetic import exponential_compliance
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear import geometry
+from asymgear.ltca import impact as im
+from asymgear.ltca.analysis import LTCAModel, analyse, edge_touch
+from asymgear.ltca.edge import TipEdge, quadratic_gap_coefficient, tip_edges
+from asymgear.ltca.modifications import Modifications, Relief
+from asymgear.ltca.plane import ENTERING_EDGE, LEAVING_EDGE, plane_of_action
+from asymgear.ltca.synthetic import exponential_compliance
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = load_case(ROOT / "cases" / "paper_asymmetric_25.toml")
@@ -214,7 +214,7 @@ def test_tip_relief_beyond_the_deflection_removes_edge_contact_and_impact() -> N
 
 
 def test_zero_edge_radius_is_refused_with_edge_contact() -> None:
-    from geometry.errors import InputError
+    from asymgear.geometry.errors import InputError
 
     with pytest.raises(InputError, match="ltca.tip_edge_radius_mm"):
         replace(_model(), edge_radius=0.0)
@@ -223,7 +223,7 @@ def test_zero_edge_radius_is_refused_with_edge_contact() -> None:
 def test_tip_stencil_extrapolates_linearly_beyond_the_grid() -> None:
     """A tip edge half a tile beyond the last grid point: the stencil reproduces any linear
     function of the roll there (clamped points do not)."""
-    from ltca.compliance import linear_stencil
+    from asymgear.ltca.compliance import linear_stencil
 
     grid = np.array([0.1, 0.3, 0.5, 0.7])
     x = np.array([0.8, 0.05, 0.6])

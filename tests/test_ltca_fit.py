@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from geometry.errors import InputError
-from ltca.fourier import PeriodicFit, fit_periodic, supported_harmonics
-from ltca.iso6336 import method_b
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.fourier import PeriodicFit, fit_periodic, supported_harmonics
+from asymgear.ltca.iso6336 import method_b
 
 
 def test_fit_recovers_a_trigonometric_polynomial_it_can_resolve() -> None:
@@ -74,7 +74,7 @@ def test_iso_helical_and_pressure_angle_trends() -> None:
 def test_fit_error_against_samples() -> None:
     """Near zero for samples the fit resolves (the spline-Fourier fit is 4th order, 1e-5 here);
     a uniform offset d of the samples shows as d / mean in every measure."""
-    from ltca.fourier import fit_error
+    from asymgear.ltca.fourier import fit_error
 
     tau = np.arange(16) / 16
     values = 5e8 + 2e7 * np.cos(2 * np.pi * tau) + 1e7 * np.sin(4 * np.pi * tau)
@@ -90,8 +90,8 @@ def test_fit_error_against_samples() -> None:
 def test_normal_force_and_transverse_stiffness_closed_forms() -> None:
     """F_n = T / (r_b cos beta_b); the transverse stiffness of a normal K is K cos^2(beta_b):
     transverse force F_n cos(beta_b) over transverse approach delta_n / cos(beta_b)."""
-    from ltca.iso6336 import line_load, transverse
-    from ltca.plane import normal_force
+    from asymgear.ltca.iso6336 import line_load, transverse
+    from asymgear.ltca.plane import normal_force
 
     beta_b = math.radians(17.0)
     f_n = normal_force(100.0, 0.03, beta_b)

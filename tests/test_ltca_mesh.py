@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from ltca.analysis import LTCAModel, analyse
-from ltca.nearfield import RTOL
-from ltca.compliance import body_matrix
-from ltca.modifications import Modifications, Relief, gaps
-from ltca.plane import ContactPoints, PlaneOfAction, contact_points
-from ltca.result import LTCAResult
-from ltca.synthetic import exponential_compliance
+from asymgear.ltca.analysis import LTCAModel, analyse
+from asymgear.ltca.nearfield import RTOL
+from asymgear.ltca.compliance import body_matrix
+from asymgear.ltca.modifications import Modifications, Relief, gaps
+from asymgear.ltca.plane import ContactPoints, PlaneOfAction, contact_points
+from asymgear.ltca.result import LTCAResult
+from asymgear.ltca.synthetic import exponential_compliance
 
 E, NU = 206e9, 0.3
 K_LINE = 2.8e10  # N/m per m of line, one tooth body (ISO-like 14 N/(mm um) per pair)

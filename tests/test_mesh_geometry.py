@@ -17,16 +17,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from geometry import build_pair
-from geometry.involute import rotate
-from ltca.compliance import TOOTH_DIRECTION
-from ltca.plane import contact_points, plane_of_action
-from dynamics.model import reduce
-from geometry.pair import mesh_rotations
-from pipelines.commands.common import StageContext
-from pipelines.commands.dynamics import gear_pair
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.geometry import build_pair
+from asymgear.geometry.involute import rotate
+from asymgear.ltca.compliance import TOOTH_DIRECTION
+from asymgear.ltca.plane import contact_points, plane_of_action
+from asymgear.dynamics.model import reduce
+from asymgear.geometry.pair import mesh_rotations
+from asymgear.pipelines.commands.common import StageContext
+from asymgear.pipelines.stages.dynamics import gear_pair
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 from test_dynamics_cli import synthetic  # noqa: F401 - the fixture: stiffness and impact without FE
 
 CASES = Path(__file__).resolve().parents[1] / "cases"

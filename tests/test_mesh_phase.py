@@ -23,13 +23,13 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from geometry import PairGeometry, build_pair
-from geometry.pair import mesh_rotations, place
-from geometry.spec import PairSpec
-from ltca.flanks import back_phase
-from ltca.plane import plane_of_action, reference_angle
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.geometry import PairGeometry, build_pair
+from asymgear.geometry.pair import mesh_rotations, place
+from asymgear.geometry.spec import PairSpec
+from asymgear.ltca.flanks import back_phase
+from asymgear.ltca.plane import plane_of_action, reference_angle
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
 

@@ -11,21 +11,21 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-import geometry
-from ltca import microgeometry
-from ltca.analysis import LTCAModel, analyse
-from ltca.modifications import Modifications, Relief
-from ltca.plane import plane_of_action
-from ltca.synthetic import exponential_compliance
-from pipelines import optimize as opt
-from pipelines.cli import main
-from pipelines.commands import common
-from pipelines.commands import geometry as geometry_stage
-from pipelines.commands import ltca as ltca_stage
-from pipelines.config import load_case
-from pipelines.schema import SCHEMA
-from pipelines.sections.optimize import CONSTRAINTS, OBJECTIVES
-from pipelines.specs import pair_spec
+from asymgear import geometry
+from asymgear.ltca import microgeometry
+from asymgear.ltca.analysis import LTCAModel, analyse
+from asymgear.ltca.modifications import Modifications, Relief
+from asymgear.ltca.plane import plane_of_action
+from asymgear.ltca.synthetic import exponential_compliance
+from asymgear.pipelines import optimize as opt
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines.stages import geometry as geometry_stage
+from asymgear.pipelines.stages import ltca as ltca_stage
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.schema import SCHEMA
+from asymgear.pipelines.sections.optimize import CONSTRAINTS, OBJECTIVES
+from asymgear.pipelines.specs import pair_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE_25 = ROOT / "cases" / "paper_asymmetric_25.toml"
@@ -120,7 +120,7 @@ def test_with_values_sets_the_keys() -> None:
 
 def _synthetic(case, ctx, flank="drive"):
     """The FE stand-in of ``case``'s ``flank``: a symmetric tooth's coast flank is its drive
-    flank seen in the mirror (:mod:`ltca.flanks`)."""
+    flank seen in the mirror (:mod:`asymgear.ltca.flanks`)."""
     drive = _bodies(plane_of_action(geometry_stage.result(case, ctx)), 2.0, 0.2, 31)
     return drive if flank == "drive" else tuple(c.mirrored() for c in drive)
 
@@ -164,7 +164,7 @@ IMPACT_MODELS = SCHEMA["impact"]["model"].choices if "model" in SCHEMA["impact"]
 def test_relief_beyond_the_deflection_removes_the_impact(synthetic_fe, tmp_path: Path, model: str | None) -> None:
     """Gear tip relief twice the mesh deflection: F_s = 0; none: F_s > 0 (through the impact stage, each model)."""
     case = load_case(_case_file(tmp_path), ["ltca.axial_points=12", *([f"impact.model={json.dumps(model)}"] if model else [])])
-    ev = opt.Evaluator(case, common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
+    ev = opt.Evaluator(case, StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
     none = opt.Design((0.0, 0.0), "linear")
     d = microgeometry.mesh_deflection(ev.ltca(ev.modifications(none))[1])
     assert opt.MEASURES["impact_force"](ev, ev.modifications(none)) > 0.0
@@ -174,7 +174,7 @@ def test_relief_beyond_the_deflection_removes_the_impact(synthetic_fe, tmp_path:
 def test_a_design_is_run_once_per_torque(synthetic_fe, tmp_path: Path) -> None:
     """The evaluator's memo: the same flank deviations and torque are one LTCA, the same numbers as a fresh one."""
     case = load_case(_case_file(tmp_path), ["ltca.axial_points=12"])
-    ev = opt.Evaluator(case, common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
+    ev = opt.Evaluator(case, StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
     mods = ev.modifications(opt.Design((1e-5, 0.0), "linear"))
     first = ev.ltca(mods)[1]
     assert ev.ltca(mods)[1] is first and ev.ltcas == 1
@@ -241,8 +241,8 @@ def test_a_case_without_optimize_has_nothing_to_optimize(tmp_path: Path, capsys:
 
 
 def test_optimize_is_a_resumable_stage(synthetic_fe, tmp_path: Path) -> None:
-    from pipelines import orchestrate
-    from pipelines.sources import source_files
+    from asymgear.pipelines import orchestrate
+    from asymgear.pipelines.sources import source_files
 
     spec = orchestrate.CaseSpec(str(_case_file(tmp_path)), ("ltca.axial_points=12",))
     first = orchestrate.run_case(spec, tmp_path / "runs", tmp_path / "c.sqlite", (orchestrate.OPTIMIZE,))
@@ -258,7 +258,7 @@ def test_the_shipped_optimized_case_is_a_plain_case() -> None:
     best = load_case(ROOT / "cases" / "paper_asymmetric_35_optimized.toml")
     base = load_case(ROOT / "cases" / "paper_asymmetric_35.toml")
     assert not best.optimize.enabled and base.optimize.enabled
-    from pipelines.orchestrate import FE_SECTIONS
+    from asymgear.pipelines.orchestrate import FE_SECTIONS
 
     assert best.fingerprint(*FE_SECTIONS) == base.fingerprint(*FE_SECTIONS)
     mods = ltca_stage.modifications(best)
@@ -269,14 +269,14 @@ def test_dynamic_load_is_the_dynamics_stage_on_the_design(synthetic_fe, tmp_path
     """For the case as given, the dynamic-load objective equals the dynamics stage's own model
     (its stiffness and impact records) swept over the same speed and periods; a relieved
     design gives another value, above the static normal load."""
-    from dynamics import analysis
-    from dynamics.model import reduce
-    from dynamics.simulate import sweep
-    from pipelines.commands import dynamics as dynamics_stage
+    from asymgear.dynamics import analysis
+    from asymgear.dynamics.model import reduce
+    from asymgear.dynamics.simulate import sweep
+    from asymgear.pipelines.stages import dynamics as dynamics_stage
 
     case = load_case(_case_file(tmp_path), ["ltca.axial_points=12"])
     spec = replace(case.optimize, dynamic_periods=40)
-    ctx = common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    ctx = StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
     ev = opt.Evaluator(case, ctx, spec)
     before = opt.MEASURES["dynamic_load"](ev, ev.modifications(ev.before()))
     system = reduce(dynamics_stage.gear_pair(case, ctx))
@@ -308,10 +308,10 @@ def test_optimize_keys_refuse_garbage_in_one_line(tmp_path: Path, capsys: pytest
 
 
 def test_a_design_the_stages_refuse_is_the_worst_not_a_crash(synthetic_fe, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    from geometry.errors import InputError
+    from asymgear.geometry.errors import InputError
 
     case = load_case(_case_file(tmp_path), ["ltca.axial_points=12"])
-    ev = opt.Evaluator(case, common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
+    ev = opt.Evaluator(case, StageContext(tmp_path / "runs", tmp_path / "c.sqlite"), case.optimize)
     ev.measure(ev.before())
 
     def refuse(ev, mods):
@@ -341,13 +341,13 @@ def test_root_stress_is_the_strength_stage_and_a_tip_relief_changes_it(tmp_path:
     """The root-stress objective of the case's own design equals the strength stage's larger
     drive-fillet maximum (its cached FE stress influence and LTCA); a pinion tip relief moves it;
     the [optimize] objective and constraint read in MPa."""
-    from pipelines.commands import strength as strength_stage
+    from asymgear.pipelines.stages import strength as strength_stage
 
     path = _case_file(tmp_path, extra="constraints = { root_stress_MPa = 900.0 }")
     path.write_text(path.read_text(encoding="utf-8").replace("te_pp = 1.0, impact_force = 1.0", "root_stress = 1.0"), encoding="utf-8")
     case = load_case(path, SMALL_FE)
     assert case.optimize.weights == {"root_stress": 1.0} and case.optimize.constraints == {"root_stress_MPa": pytest.approx(9e8)}
-    ctx = common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    ctx = StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
     ltca_stage.fetch(case, ctx)  # the FE (with its stress influence) and the LTCA, computed once
     s = strength_stage.result(case, ctx)
     stage = max(s.root[body][0].extreme for body in ("pinion", "gear"))

@@ -18,12 +18,13 @@ def _listed() -> list[str]:
 
 
 def test_every_package_of_the_repository_is_listed_and_nothing_else() -> None:
-    found = sorted(
+    folders = sorted(
         ".".join(p.parent.relative_to(ROOT).parts) for p in ROOT.rglob("__init__.py")
         if not p.relative_to(ROOT).parts[0].startswith((".", "tests", "benchmarks", "build"))
     )
+    found = sorted(f if f.split(".")[0] == "asymgear" else f"asymgear.{f}" for f in folders)
     assert sorted(_listed()) == found
-    assert sorted(n for n in _listed() if "." not in n) == sorted(asymgear.PACKAGES)
+    assert sorted({n.split(".")[0] for n in _listed()}) == sorted(asymgear.PACKAGES) == ["asymgear"]
 
 
 def test_no_other_installed_distribution_owns_our_top_level_names() -> None:

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from geometry.errors import InputError
-from pipelines import orchestrate
-from pipelines.io import atomic_write_json
+from asymgear.geometry.errors import InputError
+from asymgear.pipelines import orchestrate
+from asymgear.pipelines.io import atomic_write_json
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 SYM = str(CASES / "paper_symmetric_20.toml")
@@ -208,7 +208,7 @@ def _pitch_compliance(case, ctx, records):
 def test_a_torque_change_computes_no_fe(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """The real fem stage: the FE of one design serves every torque (and both flanks); a
     change of the FE inputs computes."""
-    from pipelines.commands import fem as fem_stage
+    from asymgear.pipelines.stages import fem as fem_stage
 
     computed: list[str] = []
     real = fem_stage.compute_body
@@ -277,7 +277,7 @@ def test_the_fe_mesher_runs_off_the_main_thread() -> None:
     signal handler there (``--dask local:N`` could not mesh any FE body)."""
     import threading
 
-    from fem.gmsh_session import gmsh_session
+    from asymgear.fem.gmsh_session import gmsh_session
 
     errors: list[BaseException] = []
 

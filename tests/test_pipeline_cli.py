@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from geometry.errors import ConvergenceError, GeometricLimitError, InputError
-from pipelines import orchestrate, study
-from pipelines.cli import main
-from pipelines.commands.pipeline import PAPER_CASES
+from asymgear.geometry.errors import ConvergenceError, GeometricLimitError, InputError
+from asymgear.pipelines import orchestrate, study
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.paper import PAPER_CASES
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = str(ROOT / "cases" / "paper_asymmetric_25.toml")
@@ -57,7 +57,7 @@ cases = ["{CASE}"]
 
 def test_study_reports_limit_and_keeps_other_variants(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "out"
-    argv = ["study", str(_grid_study(tmp_path)), "--until", "geometry", "--out", str(out), "--cache", str(tmp_path / "c")]
+    argv = ["study", str(_grid_study(tmp_path)), "--until", "geometry", "--runs", str(out), "--cache", str(tmp_path / "c")]
     assert main(argv) == 0
     text = capsys.readouterr().out
     assert "infeasible (rack tip thickness)" in text
@@ -96,7 +96,7 @@ def test_study_on_local_cluster_equals_serial(tmp_path: Path) -> None:
 
 def test_pipeline_writes_report_with_table_3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "paper"
-    code = main(["pipeline", "--cases", *(str(ROOT / c) for c in PAPER_CASES), "--out", str(out),
+    code = main(["pipeline", "--cases", *(str(ROOT / c) for c in PAPER_CASES), "--runs", str(out),
                  "--cache", str(tmp_path / "c"), "--until", "geometry", *SETS])
     summary = json.loads((out / "pipeline.json").read_text())
     failed = [c for c in summary["cases"] if not c["ok"]]
@@ -123,7 +123,7 @@ cases = ["{CASE}", "{tmp_path / 'missing.toml'}"]
 {chr(10).join(f'"{k}" = {v}' for k, v in (s.split("=") for s in SMALL))}
 """)
     out = tmp_path / "out"
-    assert main(["study", str(path), "--until", "geometry", "--out", str(out), "--cache", str(tmp_path / "c")]) == 0
+    assert main(["study", str(path), "--until", "geometry", "--runs", str(out), "--cache", str(tmp_path / "c")]) == 0
     capsys.readouterr()
     result = json.loads((out / "study.json").read_text())
     ok = {r["name"]: r["ok"] for r in result["rows"]}
@@ -144,7 +144,7 @@ cases = ["{CASE}", "{tmp_path / 'missing.toml'}"]
     ],
 )
 def test_each_error_type_is_one_line_exit_2(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], error, prefix) -> None:
-    from pipelines.commands import check
+    from asymgear.pipelines.commands import check
 
     def fail(*args, **kwargs):
         raise error

@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipelines import paper, report
-from pipelines.commands.common import StageContext
-from pipelines.config import load_case
-from pipelines.io import atomic_write_json, atomic_write_npz
-from pipelines.orchestrate import CaseRun, StageRun
+from asymgear.pipelines import paper, report
+from asymgear.pipelines.commands.common import StageContext
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.io import atomic_write_json, atomic_write_npz
+from asymgear.pipelines.orchestrate import CaseRun, StageRun
 from test_optimize import synthetic_fe  # noqa: F401 - the fixture: synthetic FE compliance under the real LTCA
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import io
 
-from pipelines.progress import CaseProgress
+from asymgear.pipelines.progress import CaseProgress
 
 
 def test_a_line_per_case_with_eta_when_not_a_terminal() -> None:
@@ -34,7 +34,7 @@ def test_cluster_runs_report_each_case_once() -> None:
 def test_a_log_gets_slow_stages_and_stage_notes(monkeypatch) -> None:
     """In a log, a stage of SLOW_STAGE_S or more has its own line, and a running stage's notes
     (the FE's per-body lines) appear as they come; a fast stage has none."""
-    import pipelines.progress as progress
+    import asymgear.pipelines.progress as progress
 
     clock = iter([0.0, 1.0, 20.0, 21.0])  # start, geometry done, fem done, ltca done
     monkeypatch.setattr(progress.time, "perf_counter", lambda: next(clock))

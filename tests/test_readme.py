@@ -5,8 +5,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from pipelines.cli import command_names
-from pipelines.commands.keys import markdown_table
+from asymgear.pipelines.cli import command_names
+from asymgear.pipelines.commands.keys import markdown_table
 
 README = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
 

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipelines import cache, orchestrate, sources
-from pipelines.commands import fem, impact, ltca, stiffness
-from pipelines.config import load_case
+from asymgear.pipelines import cache, orchestrate, sources
+from asymgear.pipelines.stages import fem, impact, ltca, stiffness
+from asymgear.pipelines.case import load_case
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
@@ -72,11 +72,11 @@ def test_stage_stamps_use_the_same_digest(monkeypatch: pytest.MonkeyPatch, path:
 
 
 def test_lazy_and_nested_imports_are_followed() -> None:
-    files = sources.source_files("pipelines.commands.ltca", sources.PLUMBING)
+    files = sources.source_files("asymgear.pipelines.stages.ltca", sources.PLUMBING)
     assert "geometry/pair.py" in files  # reached through geometry/__init__'s lazy import_module table
-    assert "pipelines/commands/fem.py" in files  # imported inside a function
+    assert "pipelines/stages/fem.py" in files  # imported inside a function
     assert not any(f.startswith(("dynamics/", "pipelines/cache", "pipelines/config")) for f in files)
-    assert "pipelines/config.py" in sources.source_files("pipelines.commands.ltca")  # stamps skip nothing
+    assert "pipelines/config.py" in sources.source_files("asymgear.pipelines.stages.ltca")  # stamps skip nothing
 
 
 def test_edited_source_recomputes_the_entry(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:

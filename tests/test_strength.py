@@ -12,14 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from geometry import LABELS, build_pair
-from ltca import hertz
-from ltca.contactstress import edge_points
-from ltca.iso6336_strength import nominal_stresses, root_factors
-from ltca.plane import plane_of_action
-from pipelines import cli
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+from asymgear.geometry import LABELS, build_pair
+from asymgear.ltca import hertz
+from asymgear.ltca.contactstress import edge_points
+from asymgear.ltca.iso6336_strength import nominal_stresses, root_factors
+from asymgear.ltca.plane import plane_of_action
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines import cli
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 SYM = ROOT / "cases" / "paper_symmetric_20.toml"
@@ -136,8 +137,8 @@ def test_cli_strength_of_the_coast_loaded_pair(small: tuple[Path, dict], capsys:
     """``--flank coast`` is the coast-loaded case (``--set operating.loaded_flank=coast``): the
     coast fillets in tension, the drive fillets in compression, from the FE record of the same
     run (no FE run) and the coast LTCA, whose contact stress it reports."""
-    from ltca.contactstress import contact_stress
-    from pipelines.commands import common, ltca as ltca_stage
+    from asymgear.ltca.contactstress import contact_stress
+    from asymgear.pipelines.commands import ltca as ltca_stage
 
     folder, drive = small
     capsys.readouterr()
@@ -153,7 +154,7 @@ def test_cli_strength_of_the_coast_loaded_pair(small: tuple[Path, dict], capsys:
         assert abs(out["fe_over_iso"][f"root_{body}"] - 1.0) < SCATTER, out["fe_over_iso"]
     assert set(out["iso6336"]["factors"]["pinion"]["theta_30deg_tangent_deg"]) == {"drive", "coast"}
     case = load_case(ASYM, [*SMALL, "operating.loaded_flank=coast"])
-    res = ltca_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    res = ltca_stage.result(case, StageContext(folder / "runs", folder / "c.sqlite"))
     cs = contact_stress(res)
     assert out["contact_stress_MPa"]["line_max"] == pytest.approx(cs.line_max * 1e-6, rel=1e-12)
     assert out["contact_stress_MPa"]["edge_max"] == pytest.approx(cs.edge_max * 1e-6, rel=1e-12)
@@ -162,23 +163,23 @@ def test_cli_strength_of_the_coast_loaded_pair(small: tuple[Path, dict], capsys:
     same = json.loads(capsys.readouterr().out)
     assert same["source"] == "cache" and same["root_stress_MPa"] == out["root_stress_MPa"]
     # a study variant loaded on its coast flanks measures (and limits) the coast fillets' tension
-    from pipelines.commands import strength as strength_stage
-    from pipelines.study import strength_metrics
+    from asymgear.pipelines.stages import strength as strength_stage
+    from asymgear.pipelines.study import strength_metrics
 
-    metrics = strength_metrics(case, strength_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite")))
+    metrics = strength_metrics(case, strength_stage.result(case, StageContext(folder / "runs", folder / "c.sqlite")))
     assert metrics["root_stress_max"] * 1e-6 == pytest.approx(max(out["root_stress_MPa"][b]["coast_fillet_max"] for b in ("pinion", "gear")), rel=1e-12)
 
 
 def test_edge_points_are_the_line_ends_and_the_tip_edges(small: tuple[Path, dict]) -> None:
     """Inside the zone the first and last point of each line are edge contact; every tip-edge
     point outside the zone (the extended contact) is edge contact too, never line pressure."""
-    from ltca.contactstress import contact_stress
-    from ltca.plane import ZONE
-    from pipelines.commands import common, ltca as ltca_stage
+    from asymgear.ltca.contactstress import contact_stress
+    from asymgear.ltca.plane import ZONE
+    from asymgear.pipelines.commands import ltca as ltca_stage
 
     folder, _ = small
     case = load_case(ASYM, [*SMALL, "operating.pinion_torque_Nm=400"])  # enough load for tip-edge contact
-    res = ltca_stage.result(case, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    res = ltca_stage.result(case, StageContext(folder / "runs", folder / "c.sqlite"))
     edge = edge_points(res)
     outside = (res.point_pair >= 0) & (res.point_side != ZONE)
     assert outside.any()
@@ -214,20 +215,18 @@ def test_spur_fe_root_stress_agrees_with_iso(tmp_path: Path, capsys: pytest.Capt
 
 
 def test_report_strength_section_lists_fe_and_iso(small: tuple[Path, dict]) -> None:
-    from pipelines import report
-    from pipelines.commands import common
+    from asymgear.pipelines import report
 
     folder, out = small
     case = load_case(ASYM, SMALL)
-    html = report.strength_section({25.0: case}, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    html = report.strength_section({25.0: case}, StageContext(folder / "runs", folder / "c.sqlite"))
     assert "Tooth strength" in html and "<img" in html
     assert f"{out['root_stress_MPa']['pinion']['drive_fillet_max']:.1f}" in html
     assert f"{out['iso6336']['sigma_F0_MPa']['gear']:.1f}" in html
 
 
 def test_report_both_flanks_section_lists_the_root_stress_of_each_loaded_flank(small: tuple[Path, dict], capsys: pytest.CaptureFixture) -> None:
-    from pipelines import report
-    from pipelines.commands import common
+    from asymgear.pipelines import report
 
     folder, drive = small
     argv = ["stiffness", str(ASYM), "--runs", str(folder / "runs"), "--cache", str(folder / "c.sqlite")]
@@ -237,7 +236,7 @@ def test_report_both_flanks_section_lists_the_root_stress_of_each_loaded_flank(s
     capsys.readouterr()
     assert cli.main(_argv(folder, ASYM, SMALL, "--json", "--flank", "coast")) == 0
     coast = json.loads(capsys.readouterr().out)
-    html = report.flanks({25.0: load_case(ASYM, SMALL)}, common.StageContext(folder / "runs", folder / "c.sqlite"))
+    html = report.flanks({25.0: load_case(ASYM, SMALL)}, StageContext(folder / "runs", folder / "c.sqlite"))
     assert "Both flanks" in html and "coast-loaded" in html
     for out, key in ((drive, "drive_fillet_max"), (coast, "coast_fillet_max")):
         cell = " / ".join(f"{out['root_stress_MPa'][b][key]:.1f}" for b in ("pinion", "gear"))

@@ -23,23 +23,24 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import fem.compliance as fc
-from fem.compliance import FemSettings, compliance, support_dofs
-from fem.elasticity import stiffness, vector_basis
-from fem.loads import surface_quadrature
-from fem.static import solve_fixed
-from fem.record import mirror_order
-from fem.stress import fillet_stress, principal
-from geometry import build_pair
-from ltca.analysis import LTCAModel, analyse
-from ltca.flanks import loaded_view
-from ltca.modifications import Modifications
-from ltca.plane import normal_force, plane_of_action
-from ltca.rootstress import observed_stress, pair_grid_loads
-from ltca.synthetic import pair_compliances
-from pipelines import cli
-from pipelines.config import load_case
-from pipelines.specs import pair_spec
+import asymgear.fem.compliance as fc
+from asymgear.fem.compliance import FemSettings, compliance, support_dofs
+from asymgear.fem.elasticity import stiffness, vector_basis
+from asymgear.fem.loads import surface_quadrature
+from asymgear.fem.static import solve_fixed
+from asymgear.fem.record import mirror_order
+from asymgear.fem.stress import fillet_stress, principal
+from asymgear.geometry import build_pair
+from asymgear.ltca.analysis import LTCAModel, analyse
+from asymgear.ltca.flanks import loaded_view
+from asymgear.ltca.modifications import Modifications
+from asymgear.ltca.plane import normal_force, plane_of_action
+from asymgear.ltca.rootstress import observed_stress, pair_grid_loads
+from asymgear.ltca.synthetic import pair_compliances
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines import cli
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.specs import pair_spec
 
 E, NU = 206e9, 0.3
 CASES = Path(__file__).resolve().parents[1] / "cases"
@@ -162,7 +163,7 @@ MIRROR_TOL = 0.06
 
 
 def test_symmetric_pair_coast_loaded_equals_drive_loaded(tmp_path: Path) -> None:
-    from pipelines.commands import common, strength as strength_stage
+    from asymgear.pipelines.commands import strength as strength_stage
 
     def strength_json(*extra: str) -> dict:
         argv = ["strength", str(SYM), "--runs", str(tmp_path / "runs"), "--cache", str(tmp_path / "c.sqlite"), "--json", *extra]
@@ -181,7 +182,7 @@ def test_symmetric_pair_coast_loaded_equals_drive_loaded(tmp_path: Path) -> None
         assert coast["iso6336"]["sigma_F0_MPa"][body] == pytest.approx(drive["iso6336"]["sigma_F0_MPa"][body], rel=1e-12)
     assert coast["contact_stress_MPa"]["line_max"] == pytest.approx(drive["contact_stress_MPa"]["line_max"], rel=1e-3)
     # the whole history over the mesh cycle, fillet by fillet, at the same ages
-    ctx = common.StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
+    ctx = StageContext(tmp_path / "runs", tmp_path / "c.sqlite")
     cases = {f: load_case(SYM, [*CLI_SMALL, f"operating.loaded_flank={f}"]) for f in ("drive", "coast")}
     s = {f: strength_stage.result(case, ctx) for f, case in cases.items()}
     for body in ("pinion", "gear"):

@@ -6,11 +6,11 @@ from pathlib import Path
 
 import pytest
 
-from geometry.errors import ConvergenceError, GeometricLimitError, InputError
-from pipelines import orchestrate, study
-from pipelines.cli import main
-from pipelines.config import CaseError
-from pipelines.orchestrate import CaseRun
+from asymgear.geometry.errors import ConvergenceError, GeometricLimitError, InputError
+from asymgear.pipelines import orchestrate, study
+from asymgear.pipelines.cli import main
+from asymgear.pipelines.config import CaseError
+from asymgear.pipelines.orchestrate import CaseRun
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = ROOT / "cases" / "paper_asymmetric_25.toml"
@@ -80,7 +80,7 @@ def test_bad_study_file_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFi
     path = _write(tmp_path, text)
     with pytest.raises(CaseError):
         study.load_study(path)
-    assert main(["study", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert main(["study", str(path), "--runs", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and needle in err
 
@@ -147,7 +147,7 @@ def test_root_stress_limit_binds_the_optimum(tmp_path: Path) -> None:
 
 def test_unchanged_result_leaves_the_study_files(tmp_path: Path) -> None:
     """The outputs are rewritten exactly when the result changed or a file is missing."""
-    from pipelines.commands.study import write_outputs
+    from asymgear.pipelines.stages.study import write_outputs
 
     spec = study.load_study(_write(tmp_path, '[study]\ncases = ["BASE"]\n[grid]\n"rack.pressure_angle_drive_deg" = [20.0, 25.0]\n'))
     rows = [{**_row(20, 2.0), "over": False, "crash": None, "seconds": 0.0}, {**_row(25, 1.0), "over": False, "crash": None, "seconds": 0.0}]

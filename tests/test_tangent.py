@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from dynamics.model import modes, reduce
-from dynamics.simulate import simulate
-from dynamics.synthetic import fit, pair
-from ltca.analysis import LTCAModel, analyse
-from ltca.modifications import Modifications
-from ltca.tangent import elastic_approach, tangent_stiffness
+from asymgear.dynamics.model import modes, reduce
+from asymgear.dynamics.simulate import simulate
+from asymgear.dynamics.synthetic import fit, pair
+from asymgear.ltca.analysis import LTCAModel, analyse
+from asymgear.ltca.modifications import Modifications
+from asymgear.ltca.tangent import elastic_approach, tangent_stiffness
 from test_impact_ltca import GEAR, PINION, PLANE
 
 FORCE = 4000.0  # N

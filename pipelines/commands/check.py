@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from pipelines.commands import common
-from pipelines.commands.geometry import result, summary
+from asymgear.pipelines.commands import common
+from asymgear.pipelines.stages.geometry import result, summary
 
 
 def _flank_text(d: dict[str, float], fmt: str) -> str:
@@ -14,7 +14,7 @@ def _flank_text(d: dict[str, float], fmt: str) -> str:
 
 
 def report_lines(info: dict[str, Any]) -> list[str]:
-    """Human-readable lines of a :func:`pipelines.commands.geometry.summary`."""
+    """Human-readable lines of a :func:`asymgear.pipelines.stages.geometry.summary`."""
     lines = [
         f"centre distance            {info['centre_distance_mm']:.4f} mm",
         f"transverse module          {info['transverse_module_mm']:.4f} mm",
@@ -46,7 +46,7 @@ def report_lines(info: dict[str, Any]) -> list[str]:
 
 def _run(args: argparse.Namespace) -> int:
     case = common.load(args)
-    info = summary(result(case, common.StageContext.from_args(args)))
+    info = summary(result(case, common.context(args)))
     if args.json:
         common.emit_json(info)
     else:

@@ -3,19 +3,17 @@
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
-from pathlib import Path
 from typing import Any, Callable
 
-import numpy as np
 
-from pipelines.config import Case, load_case
-from pipelines.io import json_text
+from asymgear.pipelines import orchestrate
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.config import Case
+from asymgear.pipelines.context import DEFAULT_RUNS, StageContext, default_cache
+from asymgear.pipelines.io import json_text, to_jsonable
+from asymgear.pipelines.progress import CaseProgress
 
-DEFAULT_RUNS = "runs"
-DEFAULT_CACHE = os.path.join(".asymgear", "cache.sqlite")
 
 
 def add_case_arguments(parser: argparse.ArgumentParser, *, json_flag: bool = True) -> None:
@@ -27,7 +25,7 @@ def add_case_arguments(parser: argparse.ArgumentParser, *, json_flag: bool = Tru
     )
     parser.add_argument("--runs", default=DEFAULT_RUNS, metavar="DIR", help="run folder root (default: runs)")
     parser.add_argument(
-        "--cache", default=os.environ.get("ASYMGEAR_CACHE", DEFAULT_CACHE), metavar="PATH",
+        "--cache", default=default_cache(), metavar="PATH",
         help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
     )
     if json_flag:
@@ -39,53 +37,14 @@ def load(args: argparse.Namespace) -> Case:
     return load_case(args.case, args.overrides)
 
 
-def to_jsonable(obj: Any) -> Any:
-    """``obj`` with numpy arrays and scalars turned into lists and Python numbers."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, np.integer, np.bool_)):
-        return obj.item()
-    return obj
-
-
 def emit_json(obj: Any) -> None:
     """Print ``obj`` (numpy values allowed) as JSON on stdout."""
     sys.stdout.write(json_text(to_jsonable(obj)) + "\n")
 
 
-class StageContext:
-    """Where a stage reads and writes: the run folder root and the cache file.
-
-    runs : root of run folders; a stage writes ``<runs>/<case>/<stage>/``
-    cache : path of the SQLite stiffness database
-    note : called with a line of progress inside a long stage (the FE prints one per body);
-        None drops them
-    """
-
-    def __init__(self, runs: str | Path = DEFAULT_RUNS, cache: str | Path = DEFAULT_CACHE,
-                 note: Callable[[str], None] | None = None) -> None:
-        self.runs = Path(runs)
-        self.cache = Path(cache)
-        self._note = note
-
-    def note(self, line: str) -> None:
-        """Hand a progress line of a running stage to the caller's ``note`` (if any)."""
-        if self._note is not None:
-            self._note(line)
-
-    @classmethod
-    def from_args(cls, args: argparse.Namespace) -> "StageContext":
-        return cls(args.runs, args.cache)
-
-    def stage_dir(self, case: Case, stage: str) -> Path:
-        """``<runs>/<case name>/<stage>/``, created."""
-        path = self.runs / case.name / stage
-        path.mkdir(parents=True, exist_ok=True)
-        return path
+def context(args: argparse.Namespace) -> StageContext:
+    """The stage context of a command's ``--runs`` and ``--cache``."""
+    return StageContext(args.runs, args.cache)
 
 
 def report(args: argparse.Namespace, summary: dict[str, Any], text: Callable[[dict[str, Any]], str]) -> int:
@@ -97,14 +56,59 @@ def report(args: argparse.Namespace, summary: dict[str, Any], text: Callable[[di
     return 0
 
 
-def unchanged(json_path: Path, summary: dict[str, Any], *files: Path, ignore: tuple[str, ...] = ("source",)) -> bool:
-    """True when ``json_path`` already holds ``summary`` (less the ``ignore`` keys) and every
-    file in ``files`` exists: figures drawn from that summary need no redrawing."""
-    if not json_path.is_file() or not all(f.is_file() for f in files):
-        return False
+def load_with_solver(args: argparse.Namespace) -> Case:
+    """The case of ``args`` with ``--solver`` applied as ``fem.solver`` (validated like the file)."""
+    extra = [f'fem.solver="{args.solver}"'] if getattr(args, "solver", None) else []
+    return load_case(args.case, [*args.overrides, *extra])
+
+
+def add_run_options(parser: argparse.ArgumentParser) -> None:
+    """``--until`` and ``--force``, shared by run, pipeline and study."""
+    parser.add_argument("--until", metavar="STAGE", help="stop after this stage")
+    parser.add_argument("--force", action="store_true", help="re-run stages whose outputs are up to date")
+
+
+def report_failure(run: orchestrate.CaseRun) -> int:
+    """Print a failed case's one-line error (bad input) or traceback; the exit code."""
+    if run.input_error:
+        print(f"asymgear: {'infeasible design' if run.limit else 'error'}: {run.path}: {run.error}", file=sys.stderr)
+        return 2
+    print(run.detail or run.error, file=sys.stderr)
+    print(f"asymgear: {run.name}: {run.error}", file=sys.stderr)
+    return 1
+
+
+def add_batch_arguments(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--cache``, ``--set`` (every ``what``), ``--json``, ``--dask``, ``--until``, ``--force``."""
+    parser.add_argument(
+        "--cache", default=default_cache(), metavar="PATH",
+        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
+    )
+    parser.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
+        help=f"override a key in every {what} (validated like the file); repeatable",
+    )
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    parser.add_argument(
+        "--dask", metavar="ADDRESS", default=None,
+        help=f"run the {what}s on a Dask cluster: a scheduler address, or local:N for N local worker processes",
+    )
+    add_run_options(parser)
+
+
+def run_specs(specs: list[orchestrate.CaseSpec], args: argparse.Namespace, collect=None) -> list[orchestrate.CaseRun]:
+    """Run the specs serially or on ``args.dask``, with progress on stderr
+    (:class:`asymgear.pipelines.progress.CaseProgress`: a bar on a terminal, else a line per case)."""
+    stages = orchestrate.stages_until(args.until)
+    if collect is not None:  # measure mode leaves out the stages that only write files
+        stages = tuple(s for s in stages if s.has_result)
+    client = orchestrate.client_for(args.dask)
+    progress = CaseProgress(len(specs), [s.name for s in stages])
     try:
-        old = json.loads(json_path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
-    new = to_jsonable(summary)
-    return {k: v for k, v in old.items() if k not in ignore} == {k: v for k, v in new.items() if k not in ignore}
+        return orchestrate.run_cases(
+            specs, args.runs, args.cache, stages, client=client, collect=collect, force=args.force, progress=progress,
+            note=progress.note,
+        )
+    finally:
+        progress.close()
+        orchestrate.close_client(client)

@@ -5,13 +5,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 from datetime import datetime, timezone
 from pathlib import Path
 
-from pipelines import cache
-from pipelines.commands.common import DEFAULT_CACHE, emit_json
-from pipelines.io import atomic_write_npz
+from asymgear.pipelines import cache
+from asymgear.pipelines.commands.common import emit_json
+from asymgear.pipelines.context import default_cache
+from asymgear.pipelines.io import atomic_write_npz
 
 
 def _size(nbytes: int) -> str:
@@ -84,7 +84,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         if key:
             p.add_argument("key", metavar="KEY", help="entry key or a unique prefix of it")
         p.add_argument(
-            "--cache", default=os.environ.get("ASYMGEAR_CACHE", DEFAULT_CACHE), metavar="PATH",
+            "--cache", default=default_cache(), metavar="PATH",
             help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
         )
         if json_flag:

@@ -1,186 +1,20 @@
-"""``asymgear geometry CASE [-o DIR]``: profiles (CSV), solids (STL, STEP) and a PNG of the pair in mesh.
-
-Stage module of the pipeline: ``result(case, ctx)`` -> :class:`geometry.PairGeometry`,
-``run_stage(case, ctx)`` writes the files into ``ctx.stage_dir(case, "geometry")``.
-"""
+"""``asymgear geometry CASE [-o DIR]``: profiles (CSV), solids (STL, STEP) and a PNG of the pair in mesh."""
 
 from __future__ import annotations
 
 import argparse
-import io
-import math
 from pathlib import Path
-from typing import Any
 
-import numpy as np
-
-from geometry import LABELS, PairGeometry, build_pair
-from geometry.errors import InputError
-from geometry.gear import SIDES, GearGeometry
-from geometry.pair import mesh_rotations, place
-from pipelines.commands import common
-from pipelines.config import Case
-from pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_text
-from pipelines.specs import pair_spec
-
-MM = 1e3
-
-
-def result(case: Case, ctx: common.StageContext | None = None) -> PairGeometry:
-    """The pair geometry of ``case`` (cheap: computed, not cached); raises InputError."""
-    return build_pair(pair_spec(case))
-
-
-def _flanks(f: Any, scale: float = 1.0) -> dict[str, float]:
-    return {side: f(side) * scale for side in SIDES}
-
-
-def gear_summary(g: GearGeometry) -> dict[str, Any]:
-    """Derived quantities of one gear, JSON-ready, in the units of their key names."""
-    return {
-        "teeth": g.teeth,
-        "hand": g.hand,
-        "pitch_radius_mm": g.pitch_radius * MM,
-        "tip_radius_mm": g.tip_radius * MM,
-        "root_radius_mm": g.root_radius * MM,
-        "base_radius_mm": _flanks(g.base_radius, MM),
-        "form_radius_mm": _flanks(g.form_radius, MM),
-        "start_active_radius_mm": {"drive": g.start_active_radius_drive * MM, "coast": g.start_active_radius_coast * MM},
-        "base_helix_angle_deg": {"drive": math.degrees(g.base_helix_angle_drive), "coast": math.degrees(g.base_helix_angle_coast)},
-        "tip_thickness_mm": g.tip_thickness * MM,
-        "tip_thickness_normal_mm": g.tip_thickness_normal * MM,
-        "pointed_tip_radius_mm": g.pointed_tip_radius * MM,
-        "inner_radius_mm": g.inner_radius * MM,
-        "mass_kg": g.mass,
-        "polar_inertia_kg_m2": g.polar_inertia,
-        "mass_disk_kg": g.mass_disk,
-        "polar_inertia_disk_kg_m2": g.polar_inertia_disk,
-    }
-
-
-def summary(pair: PairGeometry) -> dict[str, Any]:
-    """The derived quantities printed by ``asymgear check`` (keys as in issue 2)."""
-    p = pair.pinion
-    return {
-        "transverse_contact_ratio": dict(pair.transverse_contact_ratio),
-        "overlap_ratio": pair.overlap_ratio,
-        "total_contact_ratio": dict(pair.total_contact_ratio),
-        "base_helix_angle_deg": math.degrees(p.base_helix_angle_drive),
-        "base_helix_angle_by_flank_deg": {"drive": math.degrees(p.base_helix_angle_drive), "coast": math.degrees(p.base_helix_angle_coast)},
-        "centre_distance_mm": pair.centre_distance * MM,
-        "transverse_module_mm": p.transverse_module * MM,
-        "transverse_pressure_angle_deg": {s: math.degrees(p.transverse_pressure_angle(s)) for s in SIDES},
-        "working_pressure_angle_deg": {s: math.degrees(pair.working_pressure_angle(s)) for s in SIDES},
-        "base_pitch_mm": {"drive": pair.base_pitch_drive * MM, "coast": pair.base_pitch_coast * MM},
-        "path_of_contact_mm": {s: v * MM for s, v in pair.path_of_contact.items()},
-        "line_of_action_start_mm": {"drive": pair.line_of_action_start_drive * MM, "coast": pair.line_of_action_start_coast * MM},
-        "line_of_action_end_mm": {"drive": pair.line_of_action_end_drive * MM, "coast": pair.line_of_action_end_coast * MM},
-        "tip_clearance_mm": pair.tip_clearance * MM,
-        "pinion": gear_summary(pair.pinion),
-        "gear": gear_summary(pair.gear),
-    }
-
-
-def profile_csv(g: GearGeometry, n_involute: int, n_fillet: int) -> str:
-    """Tooth 0's labelled profile as CSV text: x_mm, y_mm, label."""
-    prof = g.profile(n_involute, n_fillet)
-    lines = ["x_mm,y_mm,label"]
-    lines += [f"{x * MM:.9f},{y * MM:.9f},{LABELS[k]}" for (x, y), k in zip(prof.points, prof.labels)]
-    return "\n".join(lines) + "\n"
-
-
-def mesh_png(pair: PairGeometry, n_involute: int, n_fillet: int, teeth_each_side: int = 2) -> bytes:
-    """PNG of the teeth around the pitch point in the transverse plane, lines of action drawn."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from geometry.solid import sector_chain
-
-    phi1, phi2 = mesh_rotations(pair)
-    a = pair.centre_distance
-    fig, ax = plt.subplots(figsize=(7, 6), dpi=150)
-    offs = range(-teeth_each_side, teeth_each_side + 1)
-    for g, phi, centre, colour in ((pair.pinion, phi1, (0.0, 0.0), "tab:blue"), (pair.gear, phi2, (0.0, a), "tab:red")):
-        chain = place(sector_chain(g, offs, n_involute, n_fillet), phi, centre) * MM
-        ax.plot(chain[:, 0], chain[:, 1], color=colour, lw=0.9, label=f"{g.name} (z = {g.teeth})")
-    rw1 = pair.working_pitch_radius("pinion")
-    for side, sign, style in (("drive", 1.0, "k-"), ("coast", -1.0, "k--")):
-        aw = pair.working_pressure_angle(side)
-        direction = np.array([sign * math.cos(aw), math.sin(aw)])
-        start = getattr(pair, f"line_of_action_start_{side}")
-        end = getattr(pair, f"line_of_action_end_{side}")
-        t1 = np.array([0.0, rw1]) - rw1 * math.sin(aw) * direction
-        seg = np.array([t1 + start * direction, t1 + end * direction]) * MM
-        ax.plot(seg[:, 0], seg[:, 1], style, lw=1.2, label=f"path of contact, {side}")
-    t = np.linspace(0.4 * math.pi, 0.6 * math.pi, 200)
-    for centre, radius, sign in ((0.0, rw1, 1.0), (a, pair.working_pitch_radius("gear"), -1.0)):
-        ax.plot(radius * np.cos(t) * MM, (centre + sign * radius * np.sin(t)) * MM, ":", color="grey", lw=0.8)
-    half = 1.8 * pair.pinion.transverse_module * MM * (teeth_each_side + 0.5)
-    ax.set_xlim(-half, half)
-    ax.set_ylim(rw1 * MM - 0.7 * half, rw1 * MM + 0.7 * half)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_title("transverse section at mid face, drive flanks in contact at the pitch point")
-    ax.legend(loc="lower right", fontsize=7)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    plt.close(fig)
-    return buf.getvalue()
-
-
-#: Most outline points of one STEP solid (teeth x points per tooth): the OCC export grows
-#: faster than linearly (about 4 min at 150 000 points).
-MAX_STEP_POINTS = 25_000
-#: Most vertices of one STL solid (outline points x axial layers): about 1 GB at 2e6.
-MAX_STL_VERTICES = 500_000
-
-
-def check_solid_size(case: Case) -> None:
-    """InputError before building solids beyond :data:`MAX_STEP_POINTS` / :data:`MAX_STL_VERTICES`."""
-    cfg = case.geometry
-    per_tooth = 2 * (cfg.solid_involute_points + cfg.solid_fillet_points)
-    points = max(case.pair.pinion_teeth, case.pair.gear_teeth) * per_tooth
-    if points > MAX_STEP_POINTS:
-        raise InputError("geometry.solid_involute_points", f"{points} outline points per solid, more than {MAX_STEP_POINTS}: "
-                         "lower geometry.solid_involute_points and geometry.solid_fillet_points")
-    if points * cfg.solid_axial_layers > MAX_STL_VERTICES:
-        raise InputError("geometry.solid_axial_layers", f"{points * cfg.solid_axial_layers} STL vertices per solid, more than "
-                         f"{MAX_STL_VERTICES}: lower geometry.solid_axial_layers")
-
-
-def write_outputs(case: Case, pair: PairGeometry, out: Path) -> dict[str, Any]:
-    """Write profiles, solids, PNG and summary.json into ``out``; return the summary with file names."""
-    from geometry.cad import step_bytes  # the solid modelling (trimesh) only where solids are written
-    from geometry.solid import solid_mesh, stl_bytes
-
-    cfg = case.geometry
-    check_solid_size(case)
-    files = []
-    for g in (pair.pinion, pair.gear):
-        files.append(atomic_write_text(out / f"{g.name}_profile.csv", profile_csv(g, cfg.profile_points, cfg.fillet_points)))
-        mesh = solid_mesh(g, cfg.solid_involute_points, cfg.solid_fillet_points, cfg.solid_axial_layers)
-        files.append(atomic_write_bytes(out / f"{g.name}.stl", stl_bytes(mesh)))
-        files.append(atomic_write_bytes(out / f"{g.name}.step", step_bytes(g, cfg.solid_involute_points, cfg.solid_fillet_points)))
-    files.append(atomic_write_bytes(out / "pair_transverse.png", mesh_png(pair, cfg.profile_points, cfg.fillet_points)))
-    info = summary(pair)
-    info["files"] = sorted(str(f) for f in files)
-    atomic_write_json(out / "summary.json", common.to_jsonable(info))
-    return info
-
-
-def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
-    """Compute the pair geometry and write its files into ``ctx.stage_dir(case, "geometry")``."""
-    return write_outputs(case, result(case, ctx), ctx.stage_dir(case, "geometry"))
+from asymgear.pipelines.commands import common
+from asymgear.pipelines.stages import geometry as stage
 
 
 def _run(args: argparse.Namespace) -> int:
     case = common.load(args)
-    ctx = common.StageContext.from_args(args)
-    pair = result(case, ctx)
+    ctx = common.context(args)
+    pair = stage.result(case, ctx)
     out = Path(args.output) if args.output else ctx.stage_dir(case, "geometry")
-    info = write_outputs(case, pair, out)
+    info = stage.write_outputs(case, pair, out)
     if args.json:
         common.emit_json(info)
     else:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from pipelines.config import Field, Table
-from pipelines.schema import SCHEMA, module_limit_text
+from asymgear.pipelines.config import Field, Table
+from asymgear.pipelines.schema import SCHEMA, module_limit_text
 
 
 def _default(spec: Field) -> str:

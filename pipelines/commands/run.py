@@ -11,39 +11,18 @@ import sys
 
 from tqdm import tqdm
 
-from pipelines import orchestrate
-from pipelines.commands import common
-from pipelines.config import CaseError
+from asymgear.pipelines import orchestrate
+from asymgear.pipelines.commands import common
 
 
-def stages_until(last: str | None) -> tuple[orchestrate.Stage, ...]:
-    """The pipeline's stages up to and including ``last`` (all when None)."""
-    names = [s.name for s in orchestrate.STAGES]
-    if last is None:
-        return orchestrate.STAGES
-    if last not in names:
-        raise CaseError("--until", last, f"unknown stage (known: {', '.join(names)})")
-    return orchestrate.STAGES[: names.index(last) + 1]
 
 
-def add_run_options(parser: argparse.ArgumentParser) -> None:
-    """``--until`` and ``--force``, shared by run, pipeline and study."""
-    parser.add_argument("--until", metavar="STAGE", help="stop after this stage")
-    parser.add_argument("--force", action="store_true", help="re-run stages whose outputs are up to date")
 
 
-def report_failure(run: orchestrate.CaseRun) -> int:
-    """Print a failed case's one-line error (bad input) or traceback; the exit code."""
-    if run.input_error:
-        print(f"asymgear: {'infeasible design' if run.limit else 'error'}: {run.path}: {run.error}", file=sys.stderr)
-        return 2
-    print(run.detail or run.error, file=sys.stderr)
-    print(f"asymgear: {run.name}: {run.error}", file=sys.stderr)
-    return 1
 
 
 def _run(args: argparse.Namespace) -> int:
-    stages = stages_until(args.until)
+    stages = orchestrate.stages_until(args.until)
     spec = orchestrate.CaseSpec(args.case, tuple(args.overrides))
     case = spec.load()  # bad case file: one line, exit 2, before any progress bar
     if args.until is None and case.optimize.enabled:
@@ -61,11 +40,11 @@ def _run(args: argparse.Namespace) -> int:
         optimized = next((s.summary for s in run.stages if s.stage == "optimize" and s.summary), None)
         if optimized:
             print(f"micro-geometry optimisation ({optimized['evaluations']} designs):\n{optimized['table']}")
-    return 0 if run.ok else report_failure(run)
+    return 0 if run.ok else common.report_failure(run)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("run", help="run one case through every stage, and optimize when it has [optimize] (resumes; skips up-to-date stages)")
     common.add_case_arguments(p)
-    add_run_options(p)
+    common.add_run_options(p)
     p.set_defaults(func=_run)

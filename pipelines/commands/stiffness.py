@@ -1,141 +1,16 @@
-"""``asymgear stiffness CASE [--json]``: periodic mesh-stiffness function (secant and tangent), its fit error, ISO 6336.
-
-Stage module: ``result(case, ctx)`` -> cached :class:`ltca.StiffnessFit` (the K_m and loaded
-TE fits dynamics uses), ``run_stage(case, ctx)`` also runs a dense LTCA ([ltca]
-dense_positions) to measure the error of the fit, compares with ISO 6336-1 method B and
-writes ``stiffness.json`` and ``mesh_stiffness.png`` into ``<runs>/<case>/stiffness/``.
-"""
+"""``asymgear stiffness CASE [--json]``: periodic mesh-stiffness function (secant and tangent), its fit error, ISO 6336."""
 
 from __future__ import annotations
 
 import argparse
-import math
-from typing import Any
 
-import numpy as np
-
-from ltca import tangent
-from ltca.fourier import fit_error as fourier_fit_error
-from ltca.analysis import LTCAModel
-from ltca.fourier import fit_periodic
-from ltca.flanks import back_phase
-from ltca.iso6336 import compare
-from ltca.plane import reference_angle
-from ltca.result import LTCAResult, StiffnessFit
-from pipelines import cache
-from pipelines.commands import common
-from pipelines.commands import ltca as ltca_stage
-from pipelines.config import Case, with_values
-from pipelines.io import atomic_write_json
-
-
-#: The arrays of a stiffness entry (:func:`pipelines.cache.check_record`): H harmonics.
-RECORD = {
-    "stiffness_mean": "f", "stiffness_cos": "f H", "stiffness_sin": "f H",
-    "transmission_error_mean": "f", "transmission_error_cos": "f H", "transmission_error_sin": "f H",
-    "tau_mesh_in": "f", "tangent_mean": "f", "tangent_cos": "f H", "tangent_sin": "f H", "reference_angle": "f",
-}
-
-
-def _validate(arrays: dict[str, np.ndarray]) -> None:
-    cache.check_record(arrays, RECORD)
-    if not arrays["stiffness_mean"] > 0.0:
-        raise ValueError("mean mesh stiffness must be positive")
-
-
-def fit_of(case: Case, model: LTCAModel, res: LTCAResult) -> StiffnessFit:
-    """The fits of an LTCA ``model`` and its result ``res`` (the stage's, or a modified design's)."""
-    k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
-    k_t = tangent.tangent_stiffness(model, res.tau)
-    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics),
-                        reference_angle(ltca_stage.loaded_pair(case)))
-
-
-def fetch(case: Case, ctx: common.StageContext) -> tuple[StiffnessFit, str]:
-    """(fit of the LTCA at the case's positions, "cache" | "computed")."""
-    inputs = {**ltca_stage.cache_inputs(case, case.ltca.positions), "harmonics": case.ltca.harmonics, "tangent_step": tangent.STEP}
-
-    def compute() -> dict[str, np.ndarray]:
-        return fit_of(case, ltca_stage.model(case, ctx), ltca_stage.result(case, ctx)).to_arrays()
-
-    arrays, source = cache.fetch(ctx.cache, "stiffness", inputs, compute, code=__name__, validate=_validate)
-    return StiffnessFit.from_arrays(arrays), source
-
-
-def result(case: Case, ctx: common.StageContext) -> StiffnessFit:
-    """The periodic stiffness and TE functions of ``case`` (cached)."""
-    return fetch(case, ctx)[0]
-
-
-def fit_error(fit: StiffnessFit, dense: LTCAResult) -> dict[str, float]:
-    """Error of the K_m fit against a dense LTCA (:func:`ltca.fourier.fit_error`), with the dense LTCA's figures."""
-    return {
-        "dense_positions": int(dense.tau.size),
-        **fourier_fit_error(fit.stiffness, dense.tau, dense.mesh_stiffness),
-        "dense_mean_N_per_m": float(dense.mesh_stiffness.mean()),
-        "dense_peak_to_peak_N_per_m": float(np.ptp(dense.mesh_stiffness)),
-    }
-
-
-def iso_comparison(case: Case, res: LTCAResult) -> dict[str, float]:
-    """ISO 6336-1 method B beside the LTCA, both in the transverse plane (:func:`ltca.iso6336.compare`),
-    on the loaded flank's pair (the mirrored view for the coast flank: its pressure angle, base
-    helix angle and transverse contact ratio)."""
-    return compare(
-        ltca_stage.loaded_pair(case), case.operating.pinion_torque, float(res.mesh_stiffness.mean()),
-        float(res.pair_stiffness.max()),
-    )
-
-
-def coast_summary(case: Case, ctx: common.StageContext) -> dict[str, float]:
-    """K_m of the coast flanks (reverse torque of the same magnitude) beside a drive run; the
-    FE stage computes the coast grid with the drive one, so it is at hand."""
-    coast = with_values(case, "operating", loaded_flank="coast")
-    res = ltca_stage.result(coast, ctx)
-    k = res.mesh_stiffness
-    return {
-        "mean_N_per_m": float(k.mean()),
-        "peak_to_peak_N_per_m": float(np.ptp(k)),
-        "te_loaded_peak_to_peak_um": float(np.ptp(res.te_loaded)) * 1e6,
-        "transverse_contact_ratio": res.transverse_contact_ratio,
-        "ratio_K_m_transverse_to_c_gamma_alpha": iso_comparison(coast, res)["ratio_K_m_transverse_to_c_gamma_alpha"],
-        # the coast pattern's own phase at drive phase 0 (it runs backwards at unchanged rotation)
-        "phase_offset_periods": back_phase(reference_angle(ltca_stage.loaded_pair(case)), reference_angle(ltca_stage.loaded_pair(coast)),
-                                           ltca_stage.loaded_pair(case).pinion.teeth),
-    }
-
-
-def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
-    """Fit, dense-LTCA fit error, ISO comparison; writes the JSON and the figure."""
-    fit, source = fetch(case, ctx)
-    res = ltca_stage.result(case, ctx)
-    if not math.isclose(fit.stiffness.mean, float(res.mesh_stiffness.mean()), rel_tol=1e-9):  # the fit's mean is the samples' mean
-        raise cache.CacheError(f"the stiffness fit (mean {fit.stiffness.mean:.6g} N/m) is not that of the LTCA "
-                               f"(mean {res.mesh_stiffness.mean():.6g} N/m); run `asymgear db clear --kind stiffness`")
-    dense = ltca_stage.result(case, ctx, case.ltca.dense_positions)
-    out = ltca_stage.summary(res, fit.stiffness, source)
-    out["fit_error"] = fit_error(fit, dense)
-    out["iso6336"] = iso_comparison(case, res)
-    out["harmonics"] = fit.stiffness.harmonics
-    out["tangent_mean_N_per_m"] = fit.tangent.mean
-    out["tangent_to_secant_mean"] = fit.tangent.mean / fit.stiffness.mean
-    out["tangent_fourier"] = {"mean": fit.tangent.mean, "cos": fit.tangent.cos, "sin": fit.tangent.sin}
-    out["transmission_error_fourier"] = {"mean": fit.transmission_error.mean, "cos": fit.transmission_error.cos, "sin": fit.transmission_error.sin}
-    out["loaded_flank"] = case.operating.loaded_flank
-    if case.operating.loaded_flank == "drive":
-        out["coast"] = coast_summary(case, ctx)
-    folder = ctx.stage_dir(case, "stiffness")
-    out["figures"] = ["mesh_stiffness.png"]
-    figure, summary_file = folder / "mesh_stiffness.png", folder / "stiffness.json"
-    if not common.unchanged(summary_file, out, figure):
-        ltca_stage.stiffness_figure(figure, res, fit.stiffness, f"{case.name}: mesh stiffness", dense)
-    atomic_write_json(summary_file, common.to_jsonable(out))
-    return out
+from asymgear.pipelines.commands import common
+from asymgear.pipelines.stages import stiffness as stage
 
 
 def _run(args: argparse.Namespace) -> int:
     case = common.load(args)
-    return common.report(args, run_stage(case, common.StageContext.from_args(args)), lambda out: (
+    return common.report(args, stage.run_stage(case, common.context(args)), lambda out: (
         f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m; "
         f"fit vs {out['fit_error']['dense_positions']}-position LTCA: max {out['fit_error']['max_rel']:.2%}, "
         f"rms {out['fit_error']['rms_rel']:.2%}; tangent/secant {out['tangent_to_secant_mean']:.4f}; "

@@ -1,173 +1,16 @@
-"""``asymgear strength CASE [--flank drive|coast] [--json]``: root and contact stress over the mesh cycle, ISO 6336 beside them.
-
-The loaded flank is the case's ``operating.loaded_flank``; ``--flank F`` is the same as
-``--set operating.loaded_flank=F``. Stage module: ``result(case, ctx)`` ->
-:class:`ltca.strength.Strength` of the case's loaded flank from the cached FE records
-(compliance grids and fillet stress influence of that flank) and the cached LTCA (cheap: no
-cache entry of its own); ``run_stage(case, ctx)`` writes ``strength.json`` and the figures
-``root_stress.png`` (fillet stress against the age of a tooth), ``fillet_map.png`` (its
-envelope over the fillets) and ``contact_stress.png`` into ``<runs>/<case>/strength/``.
-"""
+"""``asymgear strength CASE [--flank drive|coast] [--json]``: root and contact stress over the mesh cycle, ISO 6336 beside them."""
 
 from __future__ import annotations
 
 import argparse
-import math
-from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from geometry.errors import InputError
-from ltca.flanks import loaded_view
-from ltca.plane import plane_of_action
-from ltca.result import LTCAResult
-from ltca.rootstress import FilletHistory
-from ltca.strength import BODIES, Strength, check_flank, strength
-from pipelines.commands import common
-from pipelines.commands import fem as fem_stage
-from pipelines.commands import geometry as geometry_stage
-from pipelines.commands import ltca as ltca_stage
-from pipelines.config import Case, load_case
-from pipelines.specs import pair_spec
-from pipelines.io import atomic_write_json
-
-MPA, MM = 1e-6, 1e3
-
-
-def result(case: Case, ctx: common.StageContext) -> Strength:
-    """Root stress, contact stress and ISO values of ``case`` loaded on its ``operating.loaded_flank``; raises InputError."""
-    return from_ltca(case, ctx, ltca_stage.result(case, ctx))
-
-
-def from_ltca(case: Case, ctx: common.StageContext, res: LTCAResult) -> Strength:
-    """The strength of ``case`` with the contact loads of an LTCA result ``res`` on the case's
-    loaded flank (the stage's own, or a modified design's at the case torque: ``asymgear
-    optimize``), from the cached FE records of that flank (compliance grids and fillet stress
-    influence; no FE run when cached), in the loaded view of :mod:`ltca.flanks`."""
-    flank = case.operating.loaded_flank
-    geometry_stage.result(case, ctx)  # the pair as designed must pass its checks
-    pair, pinion, gear, _ = loaded_view(flank, pair_spec(case), *fem_stage.result(case, ctx, flank),
-                                        ltca_stage.modifications(case))
-    influences = dict(zip(BODIES, fem_stage.stress_result(case, ctx, flank)))
-    m = case.material
-    return strength(pair, plane_of_action(pair), {"pinion": pinion, "gear": gear}, influences, res,
-                    case.operating.pinion_torque, m.youngs_modulus, m.poisson_ratio, flank)
-
-
-def _where(h: FilletHistory) -> dict[str, float]:
-    return {"radius_mm": h.at_radius * MM, "z_mm": h.at_z * MM, "age_periods": h.at_age}
-
-
-def summary(s: Strength) -> dict[str, Any]:
-    """The JSON of ``asymgear strength`` (keys of the interface, MPa and mm)."""
-    other = "coast" if s.flank == "drive" else "drive"
-    root = {
-        body: {
-            f"{s.flank}_fillet_max": t.extreme * MPA,
-            f"{other}_fillet_min": c.extreme * MPA,
-            "location": {f"{s.flank}_fillet_max": _where(t), f"{other}_fillet_min": _where(c)},
-        }
-        for body, (t, c) in s.root.items()
-    }
-    iso = s.iso
-    factors: dict[str, Any] = {
-        "F_t_N": iso.tangential_force, "Z_H": iso.Z_H, "Z_E_sqrt_MPa": iso.Z_E * math.sqrt(MPA), "Z_eps": iso.Z_eps,
-        "Z_beta": iso.Z_beta, "Y_beta": iso.Y_beta, "Y_B": iso.Y_B, "Y_DT": iso.Y_DT,
-    }
-    for body, r in iso.root.items():
-        factors[body] = {
-            "Y_F": r.Y_F, "Y_S": r.Y_S, "z_n": r.z_n, "s_Fn_mm": r.s_Fn * MM, "h_Fe_mm": r.h_Fe * MM,
-            "rho_F_mm": r.rho_F * MM, "alpha_Fen_deg": math.degrees(r.alpha_Fen),
-            # the ISO factors of a coast run are those of the loaded view, whose drive side is the coast side
-            "theta_30deg_tangent_deg": {s.flank: math.degrees(r.theta_drive), other: math.degrees(r.theta_coast)},
-        }
-    c = s.contact
-    return {
-        "flank": s.flank,
-        "root_stress_MPa": root,
-        "contact_stress_MPa": {
-            "line_max": c.line_max * MPA, "edge_max": c.edge_max * MPA,
-            "line_per_position": c.line * MPA, "edge_per_position": c.edge * MPA,
-            "line_location": {"s_mm": c.line_at_s * MM, "z_mm": c.line_at_z * MM, "tau": c.line_at_tau},
-        },
-        "iso6336": {
-            "sigma_F0_MPa": {body: v * MPA for body, v in iso.sigma_F0.items()},
-            "sigma_H0_MPa": iso.sigma_H0 * MPA,
-            "factors": factors,
-        },
-        "fe_over_iso": {
-            **{f"root_{body}": s.root[body][0].extreme / iso.sigma_F0[body] for body in BODIES},
-            "contact": c.line_max / iso.sigma_H0,
-        },
-    }
-
-
-def figures(folder: Path, s: Strength, title: str) -> list[str]:
-    """root_stress.png, fillet_map.png, contact_stress.png; returns the file names."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(10.0, 3.8), sharey=True)
-    for ax, body in zip(axes, BODIES):
-        for h in s.root[body]:
-            label = f"{h.side} fillet, {'max principal' if h.tension else 'min principal'}"
-            ax.plot(h.age, h.value * MPA, "o-", ms=3, label=label)
-        ax.axhline(s.iso.sigma_F0[body] * MPA, ls="--", color="0.4", label="ISO 6336-3 sigma_F0")
-        ax.set(xlabel="age of the tooth (mesh periods since it entered the mesh)", title=f"{title}: {body}")
-        ax.legend(fontsize=7)
-    axes[0].set_ylabel("fillet stress (MPa)")
-    fig.tight_layout()
-    ltca_stage._png(fig, folder / "root_stress.png")
-    plt.close(fig)
-
-    fig, axes = plt.subplots(2, 2, figsize=(10.0, 6.4))
-    for row, body in zip(axes, BODIES):
-        for ax, h in zip(row, s.root[body]):
-            mesh = ax.pcolormesh(h.z * MM, h.radius * MM, h.envelope * MPA, shading="nearest",
-                                 cmap="inferno" if h.tension else "viridis")
-            fig.colorbar(mesh, ax=ax, label="MPa")
-            ax.plot([h.at_z * MM], [h.at_radius * MM], "c+", ms=12)
-            ax.set(xlabel="z (mm)" + (", mirrored frame (z -> -z)" if s.flank == "coast" else ""), ylabel="radius (mm)",
-                   title=f"{body} {h.side} fillet: {'max' if h.tension else 'min'} over the mesh cycle")
-    fig.tight_layout()
-    ltca_stage._png(fig, folder / "fillet_map.png")
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    c = s.contact
-    res_tau = np.arange(c.line.size) / c.line.size
-    ax.plot(res_tau, c.line * MPA, "o-", label="line pressure (max)")
-    ax.plot(res_tau, c.edge * MPA, "s--", label="edge pieces: face ends, tip corners (max)")
-    ax.axhline(s.iso.sigma_H0 * MPA, ls=":", color="0.4", label="ISO 6336-2 sigma_H0")
-    ax.set(xlabel="mesh phase tau (periods)", ylabel="Hertz pressure (MPa)", title=f"{title}: contact stress")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    ltca_stage._png(fig, folder / "contact_stress.png")
-    plt.close(fig)
-    return ["root_stress.png", "fillet_map.png", "contact_stress.png"]
-
-
-def run_strength(case: Case, ctx: common.StageContext) -> dict[str, Any]:
-    """Strength of ``case`` on its loaded flank; writes strength.json and the figures (redrawn only when changed)."""
-    _, source = ltca_stage.fetch(case, ctx)  # FE and LTCA from the cache, or computed now
-    s = result(case, ctx)
-    out = summary(s)
-    folder = ctx.stage_dir(case, "strength")
-    out["figures"] = ["root_stress.png", "fillet_map.png", "contact_stress.png"]
-    out["source"] = source
-    summary_file = folder / "strength.json"
-    if not common.unchanged(summary_file, out, *(folder / f for f in out["figures"])):
-        figures(folder, s, case.name)
-    atomic_write_json(summary_file, common.to_jsonable(out))
-    return out
-
-
-def run_stage(case: Case, ctx: common.StageContext) -> dict[str, Any]:
-    """Pipeline stage: strength for loads on the case's loaded flank."""
-    return run_strength(case, ctx)
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.strength import BODIES, check_flank
+from asymgear.pipelines.case import load_case
+from asymgear.pipelines.commands import common
+from asymgear.pipelines.config import Case
+from asymgear.pipelines.stages import strength as stage
 
 
 def load_with_flank(args: argparse.Namespace) -> Case:
@@ -185,7 +28,7 @@ def load_with_flank(args: argparse.Namespace) -> Case:
 
 def _run(args: argparse.Namespace) -> int:
     case = load_with_flank(args)
-    out = run_strength(case, common.StageContext.from_args(args))
+    out = stage.run_strength(case, common.context(args))
 
     def text(o: dict[str, Any]) -> str:
         lines = [f"{case.name} ({o['flank']} flank loaded):"]

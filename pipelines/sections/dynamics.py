@@ -1,6 +1,6 @@
 """The [dynamics] section of a case file (owned by the dynamics stage)."""
 
-from pipelines.config import Field
+from asymgear.pipelines.config import Field
 
 SECTION: dict[str, Field] = {
     "mesh_damping_ratio": Field(float, default=0.1, ge=0.0, lt=1.0, doc="mesh damping ratio xi_12 of Eq. 14 (paper: 0.1)"),

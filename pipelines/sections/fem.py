@@ -1,7 +1,7 @@
 """The [fem] section of a case file (owned by the fem stage)."""
 
-from fem.options import MESH_KINDS, PRECISION_CHOICES, SOLVER_CHOICES, SUPPORTS
-from pipelines.config import Field
+from asymgear.fem.options import MESH_KINDS, PRECISION_CHOICES, SOLVER_CHOICES, SUPPORTS
+from asymgear.pipelines.config import Field
 
 SECTION: dict[str, Field] = {
     "refinement": Field(float, default=1.0, ge=0.25, le=4.0, doc="mesh density: every element size is divided by it (1 = default, converged mesh)"),

@@ -4,7 +4,7 @@ Tooth errors that move the meshing-in point (pitch deviations, tip and root reli
 [ltca] keys (``pitch_deviation_um`` ...): the LTCA and the impact see the same flanks.
 """
 
-from pipelines.config import Field
+from asymgear.pipelines.config import Field
 
 SECTION: dict[str, Field] = {
     "model": Field(

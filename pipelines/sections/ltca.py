@@ -8,7 +8,7 @@ flanks' (a run uses those of its loaded flank); helix slope and pitch deviations
 pair's (misalignment and spacing), shared by both flanks.
 """
 
-from pipelines.config import Field
+from asymgear.pipelines.config import Field
 
 def _reliefs(prefix: str, flank: str) -> dict[str, Field]:
     return {

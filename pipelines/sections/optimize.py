@@ -25,7 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
-from pipelines.config import CaseError, Field, Table, check_field
+from asymgear.pipelines.config import CaseError, Field, Table, check_field
 
 RELIEF_SHAPES = ("linear", "parabolic")
 

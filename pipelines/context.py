@@ -1,0 +1,51 @@
+"""Where a stage reads and writes: the run folder root and the stiffness database.
+
+The CLI's defaults live here too, so that the commands and the Python API share them.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Callable
+
+from asymgear.pipelines.config import Case
+
+#: Default run folder root (``--runs``, the API's ``runs=``).
+DEFAULT_RUNS = "runs"
+#: Default stiffness database (``--cache``, the API's ``cache=``); ``$ASYMGEAR_CACHE`` wins.
+DEFAULT_CACHE = os.path.join(".asymgear", "cache.sqlite")
+
+
+def default_cache() -> str:
+    """``$ASYMGEAR_CACHE`` when set, else :data:`DEFAULT_CACHE`."""
+    return os.environ.get("ASYMGEAR_CACHE", DEFAULT_CACHE)
+
+
+class StageContext:
+    """Where a stage reads and writes.
+
+    runs : root of run folders; a stage writes ``<runs>/<case>/<stage>/``; None: no files
+    cache : path of the SQLite stiffness database; None: no cache (every record is computed)
+    note : called with a line of progress inside a long stage (the FE prints one per body);
+        None drops them
+    """
+
+    def __init__(self, runs: str | Path | None = DEFAULT_RUNS, cache: str | Path | None = DEFAULT_CACHE,
+                 note: Callable[[str], None] | None = None) -> None:
+        self.runs = None if runs is None else Path(runs)
+        self.cache = None if cache is None else Path(cache)
+        self._note = note
+
+    def note(self, line: str) -> None:
+        """Hand a progress line of a running stage to the caller's ``note`` (if any)."""
+        if self._note is not None:
+            self._note(line)
+
+    def stage_dir(self, case: Case, stage: str) -> Path | None:
+        """``<runs>/<case name>/<stage>/``, created; None when this context writes no files."""
+        if self.runs is None:
+            return None
+        path = self.runs / case.name / stage
+        path.mkdir(parents=True, exist_ok=True)
+        return path

@@ -1,0 +1,323 @@
+"""``asymgear dynamics CASE``: the 8-DOF (7 after eliminating the rigid-body mode) response.
+
+Inputs: masses and polar inertias of the gear solids, base radii, base helix angle and the
+working pressure angle of the loaded flank (``[operating] loaded_flank``, the coast flank
+through the mirrored pair of ``ltca.flanks``); the mesh stiffness (and loaded TE) fit from the
+stiffness stage; the meshing-in impact from the impact stage; with backlash, the other
+flank's stiffness fit and line of action for the back contact; supports from [supports];
+everything else (the torque history too) from [dynamics].
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from asymgear.dynamics import analysis, plots
+from asymgear.dynamics.discretize import Numerics
+from asymgear.dynamics.impact import from_result
+from asymgear.dynamics.model import DOF_NAMES, BackMesh, GearPair, System, TorqueHistory, model_parameters, modes, reduce
+from asymgear.dynamics.simulate import Response, simulate
+from asymgear.dynamics.stability import floquet_max
+from asymgear.geometry.errors import InputError
+from asymgear.ltca.flanks import back_phase
+from asymgear.ltca.impact import ImpactResult, on_loaded_phase
+from asymgear.ltca.result import StiffnessFit
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines.io import to_jsonable
+from asymgear.pipelines.stages import ltca as ltca_stage
+from asymgear.pipelines.stages import impact as impact_stage
+from asymgear.pipelines.stages import stiffness as stiffness_stage
+from asymgear.pipelines.config import Case
+from asymgear.pipelines.case import with_values
+from asymgear.pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
+
+#: Mesh harmonics labelled in the spectrum and listed in the summary.
+HARMONICS = 6
+#: Samples per mesh period of the evenly resampled displacement for the spectrum.
+SPECTRUM_SAMPLES = 64
+
+
+def torque_history(case: Case) -> TorqueHistory:
+    """q(t) of ``[dynamics] torque_history``; keys of another history, or a reversal without
+    backlash, are an InputError."""
+    d = case.dynamics
+    kind = d.torque_history
+    used = {"step": ("torque_step_time_s", "torque_after_step_ratio"), "sine": ("torque_amplitude_Nm", "torque_frequency_Hz")}
+    defaults = {"torque_step_time_s": 0.0, "torque_after_step_ratio": -1.0, "torque_amplitude_Nm": 0.0, "torque_frequency_Hz": 0.0}
+    for key, default in defaults.items():
+        if case.raw["dynamics"][key] != default and key not in used.get(kind, ()):
+            raise InputError(f"dynamics.{key}", f'is not used by dynamics.torque_history = "{kind}"')
+    if kind == "constant":
+        history = TorqueHistory()
+    elif kind == "step":
+        history = TorqueHistory(1.0, d.torque_after_step_ratio, at=d.torque_step_time)
+    else:
+        if not d.torque_frequency > 0.0:
+            raise InputError("dynamics.torque_frequency_Hz", 'must be > 0 for dynamics.torque_history = "sine"')
+        history = TorqueHistory(amplitude=d.torque_amplitude / case.operating.pinion_torque, frequency=d.torque_frequency)
+    reverses = min(history.before, history.after) - abs(history.amplitude) < 0.0
+    if reverses and d.backlash == 0.0:
+        raise InputError("dynamics.backlash_um", "a torque history that reverses the torque needs backlash > 0 (the back-flank contact)")
+    return history
+
+
+def back_mesh(case: Case, ctx: StageContext, impact: bool) -> BackMesh:
+    """The mesh of the other flank pair (behind the loaded one): its own stiffness fit, its
+    phase offset from the loaded one (ltca.flanks.back_phase, from both fits' reference
+    angles: at unchanged rotation its contact runs the other way along its path, k_b(tau) =
+    K_b(tau_0 - tau)), its line of action and, with ``impact``, its own meshing-in: at
+    unchanged rotation the gear drives the back flanks (braking), so it is the impact of the
+    exchanged view, its phase carried onto the loaded flanks' (ltca.flanks.braking_phase)."""
+    other = with_values(case, "operating", loaded_flank="coast" if case.operating.loaded_flank == "drive" else "drive")
+    fit = stiffness_stage.result(other, ctx)
+    geo = ltca_stage.loaded_pair(other)
+    phase = back_phase(stiffness_stage.result(case, ctx).reference_angle, fit.reference_angle, geo.pinion.teeth)
+    hit = None
+    if impact:
+        braking = with_values(other, "operating", driver="gear")
+        r = impact_stage.result(braking, ctx)
+        view = ltca_stage.result(braking, ctx)
+        hit = from_result(on_loaded_phase(r, phase, view.transverse_contact_ratio + view.overlap_ratio))
+    return BackMesh(
+        stiffness=fit.stiffness,
+        phase=phase,
+        base_radius=(geo.pinion.base_radius_drive, geo.gear.base_radius_drive),
+        base_helix_angle=geo.pinion.base_helix_angle_drive,
+        line_of_action_angle=geo.working_pressure_angle("drive"),
+        impact=hit,
+    )
+
+
+def mesh_contact(case: Case) -> bool:
+    """[impact] model = "contact": the meshing-in is the LTCA's tip-edge contact, part of the
+    mesh (its tangent stiffness and the TE excitation e = delta_static - W / k_t over the
+    period, [tau_D, tau_B] included); no pulse is added."""
+    if case.impact.model != "contact":
+        return False
+    if not case.ltca.extended_contact:
+        raise InputError("impact.model", "'contact' needs [ltca] extended_contact = true (the edge contact is the meshing-in)")
+    return True
+
+
+def gear_pair(case: Case, ctx: StageContext, fit: StiffnessFit | None = None, impact: ImpactResult | None = None) -> GearPair:
+    """The model inputs of ``case`` (SI). Masses and inertias are those of the gear solids
+    (geometry: teeth + body - bore); the Eq. 4 disk is not used. The loaded flank's pair
+    view gives the base radii, base helix angle and line of action. ``fit`` and ``impact``
+    replace the stiffness and impact stages' records (a modified design's)."""
+    history = torque_history(case)
+    if case.operating.driver != "pinion":
+        raise InputError("operating.driver", 'the dynamics runs with the pinion driving: braking at unchanged rotation is a reversal of '
+                         'dynamics.torque_history onto the back flanks, which take their own (braking) meshing-in')
+    geo = ltca_stage.loaded_pair(case)
+    fit = fit or stiffness_stage.result(case, ctx)
+    dyn, sup = case.dynamics, case.supports
+    contact = mesh_contact(case)
+    imp = from_result(impact or impact_stage.result(case, ctx)) if dyn.impact and not contact else None
+    return GearPair(
+        pinion_teeth=geo.pinion.teeth,
+        mass=(geo.pinion.mass, geo.gear.mass),
+        inertia=(geo.pinion.polar_inertia, geo.gear.polar_inertia),
+        base_radius=(geo.pinion.base_radius_drive, geo.gear.base_radius_drive),
+        base_helix_angle=geo.pinion.base_helix_angle_drive,
+        line_of_action_angle=geo.working_pressure_angle("drive"),
+        axial_sign=1 if geo.pinion.hand == "right" else -1,
+        support_stiffness=(
+            sup.pinion_radial_stiffness, sup.pinion_radial_stiffness, sup.pinion_axial_stiffness,
+            sup.gear_radial_stiffness, sup.gear_radial_stiffness, sup.gear_axial_stiffness,
+        ),
+        support_damping_ratio=sup.damping_ratio,
+        mesh_damping_ratio=dyn.mesh_damping_ratio,
+        torque=case.operating.pinion_torque,
+        stiffness=fit.stiffness,
+        transmission_error=fit.transmission_error if dyn.te_excitation or contact else None,
+        tangent_stiffness=fit.tangent,
+        backlash=dyn.backlash,
+        installation_error=(*dyn.pinion_installation_error, *dyn.gear_installation_error),
+        impact=imp,
+        back=back_mesh(case, ctx, dyn.impact and not contact) if dyn.backlash > 0.0 else None,
+        torque_history=history,
+    )
+
+
+def numerics(case: Case) -> Numerics:
+    """Step and scale choices of [dynamics]."""
+    d = case.dynamics
+    return Numerics(
+        steps_per_natural_period=d.steps_per_natural_period,
+        steps_per_pulse=d.steps_per_pulse,
+        steps_per_harmonic=d.steps_per_harmonic,
+        displacement_scale=d.displacement_scale,
+    )
+
+
+def numerics_record(num: Numerics) -> dict[str, float]:
+    """The step and scale choices for the JSON ``model`` record (units in the names)."""
+    return {
+        "steps_per_natural_period": num.steps_per_natural_period,
+        "steps_per_pulse": num.steps_per_pulse,
+        "steps_per_harmonic": num.steps_per_harmonic,
+        "displacement_scale_m": num.displacement_scale,
+    }
+
+
+def save_figure(path: Path, fig: Figure) -> str:
+    """Write ``fig`` as PNG atomically; its file name."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    atomic_write_bytes(path, buf.getvalue())
+    return path.name
+
+
+def in_units(m: dict[str, Any]) -> dict[str, Any]:
+    """Steady metrics (SI) with the issue's JSON names and units (um, N)."""
+    return {
+        "displacement_pp_um": m["displacement_pp"] * 1e6,
+        "displacement_rms_um": m["displacement_rms"] * 1e6,
+        "displacement_mean_um": m["displacement_mean"] * 1e6,
+        "poincare_spread_um": m["poincare_spread"] * 1e6,
+        "dynamic_load_max_N": m["dynamic_load_max"],
+        "dynamic_load_mean_N": m["dynamic_load_mean"],
+        "dynamic_factor": m["dynamic_factor"],
+        "dynamic_load_min_N": m["dynamic_load_min"],
+        "displacement_min_um": m["displacement_min"] * 1e6,
+        "contact_loss": m["contact_loss"],
+        "contact_loss_periods": m["contact_loss_periods"],
+        "periodicity": m["periodicity"],
+        "settled_after_periods": m["settled_after_periods"],
+        "settled": m["settled"],
+        "stability": m["stability"],
+    }
+
+
+@dataclass(frozen=True)
+class DynamicsResult:
+    """The stage's record: the system, the run as configured and the run without impact
+    (the same run when the impact is off). steady / steady_without : SI metrics."""
+
+    system: System
+    numerics: Numerics
+    speed: float
+    response: Response
+    without_impact: Response
+    steady: dict[str, Any]
+    steady_without: dict[str, Any]
+
+
+def _steady(case: Case, system: System, r: Response) -> dict[str, Any]:
+    d = case.dynamics
+    return analysis.steady(r.poincare, r.stats, r.period, system.static_load, d.settling_tolerance, d.periodicity_tolerance,
+                           floquet_max(r.discrete), system.pair.backlash == 0.0)
+
+
+def result(case: Case, ctx: StageContext) -> DynamicsResult:
+    """Simulate ``[dynamics] periods`` mesh periods at the case speed, with and without impact."""
+    system = reduce(gear_pair(case, ctx))
+    num = numerics(case)
+    speed = case.operating.pinion_speed
+    periods = case.dynamics.periods
+    run = simulate(system, speed, periods, num, impact=True)
+    bare = run if system.pair.impact is None else simulate(system, speed, periods, num, impact=False)
+    return DynamicsResult(system, num, speed, run, bare, _steady(case, system, run), _steady(case, system, bare))
+
+
+#: The [impact] models compared by :func:`meshing_in_models`, each run with the impact on.
+MESHING_IN_MODELS = ("paper", "bounded", "contact")
+
+
+def meshing_in_models(case: Case, ctx: StageContext) -> dict[str, dict[str, Any]]:
+    """SI steady metrics at the case speed over ``[dynamics] periods`` for "no impact" and each
+    of :data:`MESHING_IN_MODELS` (``[dynamics] impact = true``). The cached LTCA, stiffness and
+    impact records are reused: one dynamics run per model plus the no-impact run (of the
+    bounded model's system without its pulse), no FE or LTCA."""
+    out: dict[str, dict[str, Any]] = {}
+    speed, periods = case.operating.pinion_speed, case.dynamics.periods
+    for model in MESHING_IN_MODELS:
+        variant = with_values(with_values(case, "impact", model=model), "dynamics", impact=True)
+        system, num = reduce(gear_pair(variant, ctx)), numerics(variant)
+        if model == "bounded":
+            out["no impact"] = _steady(variant, system, simulate(system, speed, periods, num, impact=False))
+        out[model] = _steady(variant, system, simulate(system, speed, periods, num, impact=True))
+    return {name: out[name] for name in ("no impact", *MESHING_IN_MODELS)}
+
+
+def _window(r: Response, first: int, periods: int) -> slice:
+    """Node slice of ``periods`` periods starting at period ``first``."""
+    s = r.discrete.grid.steps
+    return slice(first * s, (first + periods) * s + 1)
+
+
+def _label(case: Case, res: DynamicsResult, impact: bool) -> str:
+    return f"{case.name}, {res.speed * 30 / math.pi:.0f} rpm, {'with' if impact else 'without'} meshing-in impact"
+
+
+def _figures(case: Case, res: DynamicsResult, out: Path, spectrum: tuple[np.ndarray, np.ndarray, list], freq: np.ndarray, shapes: np.ndarray) -> list[str]:
+    """Write the stage's figures; their file names."""
+    with_impact = res.system.pair.impact is not None
+    runs = {"with": (res.response, res.steady)} if with_impact else {}
+    runs["without"] = (res.without_impact, res.steady_without)
+    files, loads = [], {}
+    for kind, (r, steady) in runs.items():
+        first = int(steady["settled_after_periods"])
+        show = _window(r, first, min(case.dynamics.history_periods, case.dynamics.periods - first))
+        name = "response.png" if kind == next(iter(runs)) else "response_without_impact.png"
+        note = f"{steady['periodicity']}, spread {steady['poincare_spread'] * 1e6:.2e} um"
+        fig = plots.response_figure(r.t[show], r.y[show], r.dy[show], r.poincare[first:], _label(case, res, kind == "with"), note)
+        files.append(save_figure(out / name, fig))
+        loads[f"{kind} impact"] = (r.t[show], r.force[show])
+    files.append(save_figure(out / "load.png", plots.load_figure(loads, res.system.static_load, f"dynamic mesh load, {case.name}")))
+    f, amp, lines = spectrum
+    title = f"displacement spectrum, {_label(case, res, with_impact)}"
+    files.append(save_figure(out / "spectrum.png", plots.spectrum_figure(f, amp, res.response.discrete.mesh_frequency, lines, freq, title)))
+    files.append(save_figure(out / "modes.png", plots.modes_figure(freq, shapes, DOF_NAMES)))
+    return files
+
+
+def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
+    """Simulate; write response.npz, modes.npz, summary.json and the figures; the summary."""
+    res = result(case, ctx)
+    system, r, bare = res.system, res.response, res.without_impact
+    out = ctx.stage_dir(case, "dynamics")
+    freq, shapes = modes(system)
+    first = int(res.steady["settled_after_periods"])
+    win = _window(r, first, case.dynamics.periods - first)
+    f, amp, lines = analysis.response_spectrum(r.t[win], r.y[win], r.dy[win], r.period, SPECTRUM_SAMPLES, HARMONICS)
+    files = _figures(case, res, out, (f, amp, lines), freq, shapes)
+    atomic_write_npz(out / "response.npz", {
+        "t_s": r.t, "y_m": r.y, "dy_m_per_s": r.dy, "force_N": r.force, "poincare": r.poincare, "stats": r.stats,
+        "t_without_impact_s": bare.t, "y_without_impact_m": bare.y, "dy_without_impact_m_per_s": bare.dy,
+        "force_without_impact_N": bare.force, "poincare_without_impact": bare.poincare, "stats_without_impact": bare.stats,
+    })
+    atomic_write_npz(out / "modes.npz", {"natural_frequencies_hz": freq, "mode_shapes": shapes, "dof": np.array(DOF_NAMES)})
+    files += ["response.npz", "modes.npz"]
+    grid = r.discrete.grid
+    model = model_parameters(system)
+    model.update({
+        "speed_rpm": res.speed * 30 / math.pi,
+        "periods": case.dynamics.periods,
+        "impact_force_at_speed_N": r.discrete.impact_force,
+        "numerics": numerics_record(res.numerics),
+        "steps_per_mesh_period": grid.steps,
+        "largest_step_s": float(grid.h.max() / system.w_n),
+        "integrator": "RK4, fixed steps, pulse start/end on step boundaries",
+    })
+    summary = to_jsonable({
+        **in_units(res.steady),
+        "natural_frequencies_hz": freq,
+        "mesh_frequency_hz": r.discrete.mesh_frequency,
+        "impact": system.pair.impact is not None,
+        "tangent_mesh_stiffness_N_per_m": system.k_mean,
+        "secant_mesh_stiffness_N_per_m": float(system.pair.stiffness.mean),
+        "mesh_harmonics": [{"harmonic": h, "frequency_hz": fh, "amplitude_um": a * 1e6} for h, fh, a in lines],
+        "without_impact": in_units(res.steady_without),
+        "model": model,
+        "files": sorted(files + ["summary.json"]),
+    })
+    atomic_write_json(out / "summary.json", summary)
+    return summary

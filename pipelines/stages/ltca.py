@@ -1,0 +1,297 @@
+"""``asymgear ltca CASE [--positions N] [--json]``: loaded tooth contact analysis over one mesh period.
+
+Stage module: ``model(case, ctx)`` -> :class:`asymgear.ltca.analysis.LTCAModel` (geometry + FE
+compliance + [ltca] modifications), ``result(case, ctx, positions)`` -> cached
+:class:`asymgear.ltca.LTCAResult`, ``run_stage(case, ctx)`` writes ``ltca.npz``, ``ltca.json`` and
+the figures (K_m, load sharing, TE, contact pressure) into ``<runs>/<case>/ltca/``.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from asymgear.geometry import PairGeometry, build_pair
+from asymgear.ltca.flanks import loaded_view, view_spec
+from asymgear.ltca.fourier import PeriodicFit, fit_periodic
+from asymgear.ltca.modifications import Modifications, Relief
+from asymgear.ltca.plane import normal_force, plane_of_action
+from asymgear.ltca.result import ARCSEC, LTCAResult
+from asymgear.pipelines import cache
+from asymgear.pipelines.context import StageContext
+from asymgear.pipelines.io import to_jsonable
+from asymgear.pipelines.stages import geometry as geometry_stage
+from asymgear.pipelines.config import Case
+from asymgear.pipelines.sections.ltca import COAST_KEYS
+from asymgear.pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
+from asymgear.pipelines.specs import pair_spec
+from asymgear.pipelines.stages import FE_SECTIONS
+
+if TYPE_CHECKING:  # the contact solver (numba near field) is imported only to compute: cache reads stay light
+    from asymgear.ltca.analysis import LTCAModel
+
+#: [ltca] keys that do not change an LTCA (only the fit or which LTCAs are run).
+_FIT_KEYS = ("positions", "dense_positions", "harmonics")
+UM = 1e6
+
+
+def _flank_modifications(case: Case, prefix: str) -> Modifications:
+    """[ltca] deviations of one flank pair (SI): its own reliefs and crowning (keys with
+    ``prefix``: "" drive, "coast_" coast), the pair's helix slope and pitch deviations."""
+    s = case.ltca
+
+    def relief(name: str) -> Relief:
+        key = f"{prefix}{name}_relief"
+        return Relief(getattr(s, key), getattr(s, f"{key}_length"))
+
+    return Modifications(
+        pinion_tip=relief("pinion_tip"), gear_tip=relief("gear_tip"), pinion_root=relief("pinion_root"), gear_root=relief("gear_root"),
+        shape=s.relief_shape, crowning=getattr(s, f"{prefix}crowning"), helix_slope=s.helix_slope,
+        pitch_deviation=tuple(s.pitch_deviation), keys=f"ltca.{prefix}",
+    )
+
+
+def modifications(case: Case) -> Modifications:
+    """[ltca] deviations of ``case``'s loaded flank (SI); the other flank's are checked too,
+    so a bad coast relief fails a drive run as well."""
+    drive, coast = _flank_modifications(case, ""), _flank_modifications(case, "coast_")
+    return drive if case.operating.loaded_flank == "drive" else coast
+
+
+def compliances(case: Case, ctx: StageContext, flank: str = "drive") -> tuple[Any, Any]:
+    """(pinion, gear) FE compliance of ``case``'s ``flank`` from the fem stage (cached there)."""
+    from asymgear.pipelines.stages import fem
+
+    return fem.result(case, ctx, flank)
+
+
+def loaded_pair(case: Case) -> PairGeometry:
+    """The pair as the loaded flank and the driver see it (:func:`asymgear.ltca.flanks.view_spec`): the
+    pair itself for the drive flank driven by the pinion, else the mirrored (coast) and/or
+    exchanged (gear driving) pair."""
+    op = case.operating
+    if op.loaded_flank == "drive" and op.driver == "pinion":
+        return geometry_stage.result(case)
+    return build_pair(view_spec(op.loaded_flank, op.driver, pair_spec(case)))
+
+
+def model(case: Case, ctx: StageContext) -> LTCAModel:
+    """The LTCA model of ``case`` on its loaded flank: geometry, FE compliances,
+    modifications, load (the coast flank through the mirrored view of :mod:`asymgear.ltca.flanks`)."""
+    from asymgear.ltca.analysis import LTCAModel
+
+    flank = case.operating.loaded_flank
+    mods = modifications(case)  # bad [ltca] input fails before any FE work
+    geometry_stage.result(case, ctx)  # the pair as designed must pass its checks
+    pinion, gear = compliances(case, ctx, flank)
+    pair, pinion, gear, mods = loaded_view(flank, pair_spec(case), pinion, gear, mods, case.operating.driver)
+    plane = plane_of_action(pair)
+    # the torque is the real pinion's: the view's gear when the gear drives (exchanged view)
+    pinion_radius = plane.gear_base_radius if case.operating.driver == "gear" else plane.pinion_base_radius
+    return LTCAModel(
+        plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
+        normal_force(case.operating.pinion_torque, pinion_radius, plane.base_helix_angle), case.ltca.axial_points,
+        extended_contact=case.ltca.extended_contact, edge_radius=case.ltca.tip_edge_radius,
+    )
+
+
+#: The arrays of an LTCA entry (:func:`asymgear.pipelines.cache.check_record`): n positions, K pairs, m points.
+RECORD = {
+    "tau": "f n", "positions_rad": "f n", "normal_force": "f", "base_radius": "f", "base_helix_angle": "f",
+    "base_pitch": "f", "transverse_contact_ratio": "f", "overlap_ratio": "f", "tau_mesh_in": "f",
+    "te_unloaded": "f n", "te_loaded": "f n", "deformation": "f n", "mesh_stiffness": "f n",
+    "load_share": "f n K", "pair_force": "f n K", "pair_stiffness": "f n K", "pair_engaged": "b n K",
+    "point_pair": "i n m", "point_s": "f? n m", "point_z": "f? n m", "point_length": "f? n m",
+    "point_gap": "f? n m", "point_force": "f? n m", "point_pressure": "f? n m", "complementarity": "f n",
+    "pair_index": "i K", "point_side": "i n m", "extended_contact": "b", "zone_start": "f", "zone_end": "f",
+    "edge_radius": "f", "entry_advance": "f n", "exit_extension": "f n", "edge_share": "f n",
+}
+
+
+def _validate(arrays: dict[str, np.ndarray]) -> None:
+    cache.check_record(arrays, RECORD)
+    if not np.all(arrays["mesh_stiffness"] > 0.0):
+        raise ValueError("mesh stiffness must be positive")
+
+
+def cache_inputs(case: Case, positions: int) -> dict[str, Any]:
+    """Every case value that changes an LTCA of ``case`` at ``positions`` positions (the
+    code that computes it joins the key in :func:`fetch`)."""
+    other_flank = set(COAST_KEYS) if case.operating.loaded_flank == "drive" else set(COAST_KEYS.values())
+    ltca_keys = {k: v for k, v in case.raw["ltca"].items() if k not in _FIT_KEYS and k not in other_flank}
+    return {
+        "upstream": case.fingerprint(*FE_SECTIONS),
+        "torque_Nm": case.raw["operating"]["pinion_torque_Nm"],
+        "loaded_flank": case.raw["operating"]["loaded_flank"],
+        "driver": case.raw["operating"]["driver"],
+        "ltca": ltca_keys,
+        "positions": positions,
+    }
+
+
+def _analyse(case: Case, ctx: StageContext, positions: int) -> dict[str, np.ndarray]:
+    """The LTCA of ``case`` as arrays (the contact solver is imported here, on a cache miss only)."""
+    from asymgear.ltca.analysis import analyse
+
+    return analyse(model(case, ctx), positions).to_arrays()
+
+
+def fetch(case: Case, ctx: StageContext, positions: int | None = None) -> tuple[LTCAResult, str]:
+    """(LTCA at ``positions`` (default [ltca] positions), "cache" | "computed")."""
+    n = positions or case.ltca.positions
+    arrays, source = cache.fetch(
+        ctx.cache, "ltca", cache_inputs(case, n), lambda: _analyse(case, ctx, n), code=__name__, validate=_validate,
+    )
+    return LTCAResult.from_arrays(arrays), source
+
+
+def result(case: Case, ctx: StageContext, positions: int | None = None) -> LTCAResult:
+    """The LTCA of ``case`` (cached)."""
+    return fetch(case, ctx, positions)[0]
+
+
+def stiffness_fit(res: LTCAResult, harmonics: int) -> tuple[PeriodicFit, PeriodicFit]:
+    """Periodic fits of K_m (N/m) and loaded TE (m) of an LTCA."""
+    return fit_periodic(res.tau, res.mesh_stiffness, harmonics), fit_periodic(res.tau, res.te_loaded, harmonics)
+
+
+def summary(res: LTCAResult, fit: PeriodicFit, source: str) -> dict[str, Any]:
+    """The JSON of the ltca and stiffness commands (keys with their units)."""
+    k = res.mesh_stiffness
+    return {
+        "source": source,
+        "positions": int(res.tau.size),
+        "tau": res.tau,
+        "positions_rad": res.positions_rad,
+        "mean_N_per_m": float(k.mean()),
+        "peak_to_peak_N_per_m": float(k.max() - k.min()),
+        "K_m_N_per_m": k,
+        "load_share": res.load_share,
+        "fourier": {"mean": fit.mean, "cos": fit.cos, "sin": fit.sin},
+        "te_loaded_um": res.te_loaded * UM,
+        "te_unloaded_um": res.te_unloaded * UM,
+        "te_loaded_arcsec": res.te_loaded_arcsec,
+        "te_unloaded_arcsec": res.te_unloaded_arcsec,
+        "deformation_um": res.deformation * UM,
+        "normal_force_N": res.normal_force,
+        "tau_mesh_in": res.tau_mesh_in,
+        "transverse_contact_ratio": res.transverse_contact_ratio,
+        "overlap_ratio": res.overlap_ratio,
+        "max_pressure_MPa": float(np.nanmax(np.where(res.point_side == 0, res.point_pressure, np.nan))) / 1e6,
+        "complementarity_max": float(res.complementarity.max()),
+        "extended_contact": extended_summary(res),
+    }
+
+
+def extended_summary(res: LTCAResult) -> dict[str, Any]:
+    """Edge contact outside the zone of action: its largest extent and load over the positions."""
+    edge = res.point_side != 0
+    return {
+        "enabled": res.extended_contact,
+        "entry_advance_mm": float(res.entry_advance.max()) * 1e3,
+        "exit_extension_mm": float(res.exit_extension.max()) * 1e3,
+        "edge_force_share_max": float(res.edge_share.max()),
+        "edge_pressure_max_MPa": float(np.nanmax(np.where(edge & (res.point_force > 0.0), res.point_pressure, 0.0))) / 1e6,
+        "tip_edge_radius_mm": res.edge_radius * 1e3,
+    }
+
+
+def _png(fig: Any, path: Path) -> None:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def stiffness_figure(path: Path, res: LTCAResult, fit: PeriodicFit, title: str, dense: LTCAResult | None = None) -> None:
+    """K_m over one mesh period: LTCA samples, the periodic fit and (optionally) a dense LTCA."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    fine = np.linspace(0.0, 1.0, 400)
+    if dense is not None:
+        ax.plot(dense.tau, dense.mesh_stiffness, ".", ms=3, color="0.6", label=f"LTCA, {dense.tau.size} positions")
+    ax.plot(fine, fit(fine), "-", label=f"fit, {fit.harmonics} harmonics")
+    ax.plot(res.tau, res.mesh_stiffness, "o", label=f"LTCA, {res.tau.size} positions")
+    ax.set(xlabel="mesh phase tau (periods)", ylabel="K_m (N/m)", title=title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    _png(fig, path)
+    plt.close(fig)
+
+
+def figures(folder: Path, res: LTCAResult, fit: PeriodicFit, title: str) -> list[str]:
+    """The four LTCA figures as PNG in ``folder``; returns the file names."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    stiffness_figure(folder / "mesh_stiffness.png", res, fit, f"{title}: mesh stiffness")
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.6, 3.8))
+    for c, k in enumerate(res.pair_index):
+        if res.load_share[:, c].any():
+            a1.plot(res.tau, res.load_share[:, c], "o-", label=f"pair {k}" + (" (before its start)" if k < 0 else ""))
+    a1.set(xlabel="mesh phase tau (periods)", ylabel="load share L_k", title="load sharing (pair 0 enters at tau = 0)")
+    a1.legend(fontsize=8)
+    age, k_s = res.single_pair()
+    a2.plot(age, k_s, "o-")
+    a2.set(xlabel="age of one pair (mesh periods)", ylabel="K_s = K_m L_k (N/m)", title="single-pair stiffness (Eq. 2)")
+    fig.tight_layout()
+    _png(fig, folder / "load_sharing.png")
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    ax.plot(res.tau, res.te_unloaded * UM, "o-", label="T_G unloaded")
+    ax.plot(res.tau, res.te_loaded * UM, "s-", label="T_L loaded")
+    ax.set(xlabel="mesh phase tau (periods)", ylabel="TE along the line of action (um)", title=f"{title}: transmission error")
+    um_per_arcsec = res.base_radius * ARCSEC * UM
+    sec = ax.secondary_yaxis("right", functions=(lambda um: um / um_per_arcsec, lambda arcsec: arcsec * um_per_arcsec))
+    sec.set_ylabel("arcsec")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    _png(fig, folder / "transmission_error.png")
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    on = np.isfinite(res.point_s)
+    zone = on & (res.point_side == 0)
+    edge = on & (res.point_side != 0) & (res.point_force > 0.0)
+    scale = dict(cmap="viridis", vmin=0.0, vmax=float(np.nanmax(res.point_pressure[zone | edge])) / 1e6)
+    sc = ax.scatter(res.point_s[zone] * 1e3, res.point_z[zone] * 1e3, c=res.point_pressure[zone] / 1e6, s=6, **scale)
+    if edge.any():
+        ax.scatter(res.point_s[edge] * 1e3, res.point_z[edge] * 1e3, c=res.point_pressure[edge] / 1e6, s=14, marker="^",
+                   edgecolors="r", linewidths=0.4, label=f"tip edge (radius {res.edge_radius * 1e3:g} mm), loaded", **scale)
+        ax.legend(fontsize=8, loc="upper center")
+    for s in (res.zone_start, res.zone_end):
+        ax.axvline(s * 1e3, color="0.4", lw=0.8, ls="--")
+    fig.colorbar(sc, ax=ax, label="Hertz peak pressure (MPa)")
+    ax.set(xlabel="roll distance from T1 along the line of action (mm); dashed: theoretical zone", ylabel="axial position z (mm)",
+           title=f"{title}: contact pressure, all positions")
+    fig.tight_layout()
+    _png(fig, folder / "contact_pressure.png")
+    plt.close(fig)
+    return ["mesh_stiffness.png", "load_sharing.png", "transmission_error.png", "contact_pressure.png"]
+
+
+def run_ltca(case: Case, ctx: StageContext, positions: int | None = None) -> dict[str, Any]:
+    """LTCA at ``positions``; writes the arrays, JSON and figures; returns the JSON."""
+    res, source = fetch(case, ctx, positions)
+    fit, _ = stiffness_fit(res, case.ltca.harmonics)
+    folder = ctx.stage_dir(case, "ltca")
+    out = summary(res, fit, source)
+    out["figures"] = figures(folder, res, fit, case.name)
+    atomic_write_npz(folder / "ltca.npz", res.to_arrays())
+    atomic_write_json(folder / "ltca.json", to_jsonable(out))
+    return out
+
+
+def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
+    """Pipeline stage: the LTCA at the case's positions."""
+    return run_ltca(case, ctx)
