@@ -12,6 +12,9 @@ is exact; we use ``intorder = 4`` (27 points, 3 x 3 x 3 Gauss, the standard full
 quadratic hexahedra: no spurious zero-energy modes). The 8-point reduced rule is faster
 but has zero-energy modes; it is not offered. Tetrahedra are affine, so 4 (11 points,
 exact for the degree-2 integrand of P2) is exact.
+
+The numba kernels here are cached on disk (``cache=True``, beside this file in __pycache__),
+keyed by this file's stamp and holding the module's import name (``asymgear.fem...``).
 """
 
 from __future__ import annotations

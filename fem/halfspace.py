@@ -11,6 +11,9 @@ it is the sum of F over the 16 corner differences with alternating signs (rectan
 parallel sides in one plane). The signs over the four y differences sum to zero, so
 ``F(x, y) - F(x, 0)`` serves as well; written without the difference ``|x|^3 - r^3`` it
 keeps full precision for slender strips (y << x), where F itself loses (x / y)^2 of it.
+
+The numba kernels here are cached on disk (``cache=True``, beside this file in __pycache__),
+keyed by this file's stamp and holding the module's import name (``asymgear.fem...``).
 """
 
 from __future__ import annotations
