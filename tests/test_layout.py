@@ -141,10 +141,9 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
             elif nxt in stack:
                 low[node] = min(low[node], index[nxt])
         if low[node] == index[node]:
-            group = set()
-            while not group or member != node:
-                member = stack.pop()
-                group.add(member)
+            group: set[str] = set()
+            while node not in group:
+                group.add(stack.pop())
             if len(group) > 1 or node in graph.get(node, ()):
                 found.append(_circle(graph, node, group))
 
