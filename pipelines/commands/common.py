@@ -16,6 +16,26 @@ from asymgear.pipelines.progress import CaseProgress
 
 
 
+def add_cache_argument(parser: argparse.ArgumentParser) -> None:
+    """``--cache PATH``: the same option, with the same default, on every command that has it."""
+    parser.add_argument(
+        "--cache", default=default_cache(), metavar="PATH",
+        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
+    )
+
+
+def add_json_argument(parser: argparse.ArgumentParser) -> None:
+    """``--json``: the result on stdout as JSON instead of text."""
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def add_runs_argument(parser: argparse.ArgumentParser, default: str | None, help_text: str) -> None:
+    """``--runs DIR``, the run folder root; ``--out``, its name on pipeline and study before
+    issue 20, still works there (hidden from --help)."""
+    parser.add_argument("--runs", default=default, metavar="DIR", help=help_text)
+    parser.add_argument("--out", dest="runs", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
+
 def add_case_arguments(parser: argparse.ArgumentParser, *, json_flag: bool = True) -> None:
     """CASE, ``--set``, ``--runs``, ``--cache`` and (optionally) ``--json``."""
     parser.add_argument("case", metavar="CASE", help="case file (TOML)")
@@ -24,12 +44,9 @@ def add_case_arguments(parser: argparse.ArgumentParser, *, json_flag: bool = Tru
         help="override a case key (validated like the file); repeatable",
     )
     parser.add_argument("--runs", default=DEFAULT_RUNS, metavar="DIR", help="run folder root (default: runs)")
-    parser.add_argument(
-        "--cache", default=default_cache(), metavar="PATH",
-        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
-    )
+    add_cache_argument(parser)
     if json_flag:
-        parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+        add_json_argument(parser)
 
 
 def load(args: argparse.Namespace) -> Case:
@@ -80,15 +97,12 @@ def report_failure(run: orchestrate.CaseRun) -> int:
 
 def add_batch_arguments(parser: argparse.ArgumentParser, what: str) -> None:
     """``--cache``, ``--set`` (every ``what``), ``--json``, ``--dask``, ``--until``, ``--force``."""
-    parser.add_argument(
-        "--cache", default=default_cache(), metavar="PATH",
-        help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
-    )
+    add_cache_argument(parser)
     parser.add_argument(
         "--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
         help=f"override a key in every {what} (validated like the file); repeatable",
     )
-    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    add_json_argument(parser)
     parser.add_argument(
         "--dask", metavar="ADDRESS", default=None,
         help=f"run the {what}s on a Dask cluster: a scheduler address, or local:N for N local worker processes",

@@ -9,8 +9,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from asymgear.pipelines import cache
+from asymgear.pipelines.commands import common
 from asymgear.pipelines.commands.common import emit_json
-from asymgear.pipelines.context import default_cache
 from asymgear.pipelines.io import atomic_write_npz
 
 
@@ -83,12 +83,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         p = sub.add_parser(name, help=help_text)
         if key:
             p.add_argument("key", metavar="KEY", help="entry key or a unique prefix of it")
-        p.add_argument(
-            "--cache", default=default_cache(), metavar="PATH",
-            help="stiffness database (default: $ASYMGEAR_CACHE or .asymgear/cache.sqlite)",
-        )
+        common.add_cache_argument(p)
         if json_flag:
-            p.add_argument("--json", action="store_true", help="print JSON")
+            common.add_json_argument(p)
         p.set_defaults(func=func)
         return p
 

@@ -28,5 +28,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """``asymgear geometry``."""
     p = subparsers.add_parser("geometry", help="write profiles (CSV), solids (STL, STEP) and a PNG of the pair in mesh")
     common.add_case_arguments(p)
-    p.add_argument("-o", "--output", metavar="DIR", default=None, help="output folder (default: <runs>/<case>/geometry)")
+    p.add_argument("-o", "--output", metavar="DIR", default=None, help="write the files into DIR instead of <runs>/<case>/geometry")
     p.set_defaults(func=_run)

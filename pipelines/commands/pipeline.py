@@ -68,6 +68,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("pipeline", help="the paper case study through every stage, and report.html")
     p.add_argument("--cases", nargs="+", default=list(PAPER_CASES), metavar="GLOB",
                    help="case files (default: the five paper cases cases/paper_{symmetric_20,asymmetric_25,30,35,40}.toml)")
-    p.add_argument("--runs", default=os.path.join(DEFAULT_RUNS, "paper"), metavar="DIR", help="run folder root, and the report (default: runs/paper)")
+    common.add_runs_argument(p, os.path.join(DEFAULT_RUNS, "paper"), "run folder root, and the report (default: runs/paper)")
     common.add_batch_arguments(p, "case")
     p.set_defaults(func=_run)

@@ -66,6 +66,6 @@ def _run(args: argparse.Namespace) -> int:
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("study", help="a parameter study (case list or grid), comparison figures and the optimum")
     p.add_argument("study", metavar="STUDY", help="study file (TOML)")
-    p.add_argument("--runs", default=None, metavar="DIR", help="run folder root of the variants, and the study files (default: runs/studies/<name>)")
+    common.add_runs_argument(p, None, "run folder root of the variants, and the study files (default: runs/studies/<name>)")
     common.add_batch_arguments(p, "variant")
     p.set_defaults(func=_run)
