@@ -34,14 +34,15 @@ from pathlib import Path
 
 import numpy as np
 
+from timing import TREE_IMPORTS  # benchmarks/ is on the path of a script run from it
+
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "paper_asymmetric_25.toml"
 GOAL_CASE_S, GOAL_RSS_MB = 30.0, 3072.0
 
 #: Child process: one FE body of a case on the tree at argv[1]; JSON on the last stdout line.
-_CHILD = r"""
+_CHILD = TREE_IMPORTS + r"""
 import json, resource, sys, time
-sys.path.insert(0, sys.argv[1])
 import numpy as np
 from asymgear.fem.compliance import compliance
 from asymgear.geometry import build_pair

@@ -37,6 +37,7 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from bench_fem import export  # noqa: E402  (benchmarks/ is on the path of a script run from it)
+from timing import TREE_CLI  # noqa: E402
 from asymgear.pipelines.config import toml_literal  # noqa: E402
 from asymgear.pipelines.study import DEFAULT_AXIS  # noqa: E402
 
@@ -55,10 +56,10 @@ class Run:
 
 
 def cli(tree: Path, argv: list[str]) -> Run:
-    """``python -m pipelines.cli ARGV --json`` on ``tree``, timed, with its peak RSS."""
+    """``asymgear ARGV --json`` on the code of ``tree``, timed, with its peak RSS."""
     start = time.perf_counter()
     with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
-        proc = subprocess.Popen([sys.executable, "-m", "asymgear.pipelines.cli", *argv, "--json"], cwd=tree, stdout=out, stderr=err, text=True)
+        proc = subprocess.Popen([sys.executable, "-c", TREE_CLI, str(tree), *argv, "--json"], cwd=tree, stdout=out, stderr=err, text=True)
         _, status, usage = os.wait4(proc.pid, 0)
         wall = time.perf_counter() - start
         proc.returncode = os.waitstatus_to_exitcode(status)
