@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import ast
 from dataclasses import dataclass
+from typing import Callable
 from pathlib import Path
 
 import pytest
@@ -279,30 +280,14 @@ def imports() -> list[Import]:
     return repository_imports()
 
 
-def _report(found: list[Import]) -> str:
-    return "\n".join(map(str, found))
-
-
 def test_no_import_circle(imports: list[Import]) -> None:
     found = cycles(import_graph(imports))
     assert not found, "import circles:\n" + "\n".join(" -> ".join(c) for c in found)
 
 
-def test_no_command_imports_another(imports: list[Import]) -> None:
-    found = commands_importing_commands(imports)
-    assert not found, _report(found)
-
-
-def test_only_the_cli_imports_commands(imports: list[Import]) -> None:
-    found = pipelines_importing_commands(imports)
-    assert not found, _report(found)
-
-
-def test_stages_import_only_to_their_left(imports: list[Import]) -> None:
-    found = stages_importing_upwards(imports)
-    assert not found, _report(found)
-
-
-def test_no_bare_top_level_imports(imports: list[Import]) -> None:
-    found = bare_imports(imports)
-    assert not found, _report(found)
+@pytest.mark.parametrize("rule", [
+    commands_importing_commands, pipelines_importing_commands, stages_importing_upwards, bare_imports,
+], ids=lambda rule: rule.__name__)
+def test_no_import_breaks_the_rule(rule: Callable[[list[Import]], list[Import]], imports: list[Import]) -> None:
+    found = rule(imports)
+    assert not found, "\n".join(map(str, found))
