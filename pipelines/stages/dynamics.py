@@ -279,23 +279,25 @@ def _figures(case: Case, res: DynamicsResult, out: Path, spectrum: tuple[np.ndar
     return files
 
 
-def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
-    """Simulate; write response.npz, modes.npz, summary.json and the figures; the summary."""
-    res = result(case, ctx)
+def run_stage(case: Case, ctx: StageContext, record: DynamicsResult | None = None) -> dict[str, Any]:
+    """Simulate; write response.npz, modes.npz, summary.json and the figures (nothing when
+    ``ctx`` writes no files); the summary. ``record``: the :func:`result` of ``case``, when done already."""
+    res = record or result(case, ctx)
     system, r, bare = res.system, res.response, res.without_impact
     out = ctx.stage_dir(case, "dynamics")
     freq, shapes = modes(system)
     first = int(res.steady["settled_after_periods"])
     win = _window(r, first, case.dynamics.periods - first)
     f, amp, lines = analysis.response_spectrum(r.t[win], r.y[win], r.dy[win], r.period, SPECTRUM_SAMPLES, HARMONICS)
-    files = _figures(case, res, out, (f, amp, lines), freq, shapes)
-    atomic_write_npz(out / "response.npz", {
-        "t_s": r.t, "y_m": r.y, "dy_m_per_s": r.dy, "force_N": r.force, "poincare": r.poincare, "stats": r.stats,
-        "t_without_impact_s": bare.t, "y_without_impact_m": bare.y, "dy_without_impact_m_per_s": bare.dy,
-        "force_without_impact_N": bare.force, "poincare_without_impact": bare.poincare, "stats_without_impact": bare.stats,
-    })
-    atomic_write_npz(out / "modes.npz", {"natural_frequencies_hz": freq, "mode_shapes": shapes, "dof": np.array(DOF_NAMES)})
-    files += ["response.npz", "modes.npz"]
+    files = [] if out is None else _figures(case, res, out, (f, amp, lines), freq, shapes)
+    if out is not None:
+        atomic_write_npz(out / "response.npz", {
+            "t_s": r.t, "y_m": r.y, "dy_m_per_s": r.dy, "force_N": r.force, "poincare": r.poincare, "stats": r.stats,
+            "t_without_impact_s": bare.t, "y_without_impact_m": bare.y, "dy_without_impact_m_per_s": bare.dy,
+            "force_without_impact_N": bare.force, "poincare_without_impact": bare.poincare, "stats_without_impact": bare.stats,
+        })
+        atomic_write_npz(out / "modes.npz", {"natural_frequencies_hz": freq, "mode_shapes": shapes, "dof": np.array(DOF_NAMES)})
+        files += ["response.npz", "modes.npz", "summary.json"]
     grid = r.discrete.grid
     model = model_parameters(system)
     model.update({
@@ -317,7 +319,8 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
         "mesh_harmonics": [{"harmonic": h, "frequency_hz": fh, "amplitude_um": a * 1e6} for h, fh, a in lines],
         "without_impact": in_units(res.steady_without),
         "model": model,
-        "files": sorted(files + ["summary.json"]),
+        "files": sorted(files),
     })
-    atomic_write_json(out / "summary.json", summary)
+    if out is not None:
+        atomic_write_json(out / "summary.json", summary)
     return summary

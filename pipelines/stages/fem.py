@@ -152,7 +152,8 @@ def body_summary(c: Compliance, stats: dict[str, np.ndarray], pitch_radius: floa
 
 def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
     """Compliance of both bodies and flanks, written as ``compliance_<gear>.npz`` (drive) and
-    ``compliance_<gear>_coast.npz``; returns the summary (the coast flank under ``coast``)."""
+    ``compliance_<gear>_coast.npz`` (nothing when ``ctx`` writes no files); returns the summary
+    (the coast flank under ``coast``)."""
     pair = build_pair(pair_spec(case))
     out = ctx.stage_dir(case, "fem")
     summary: dict[str, Any] = {}
@@ -163,7 +164,8 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
             part = _split(arrays, name)
             c = Compliance.from_arrays(part)
             suffix = "" if flank == "drive" else f"_{flank}"
-            atomic_write_npz(out / f"compliance_{name}{suffix}.npz", c.to_arrays())
+            if out is not None:
+                atomic_write_npz(out / f"compliance_{name}{suffix}.npz", c.to_arrays())
             part_summary[name] = body_summary(c, part, getattr(pair, name).pitch_radius)
         if flank == "drive":
             summary.update(part_summary)

@@ -150,8 +150,12 @@ def check_solid_size(case: Case) -> None:
                          f"{MAX_STL_VERTICES}: lower geometry.solid_axial_layers")
 
 
-def write_outputs(case: Case, pair: PairGeometry, out: Path) -> dict[str, Any]:
-    """Write profiles, solids, PNG and summary.json into ``out``; return the summary with file names."""
+def write_outputs(case: Case, pair: PairGeometry, out: Path | None) -> dict[str, Any]:
+    """Write profiles, solids, PNG and summary.json into ``out``; return the summary with file
+    names (``out`` None: nothing written, no files listed)."""
+    if out is None:
+        check_solid_size(case)
+        return {**summary(pair), "files": []}
     from asymgear.geometry.cad import step_bytes  # the solid modelling (trimesh) only where solids are written
     from asymgear.geometry.solid import solid_mesh, stl_bytes
 

@@ -139,11 +139,14 @@ def summary(case: Case, ctx: StageContext, r: ImpactResult, source: str) -> dict
     }
 
 
-def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
-    """Pipeline stage: the impact; writes ``impact.npz`` and ``impact.json``; returns the JSON."""
-    r, source = fetch(case, ctx)
+def run_stage(case: Case, ctx: StageContext, fetched: tuple[ImpactResult, str] | None = None) -> dict[str, Any]:
+    """Pipeline stage: the impact; writes ``impact.npz`` and ``impact.json`` (nothing when
+    ``ctx`` writes no files); returns the JSON. ``fetched``: the :func:`fetch` of ``case``, when done already."""
+    r, source = fetched or fetch(case, ctx)
     out = summary(case, ctx, r, source)
     folder = ctx.stage_dir(case, "impact")
+    if folder is None:
+        return out
     atomic_write_npz(folder / "impact.npz", r.to_arrays())
     atomic_write_json(folder / "impact.json", to_jsonable(out))
     return out

@@ -280,13 +280,17 @@ def figures(folder: Path, res: LTCAResult, fit: PeriodicFit, title: str) -> list
     return ["mesh_stiffness.png", "load_sharing.png", "transmission_error.png", "contact_pressure.png"]
 
 
-def run_ltca(case: Case, ctx: StageContext, positions: int | None = None) -> dict[str, Any]:
-    """LTCA at ``positions``; writes the arrays, JSON and figures; returns the JSON."""
-    res, source = fetch(case, ctx, positions)
+def run_ltca(case: Case, ctx: StageContext, positions: int | None = None,
+             fetched: tuple[LTCAResult, str] | None = None) -> dict[str, Any]:
+    """LTCA at ``positions``; writes the arrays, JSON and figures (none when ``ctx`` writes no
+    files); returns the JSON. ``fetched``: the :func:`fetch` of these positions, when done already."""
+    res, source = fetched or fetch(case, ctx, positions)
     fit, _ = stiffness_fit(res, case.ltca.harmonics)
     folder = ctx.stage_dir(case, "ltca")
     out = summary(res, fit, source)
-    out["figures"] = figures(folder, res, fit, case.name)
+    out["figures"] = [] if folder is None else figures(folder, res, fit, case.name)
+    if folder is None:
+        return out
     atomic_write_npz(folder / "ltca.npz", res.to_arrays())
     atomic_write_json(folder / "ltca.json", to_jsonable(out))
     return out

@@ -40,7 +40,8 @@ def _atomic_meshio(mesh: meshio.Mesh, path: Path, file_format: str) -> None:
 
 
 def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
-    """Mesh both bodies, write the files; the summary per body (nodes, elements, dofs, groups)."""
+    """Mesh both bodies, write the files (none when ``ctx`` writes no files); the summary per
+    body (nodes, elements, dofs, groups)."""
     pair = build_pair(pair_spec(case))
     out = ctx.stage_dir(case, "fem")
     summary: dict[str, Any] = {}
@@ -50,7 +51,7 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
         mesh_s = time.perf_counter() - t0
         m = body.to_meshio()
         files = []
-        for ext, fmt in FORMATS.items():
+        for ext, fmt in FORMATS.items() if out is not None else ():
             path = out / f"body_{name}.{ext}"
             _atomic_meshio(m, path, fmt)
             files.append(path.name)

@@ -210,28 +210,32 @@ def table(record: dict[str, Any]) -> str:
 
 
 def run_stage(case: Case, ctx: StageContext, show: bool = False) -> dict[str, Any]:
-    """Optimise (cached), write the files; the summary (best, objectives, evaluations, files, source)."""
+    """Optimise (cached), write the files (none when ``ctx`` writes no files); the summary
+    (best, objectives, evaluations, files, source)."""
     record, source = fetch(case, ctx, show)
     folder = ctx.stage_dir(case, "optimize")
-    case_file = f"{case.name}_optimized.toml"
-    atomic_write_bytes(folder / case_file, optimized_case(case, {k: v for k, v in record["best"].items()}, record).encode())
-    files = [case_file, _harris_figure(folder / "harris_map.png", record, case.name)]
-    if record["objective_map"]:
-        files.append(_objective_figure(folder / "objective_map.png", record, case.name))
-    if record["pareto"]:
-        files.append(_pareto_figure(folder / "pareto.png", record, case.name))
-    if record["robustness"]["shifted"]:
-        files.append(_robustness_figure(folder / "robustness.png", record, case.name))
+    files = []
+    if folder is not None:
+        case_file = f"{case.name}_optimized.toml"
+        atomic_write_bytes(folder / case_file, optimized_case(case, {k: v for k, v in record["best"].items()}, record).encode())
+        files = [case_file, _harris_figure(folder / "harris_map.png", record, case.name), "optimize.json"]
+        if record["objective_map"]:
+            files.append(_objective_figure(folder / "objective_map.png", record, case.name))
+        if record["pareto"]:
+            files.append(_pareto_figure(folder / "pareto.png", record, case.name))
+        if record["robustness"]["shifted"]:
+            files.append(_robustness_figure(folder / "robustness.png", record, case.name))
     summary = {
         "best": record["best"],
         "objectives": record["objectives"],
         "evaluations": record["evaluations"],
-        "files": sorted([*files, "optimize.json"]),
+        "files": sorted(files),
         "source": source,
         "feasible": record["feasible"],
         "ltca_runs": record["ltca_runs"],
         "robustness": record["robustness"],
         "table": table(record),
     }
-    atomic_write_json(folder / "optimize.json", to_jsonable({**record, "source": source, "files": summary["files"]}))
+    if folder is not None:
+        atomic_write_json(folder / "optimize.json", to_jsonable({**record, "source": source, "files": summary["files"]}))
     return summary

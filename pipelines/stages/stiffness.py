@@ -106,9 +106,10 @@ def coast_summary(case: Case, ctx: StageContext) -> dict[str, float]:
     }
 
 
-def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
-    """Fit, dense-LTCA fit error, ISO comparison; writes the JSON and the figure."""
-    fit, source = fetch(case, ctx)
+def run_stage(case: Case, ctx: StageContext, fetched: tuple[StiffnessFit, str] | None = None) -> dict[str, Any]:
+    """Fit, dense-LTCA fit error, ISO comparison; writes the JSON and the figure (nothing when
+    ``ctx`` writes no files). ``fetched``: the :func:`fetch` of ``case``, when done already."""
+    fit, source = fetched or fetch(case, ctx)
     res = ltca_stage.result(case, ctx)
     if not math.isclose(fit.stiffness.mean, float(res.mesh_stiffness.mean()), rel_tol=1e-9):  # the fit's mean is the samples' mean
         raise cache.CacheError(f"the stiffness fit (mean {fit.stiffness.mean:.6g} N/m) is not that of the LTCA "
@@ -126,7 +127,9 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
     if case.operating.loaded_flank == "drive":
         out["coast"] = coast_summary(case, ctx)
     folder = ctx.stage_dir(case, "stiffness")
-    out["figures"] = ["mesh_stiffness.png"]
+    out["figures"] = [] if folder is None else ["mesh_stiffness.png"]
+    if folder is None:
+        return out
     figure, summary_file = folder / "mesh_stiffness.png", folder / "stiffness.json"
     if not unchanged(summary_file, out, figure):
         ltca_stage.stiffness_figure(figure, res, fit.stiffness, f"{case.name}: mesh stiffness", dense)

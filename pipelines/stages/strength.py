@@ -149,14 +149,20 @@ def figures(folder: Path, s: Strength, title: str) -> list[str]:
     return ["root_stress.png", "fillet_map.png", "contact_stress.png"]
 
 
-def run_strength(case: Case, ctx: StageContext) -> dict[str, Any]:
-    """Strength of ``case`` on its loaded flank; writes strength.json and the figures (redrawn only when changed)."""
-    _, source = ltca_stage.fetch(case, ctx)  # FE and LTCA from the cache, or computed now
-    s = result(case, ctx)
+def run_strength(case: Case, ctx: StageContext, fetched: tuple[Strength, str] | None = None) -> dict[str, Any]:
+    """Strength of ``case`` on its loaded flank; writes strength.json and the figures (redrawn
+    only when changed; nothing when ``ctx`` writes no files). ``fetched``: (:func:`result`, the
+    LTCA's source) when done already."""
+    if fetched is None:
+        _, source = ltca_stage.fetch(case, ctx)  # FE and LTCA from the cache, or computed now
+        fetched = result(case, ctx), source
+    s, source = fetched
     out = summary(s)
     folder = ctx.stage_dir(case, "strength")
-    out["figures"] = ["root_stress.png", "fillet_map.png", "contact_stress.png"]
+    out["figures"] = [] if folder is None else ["root_stress.png", "fillet_map.png", "contact_stress.png"]
     out["source"] = source
+    if folder is None:
+        return out
     summary_file = folder / "strength.json"
     if not unchanged(summary_file, out, *(folder / f for f in out["figures"])):
         figures(folder, s, case.name)

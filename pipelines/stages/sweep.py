@@ -50,7 +50,8 @@ def diverged_row(floquet: float) -> dict[str, Any]:
 
 
 def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
-    """Sweep ``[dynamics] sweep_speeds_rpm`` with ``sweep_periods`` periods per speed."""
+    """Sweep ``[dynamics] sweep_speeds_rpm`` with ``sweep_periods`` periods per speed; writes
+    sweep.png, sweep.npz and summary.json (nothing when ``ctx`` writes no files)."""
     system = reduce(gear_pair(case, ctx))
     num = numerics(case)
     dyn = case.dynamics
@@ -74,16 +75,18 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
     out = ctx.stage_dir(case, "sweep")
     columns = {key: [r[key] for r in rows] for key in rows[0]}
     unstable = np.array([k == "unstable" for k in columns["periodicity"]])
-    fig = plots.sweep_figure(rpm, settled_points, np.array(columns["dynamic_factor"], dtype=float),
-                             np.array(columns["displacement_pp_um"], dtype=float) * 1e-6, np.array(columns["contact_loss"], dtype=bool),
-                             unstable, resonance, f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
-    files = [save_figure(out / "sweep.png", fig)]
-    atomic_write_npz(out / "sweep.npz", {
-        "speed_rpm": rpm, "poincare": sw.poincare, "stats": sw.stats, "diverged": sw.diverged,
-        "settled_after_periods": np.array([-1 if k is None else k for k in columns["settled_after_periods"]]),
-        "mesh_period_s": sw.periods_s, "impact_force_N": sw.impact_force, "steps_per_period": sw.steps,
-    })
-    files.append("sweep.npz")
+    files = []
+    if out is not None:
+        fig = plots.sweep_figure(rpm, settled_points, np.array(columns["dynamic_factor"], dtype=float),
+                                 np.array(columns["displacement_pp_um"], dtype=float) * 1e-6, np.array(columns["contact_loss"], dtype=bool),
+                                 unstable, resonance, f"{case.name}: speed sweep, {'with' if dyn.impact else 'without'} meshing-in impact")
+        files = [save_figure(out / "sweep.png", fig)]
+        atomic_write_npz(out / "sweep.npz", {
+            "speed_rpm": rpm, "poincare": sw.poincare, "stats": sw.stats, "diverged": sw.diverged,
+            "settled_after_periods": np.array([-1 if k is None else k for k in columns["settled_after_periods"]]),
+            "mesh_period_s": sw.periods_s, "impact_force_N": sw.impact_force, "steps_per_period": sw.steps,
+        })
+        files += ["sweep.npz", "summary.json"]
     model = model_parameters(system)
     scaling = {"paper": "F_s proportional to speed (Eq. 9), duration fixed",
                "bounded": "1-DOF pulse against the overlap ramp recomputed at each speed, D to B"}
@@ -101,8 +104,9 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
         "diverged": sw.diverged,
         "impact": bool(dyn.impact and system.pair.impact is not None),
         "model": model,
-        "files": sorted(files + ["summary.json"]),
+        "files": sorted(files),
     }
     summary = to_jsonable(summary)
-    atomic_write_json(out / "summary.json", summary)
+    if out is not None:
+        atomic_write_json(out / "summary.json", summary)
     return summary
