@@ -126,12 +126,52 @@ def si_name(key: str, unit: str) -> str:
     return key[: -len(unit) - 1] if unit else key
 
 
+def _read_only(self: Any, *args: Any, **kwargs: Any) -> None:
+    raise TypeError("a case is read-only: use case.replace(\"section.key\", value) for a changed copy")
+
+
+class FrozenDict(dict):
+    """A dict that refuses every change (a case's values); JSON, copy and pickle see a dict."""
+
+    __setitem__ = __delitem__ = __ior__ = clear = pop = popitem = setdefault = update = _read_only
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return FrozenDict, (dict(self),)
+
+
+class FrozenList(list):
+    """A list that refuses every change (a case's list values); JSON, copy and pickle see a list."""
+
+    __setitem__ = __delitem__ = __iadd__ = __imul__ = append = extend = insert = pop = remove = clear = sort = reverse = _read_only
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return FrozenList, (list(self),)
+
+
+def frozen(value: Any) -> Any:
+    """``value`` with every dict and list in it made read-only (:class:`FrozenDict`, :class:`FrozenList`)."""
+    if isinstance(value, dict):
+        return FrozenDict({k: frozen(v) for k, v in value.items()})
+    if isinstance(value, list):
+        return FrozenList(frozen(v) for v in value)
+    return value
+
+
+def thawed(value: Any) -> Any:
+    """A plain, changeable deep copy of ``value`` (dicts and lists, as a parsed TOML file)."""
+    if isinstance(value, dict):
+        return {k: thawed(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [thawed(v) for v in value]
+    return value
+
+
 class Section:
     """SI values of one section as attributes (read-only)."""
 
     def __init__(self, name: str, values: Mapping[str, Any]) -> None:
         object.__setattr__(self, "_name", name)
-        object.__setattr__(self, "_values", dict(values))
+        object.__setattr__(self, "_values", frozen(dict(values)))
 
     def __getattr__(self, item: str) -> Any:
         try:
@@ -143,8 +183,8 @@ class Section:
         raise AttributeError("case sections are read-only")
 
     def as_dict(self) -> dict[str, Any]:
-        """SI values by attribute name."""
-        return dict(self._values)
+        """SI values by attribute name (a changeable copy)."""
+        return thawed(self._values)
 
     def __repr__(self) -> str:
         return f"Section({self._name!r}, {self._values!r})"
@@ -156,14 +196,31 @@ class Case:
 
     path : the case file
     name : its stem (used for run folders)
-    raw : section -> key -> value in the file's units, defaults filled in
+    raw : section -> key -> value in the file's units, defaults filled in (read-only:
+        :class:`FrozenDict` and :class:`FrozenList`)
     sections : section -> :class:`Section` of SI values (a :class:`Table` section: its record)
+
+    The loader that built it (:mod:`asymgear.pipelines.case`) leaves itself in ``_loader``
+    for :meth:`replace`; this module imports nothing of the project.
     """
 
     path: str
     name: str
-    raw: dict[str, dict[str, Any]]
-    sections: dict[str, Section] = field(repr=False)
+    raw: Mapping[str, Mapping[str, Any]]
+    sections: Mapping[str, Section] = field(repr=False)
+    _loader: Callable[[Case, Mapping[str, Any]], Case] | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "raw", frozen(thawed(self.raw)))
+        object.__setattr__(self, "sections", FrozenDict(self.sections))
+
+    def replace(self, key: str, value: Any, /, **more: Any) -> Case:
+        """A copy with the dotted key ``key`` (``"pair.helix_angle_deg"``, in the key's file
+        unit) set to ``value``, and the dotted keys of ``more`` (``**{"fem.refinement": 0.5}``),
+        validated as ``--set`` is: the same checks, the same :class:`CaseError`."""
+        if self._loader is None:
+            raise TypeError("this Case was not made by load_case: it cannot be re-validated")
+        return self._loader(self, {key: value, **more})
 
     def __getattr__(self, item: str) -> Section:
         sections = self.__dict__.get("sections", {})
@@ -290,6 +347,14 @@ def case_toml(raw: Mapping[str, Mapping[str, Any]]) -> str:
     return "\n".join(out)
 
 
+def split_key(dotted: str, where: str = "--set") -> tuple[str, str]:
+    """``"section.key"`` -> (section, key); anything else is a CaseError of ``where``."""
+    if not isinstance(dotted, str) or dotted.count(".") != 1:
+        raise CaseError(where, str(dotted), "expected section.key")
+    section, key = dotted.strip().split(".")
+    return section, key
+
+
 def parse_override(text: str) -> tuple[str, str, Any]:
     """``section.key=value`` -> (section, key, value); value parsed as a TOML literal.
 
@@ -298,9 +363,7 @@ def parse_override(text: str) -> tuple[str, str, Any]:
     if "=" not in text:
         raise CaseError("--set", text, "expected section.key=value")
     dotted, _, literal = text.partition("=")
-    if dotted.count(".") != 1:
-        raise CaseError("--set", dotted, "expected section.key")
-    section, key = dotted.strip().split(".")
+    section, key = split_key(dotted)
     try:
         value = tomllib.loads(f"v = {literal.strip()}")["v"]
     except tomllib.TOMLDecodeError:

@@ -396,14 +396,14 @@ def measure_case(
     case = loaded
     ctx = _context(case, runs, cache, note)
     stages = [s for s in stages if s.has_result]
-    stamp = ctx.runs / case.name / METRICS_STAMP
+    stamp = None if ctx.runs is None else ctx.runs / case.name / METRICS_STAMP  # None: no files
     names = [s.name for s in stages]
     fingerprint = hashlib.sha256(
         json.dumps({"stages": names, "case": case.raw, "study": code_digest("asymgear.pipelines.study"),
                     "source": [source_fingerprint(s) for s in stages]}, sort_keys=True).encode()
     ).hexdigest()
     stored: Any = None
-    if not force:
+    if not force and stamp is not None:
         try:
             stored = json.loads(stamp.read_text(encoding="utf-8"))
         except (OSError, ValueError):
@@ -433,6 +433,8 @@ def measure_case(
                 run = replace(run, metrics=to_jsonable(collect(case, ctx, records)))
             except Exception as exc:  # noqa: BLE001
                 return _failed(run.name, run.path, run.stages, "collect", exc)
+    if stamp is None:
+        return run
     if run.ok:
         atomic_write_json(stamp, {"fingerprint": fingerprint, "stages": names, "metrics": run.metrics})
     elif run.input_error and run.stages and run.stages[-1].status == "failed":
@@ -487,7 +489,7 @@ def run_cases(
         (case name, "") when a case finishes (cluster)
     note : called with (case name, line) by a long stage (serial runs only)
     """
-    runs, cache = Path(runs).resolve(), Path(cache).resolve()
+    runs, cache = (None if p is None else Path(p).resolve() for p in (runs, cache))
     if collect is None:
         task, args = run_case, (tuple(stages),)
     else:

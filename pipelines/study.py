@@ -32,7 +32,7 @@ import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 from asymgear.geometry.errors import LIMITS
 from asymgear.pipelines.context import StageContext
@@ -103,9 +103,15 @@ def _shown(value: Any) -> str:
 
 def load_study(path: str | Path) -> Study:
     """Parse and check a study file; raises CaseError with the file and key."""
-    file = str(path)
-    p = Path(path)
-    data = read_toml(p, "study")
+    return study_of(read_toml(Path(path), "study"), str(path))
+
+
+def study_of(data: Mapping[str, Any], file: str = "<study>", name: str = "study") -> Study:
+    """Check a parsed study (the tables of a study file: ``study``, ``grid``, ``set``,
+    ``limits``); relative case paths are relative to the folder of ``file`` (the working
+    folder for a mapping), the default name is the file's stem (``name`` for a mapping);
+    raises CaseError with the file and key."""
+    p = Path(file)
     unknown = set(data) - {"study", "grid", "set", "limits"}
     if unknown:
         raise CaseError(file, sorted(unknown)[0], "unknown section (known: study, grid, set, limits)")
@@ -124,7 +130,7 @@ def load_study(path: str | Path) -> Study:
     cases = head.get("cases")
     if not isinstance(cases, list) or not cases or not all(isinstance(c, str) for c in cases):
         raise CaseError(file, "study.cases", "expected a non-empty list of case files")
-    title = head.get("name", p.stem)
+    title = head.get("name", name if file == "<study>" else p.stem)
     if not isinstance(title, str) or not title or Path(title).name != title:
         raise CaseError(file, "study.name", "expected a folder name (no path separators)")
     axis = head.get("axis", DEFAULT_AXIS)
@@ -143,7 +149,8 @@ def load_study(path: str | Path) -> Study:
     count = len(cases) * math.prod(len(v) for _, v in axes)
     if count > MAX_VARIANTS:
         raise CaseError(file, "grid", f"{count} variants; at most {MAX_VARIANTS}")
-    base = [str((p.parent / c).resolve()) if not Path(c).is_absolute() else c for c in cases]
+    folder = Path.cwd() if file == "<study>" else p.parent
+    base = [str((folder / c).resolve()) if not Path(c).is_absolute() else c for c in cases]
     variants: list[CaseSpec] = []
     series: list[str] = []
     names: set[str] = set()

@@ -7,7 +7,7 @@ import sys
 from typing import Any, Callable
 
 
-from asymgear.pipelines import orchestrate
+from asymgear.pipelines import options, orchestrate
 from asymgear.pipelines.case import load_case
 from asymgear.pipelines.config import Case
 from asymgear.pipelines.context import DEFAULT_RUNS, StageContext, default_cache
@@ -58,8 +58,7 @@ def report(args: argparse.Namespace, summary: dict[str, Any], text: Callable[[di
 
 def load_with_solver(args: argparse.Namespace) -> Case:
     """The case of ``args`` with ``--solver`` applied as ``fem.solver`` (validated like the file)."""
-    extra = [f'fem.solver="{args.solver}"'] if getattr(args, "solver", None) else []
-    return load_case(args.case, [*args.overrides, *extra])
+    return load_case(args.case, [*args.overrides, *options.solver(getattr(args, "solver", None))])
 
 
 def add_run_options(parser: argparse.ArgumentParser) -> None:

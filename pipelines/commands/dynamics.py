@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from asymgear.pipelines import options
 from asymgear.pipelines.commands import common
 from asymgear.pipelines.stages import dynamics as stage
 
@@ -17,12 +18,7 @@ def _contact_note(summary: dict[str, Any]) -> str:
 
 
 def _run(args: argparse.Namespace) -> int:
-    if args.speed_rpm is not None:
-        args.overrides.append(f"operating.pinion_speed_rpm={args.speed_rpm!r}")
-    if args.periods is not None:
-        args.overrides.append(f"dynamics.periods={args.periods}")
-    if args.no_impact:
-        args.overrides.append("dynamics.impact=false")
+    args.overrides += options.dynamics(args.speed_rpm, args.periods, False if args.no_impact else None)
     case = common.load(args)
     return common.report(args, stage.run_stage(case, common.context(args)), lambda summary: (
         f"{case.name}: pp {summary['displacement_pp_um']:.3f} um, rms {summary['displacement_rms_um']:.3f} um, "

@@ -6,13 +6,13 @@ import argparse
 import numpy as np
 
 
+from asymgear.pipelines import options
 from asymgear.pipelines.commands import common
 from asymgear.pipelines.stages import ltca as stage
 
 
 def _run(args: argparse.Namespace) -> int:
-    if args.positions is not None:  # validated like the key
-        args.overrides.append(f"ltca.positions={args.positions}")
+    args.overrides += options.positions(args.positions)  # validated like the key
     case = common.load(args)
     return common.report(args, stage.run_ltca(case, common.context(args)), lambda out: (
         f"{case.name}: K_m mean {out['mean_N_per_m']:.4g} N/m, peak-to-peak {out['peak_to_peak_N_per_m']:.4g} N/m "

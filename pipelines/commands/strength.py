@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from asymgear.geometry.errors import InputError
-from asymgear.ltca.strength import BODIES, check_flank
+from asymgear.ltca.strength import BODIES
+from asymgear.pipelines import options
 from asymgear.pipelines.case import load_case
 from asymgear.pipelines.commands import common
 from asymgear.pipelines.config import Case
@@ -16,14 +16,7 @@ from asymgear.pipelines.stages import strength as stage
 def load_with_flank(args: argparse.Namespace) -> Case:
     """The case of ``args`` with ``--flank`` applied as ``operating.loaded_flank`` (validated
     like the file); a ``--set operating.loaded_flank`` that contradicts it is an InputError."""
-    if args.flank is None:
-        return common.load(args)
-    check_flank(args.flank)
-    given = [v.strip().strip("\"'") for k, _, v in (o.partition("=") for o in args.overrides)
-             if k.strip() == "operating.loaded_flank"]
-    if any(g != args.flank for g in given):
-        raise InputError("strength.flank", f"--flank {args.flank} contradicts --set operating.loaded_flank={given[-1]}")
-    return load_case(args.case, [*args.overrides, f'operating.loaded_flank="{args.flank}"'])
+    return load_case(args.case, [*args.overrides, *options.flank(args.flank, args.overrides)])
 
 
 def _run(args: argparse.Namespace) -> int:

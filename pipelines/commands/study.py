@@ -10,14 +10,11 @@ warm run whose result is unchanged leaves the three files as they are (no figure
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 from asymgear.pipelines import study
 from asymgear.pipelines.commands import common
-from asymgear.pipelines.context import DEFAULT_RUNS
 from asymgear.pipelines.stages import study as stage
 
 
@@ -39,16 +36,11 @@ def _text_summary(spec: study.Study, rows: list[dict], optima: dict[str, dict]) 
 
 
 def _run(args: argparse.Namespace) -> int:
-    spec = study.load_study(args.study)
-    if args.overrides:
-        spec = replace(spec, variants=tuple(replace(v, overrides=v.overrides + tuple(args.overrides)) for v in spec.variants))
-    args.runs = args.runs or os.path.join(DEFAULT_RUNS, "studies", spec.name)
-    collect = study.Collector(spec.axis)
-    runs = common.run_specs(list(spec.variants), args, collect)
-    rows = study.rows_of(spec, runs)
-    optima = {name: study.optimum(group) for name, group in study.by_series(rows).items()}
+    spec = stage.with_overrides(study.load_study(args.study), args.overrides)
+    args.runs = args.runs or stage.default_runs(spec)
+    result = stage.result_of(spec, common.run_specs(list(spec.variants), args, study.Collector(spec.axis)))
+    rows, optima = result["rows"], result["optimum"]
     out = Path(args.runs)
-    result = {"study": spec.name, "file": spec.path, "axis": spec.axis, "rows": rows, "optimum": optima}
     stage.write_outputs(out, spec, result)
     if args.json:
         common.emit_json(result)

@@ -6,30 +6,13 @@ import argparse
 import numpy as np
 
 
-from asymgear.geometry.errors import InputError
+from asymgear.pipelines import options
 from asymgear.pipelines.commands import common
 from asymgear.pipelines.stages import sweep as stage
 
 
-def parse_speeds(text: str) -> list[float]:
-    """``START:STOP:STEP`` (rpm) -> [START, STOP, STEP]."""
-    try:
-        values = [float(v) for v in text.split(":")]
-    except ValueError:
-        values = []
-    if len(values) != 3:
-        raise InputError("--speed-rpm", f"expected START:STOP:STEP in rpm, got {text!r}")
-    return values
-
-
 def _run(args: argparse.Namespace) -> int:
-    if args.speed_rpm is not None:
-        start, stop, step = parse_speeds(args.speed_rpm)
-        args.overrides.append(f"dynamics.sweep_speeds_rpm=[{start!r}, {stop!r}, {step!r}]")
-    if args.periods is not None:
-        args.overrides.append(f"dynamics.sweep_periods={args.periods}")
-    if args.no_impact:
-        args.overrides.append("dynamics.impact=false")
+    args.overrides += options.sweep(args.speed_rpm, args.periods, False if args.no_impact else None)
     case = common.load(args)
     def text(summary: dict) -> str:
         df = np.array(summary["dynamic_factor"], dtype=float)  # null (NaN here) where a speed diverged

@@ -8,17 +8,41 @@ import csv
 import hashlib
 import io
 import json
+import os
+from dataclasses import replace
 from pathlib import Path
+from typing import Any, Sequence
 
 from asymgear.pipelines import study
 from asymgear.pipelines.io import atomic_write_json, atomic_write_text, to_jsonable
-from asymgear.pipelines.orchestrate import read_stamp
+from asymgear.pipelines.context import DEFAULT_RUNS
+from asymgear.pipelines.orchestrate import CaseRun, read_stamp
 from asymgear.pipelines.sources import code_digest
 
 
 #: Stamp of the written study files in ``--runs``; see :func:`write_outputs`.
 REPORT_STAMP = ".stage-study.json"
 OUTPUTS = ("study.json", "study.csv", "study.html")
+
+
+def default_runs(spec: study.Study) -> str:
+    """Where a study writes when no ``--runs`` (``runs=``) is given: ``runs/studies/<name>``."""
+    return os.path.join(DEFAULT_RUNS, "studies", spec.name)
+
+
+def with_overrides(spec: study.Study, overrides: Sequence[str]) -> study.Study:
+    """``spec`` with ``--set`` strings added to every variant (after its own)."""
+    if not overrides:
+        return spec
+    return replace(spec, variants=tuple(replace(v, overrides=v.overrides + tuple(overrides)) for v in spec.variants))
+
+
+def result_of(spec: study.Study, runs: Sequence[CaseRun]) -> dict[str, Any]:
+    """The JSON of ``asymgear study`` from the variants' runs (in the order of ``spec.variants``):
+    a row per variant and the optimum per series."""
+    rows = study.rows_of(spec, runs)
+    optima = {name: study.optimum(group) for name, group in study.by_series(rows).items()}
+    return {"study": spec.name, "file": spec.path, "axis": spec.axis, "rows": rows, "optimum": optima}
 
 
 def csv_text(rows: list[dict]) -> str:
