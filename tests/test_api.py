@@ -77,7 +77,7 @@ CALLS = {
     "stiffness": ([], lambda c, **kw: asymgear.stiffness(c, **kw)),
     "impact": ([], lambda c, **kw: asymgear.impact(c, **kw)),
     "strength": (["--flank", "coast"], lambda c, **kw: asymgear.strength(c, flank="coast", **kw)),
-    "dynamics": (["--periods", "16", "--speed-rpm", "6000"], lambda c, **kw: asymgear.dynamics(c, speed_rpm=6000, periods=16, **kw)),
+    "dynamics": (["--periods", "40", "--speed-rpm", "6000"], lambda c, **kw: asymgear.dynamics(c, speed_rpm=6000, periods=40, **kw)),
     "sweep": (["--speed-rpm", "5000:6000:1000", "--periods", "16", "--no-impact"],
               lambda c, **kw: asymgear.sweep(c, speed_rpm=(5000, 6000, 1000), periods=16, impact=False, **kw)),
     "optimize": ([], lambda c, **kw: asymgear.optimize(c, **kw)),
@@ -108,7 +108,7 @@ def test_typed_results_carry_the_records(where: dict[str, Path]) -> None:
     s = asymgear.strength(case, **kw)
     assert s.flank == "drive" and s.root_stress_max_Pa["pinion"] == s.record.root["pinion"][0].extreme
     assert s.to_dict()["root_stress_MPa"]["pinion"]["drive_fillet_max"] == pytest.approx(s.root_stress_max_Pa["pinion"] * 1e-6)
-    d = asymgear.dynamics(case, periods=16, **kw)
+    d = asymgear.dynamics(case, periods=40, **kw)
     assert d.t_s.shape == d.displacement_m.shape == d.force_N.shape and d.files == ()
 
 
@@ -117,8 +117,8 @@ def test_runs_none_writes_nothing_and_cache_none_makes_no_database(tmp_path: Pat
     monkeypatch.setenv("ASYMGEAR_CACHE", str(tmp_path / "default.sqlite"))
     case = asymgear.load_case(CASE, **SMALL)
     g = asymgear.geometry(case, runs=None, cache=None)
-    k = asymgear.stiffness(case, runs=None, cache=None)
-    assert g.files == () and k.figures == () and k.mean_N_per_m > 0.0
+    k = asymgear.ltca(case, positions=4, runs=None, cache=None)  # each stage recomputes the FE without a cache: one here
+    assert g.files == () and k.figures == () and k.mean_N_per_m > 0.0 and k.source == "computed"
     assert list(tmp_path.rglob("*")) == []
 
 
