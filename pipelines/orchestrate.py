@@ -488,6 +488,8 @@ def run_cases(
     progress : called with (case name, stage name) after each stage (serial), or
         (case name, "") when a case finishes (cluster)
     note : called with (case name, line) by a long stage (serial runs only)
+    runs, cache : None (measure mode only: the Python API's ``study(runs=None, cache=None)``):
+        no metrics stamps / no cache
     """
     runs, cache = (None if p is None else Path(p).resolve() for p in (runs, cache))
     if collect is None:
