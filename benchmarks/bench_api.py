@@ -5,8 +5,8 @@
     .venv/bin/python benchmarks/bench_api.py --repeats 9
 
 Figures: the median wall seconds of ``--repeats`` calls (>= 5) of each, alternated, after one
-cold call that fills the cache; the peak of the Python heap during a call (tracemalloc:
-numpy arrays included); the ratio API / CLI (goal <= 1). Both write their run folder
+cold call that fills the cache; the peak of the Python heap during a call (tracemalloc, in
+an untimed call: numpy arrays included); the ratio API / CLI (goal <= 1). Both write their run folder
 (``runs=`` the same temporary folder), as the command does.
 """
 
@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import gc
 import io
 import statistics
 import sys
@@ -36,11 +37,13 @@ SMALL = {
 
 
 def measured(fn: Callable[[], object]) -> tuple[float, float]:
-    """(wall seconds, peak Python heap MB) of one call of ``fn``."""
-    tracemalloc.start()
+    """(wall seconds of one call of ``fn``, peak Python heap MB of another, traced: tracing
+    slows a call, so it is not the timed one)."""
     start = time.perf_counter()
     fn()
     seconds = time.perf_counter() - start
+    tracemalloc.start()
+    fn()
     peak = tracemalloc.get_traced_memory()[1] / 1e6
     tracemalloc.stop()
     return seconds, peak
@@ -67,9 +70,11 @@ def main() -> int:
         cold = time.perf_counter() - cold
         api()
         rows: dict[str, list[tuple[float, float]]] = {"CLI (asymgear.main)": [], "API (asymgear.stiffness)": []}
-        for _ in range(repeats):  # alternated, so drift hits both alike
-            rows["CLI (asymgear.main)"].append(measured(cli))
-            rows["API (asymgear.stiffness)"].append(measured(api))
+        calls = {"CLI (asymgear.main)": cli, "API (asymgear.stiffness)": api}
+        for i in range(repeats):  # alternated, each first every other time, so drift hits both alike
+            for name in sorted(calls, reverse=bool(i % 2)):
+                gc.collect()
+                rows[name].append(measured(calls[name]))
     print(f"warm stiffness, small FE model of {CASE.name} (cold call {cold:.1f} s), median of {repeats}:")
     medians = {}
     for name, values in rows.items():
