@@ -53,6 +53,7 @@ from asymgear.geometry import PairGeometry, build_pair
 from asymgear.geometry.errors import InputError
 from asymgear.geometry.spec import PairSpec
 from asymgear.ltca.modifications import Modifications
+from asymgear.ltca.plane import reference_angle
 
 FLANKS: tuple[str, ...] = ("drive", "coast")
 #: Which member drives: the pinion, or the gear (braking: torque reversed at unchanged rotation).
@@ -108,6 +109,13 @@ def back_phase(loaded_angle: float, back_angle: float, teeth: int) -> float:
     their phase tau_0 - tau (zero-backlash geometry: a backlash B moves the back contact
     within +-B / 2 along its line, by which gear and how it is made: at most B / (2 p_bn) period)."""
     return float((-(loaded_angle + back_angle) * teeth / (2.0 * math.pi)) % 1.0)
+
+
+def view_phase(loaded: PairGeometry, back: PairGeometry) -> float:
+    """tau_0 (:func:`back_phase`, mesh periods) of the ``back`` flank pair's view behind the
+    ``loaded`` one's (e.g. the coast view beside the drive view), from both views' reference
+    angles (``ltca.plane.reference_angle``) and the loaded view's z1."""
+    return back_phase(reference_angle(loaded), reference_angle(back), loaded.pinion.teeth)
 
 
 def braking_phase(tau: float, tau_0: float, contact_ratio: float) -> float:

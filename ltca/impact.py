@@ -487,3 +487,22 @@ def impact_from_ltca(
         model=kind,
         edge_radius=model.edge_radius,
     )
+
+
+def view_speed_ratio(view: PairGeometry, driver: str) -> float:
+    """Pinion speed over the speed of the loaded ``view``'s driver (ltca.flanks): z2 / z1 of the
+    real pair when the gear drives (``driver`` "gear", the exchanged view: its pinion is the
+    real gear, turning at the pinion speed times z1 / z2), else 1."""
+    return view.pinion.teeth / view.gear.teeth if driver == "gear" else 1.0
+
+
+def impact_of_view(
+    view: PairGeometry, model: LTCAModel, ltca: LTCAResult, pinion_speed: float, driver: str, inertia: tuple[float, float],
+    kind: str = "bounded",
+) -> ImpactResult:
+    """:func:`impact_from_ltca` of a loaded ``view`` (ltca.flanks; ``model`` and ``ltca`` on that
+    view) whose driver is ``driver``, at the real pinion speed ``pinion_speed`` (rad/s): the
+    view's driver turns at ``pinion_speed / view_speed_ratio``; the record is returned in the
+    pinion's terms (:func:`in_pinion_terms`). inertia : (I1, I2) kg m^2 of the view's gears."""
+    ratio = view_speed_ratio(view, driver)
+    return in_pinion_terms(impact_from_ltca(view, model, ltca, pinion_speed / ratio, inertia, kind), ratio)

@@ -21,9 +21,18 @@ does not.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+from typing import Callable
+
+import numpy as np
+
 from asymgear.geometry.errors import InputError
+from asymgear.ltca.modifications import Modifications, Relief
 from asymgear.ltca.plane import PlaneOfAction
 from asymgear.ltca.result import LTCAResult
+
+#: The tip reliefs a Harris map varies (:func:`harris_map`).
+TIPS = ("pinion_tip", "gear_tip")
 
 
 def active_length(plane: PlaneOfAction) -> float:
@@ -59,3 +68,44 @@ def flat_te_relief(res: LTCAResult) -> float:
     """Relief amount (m) that flattens the loaded TE of an unrelieved spur pair: 2 (max - min)
     of its transverse mesh deflection over the positions (module docstring)."""
     return float(2.0 * (res.deformation.max() - res.deformation.min()))
+
+
+@dataclass(frozen=True)
+class HarrisMap:
+    """Loaded TE peak-to-peak over a tip relief amount of both gears x torque, SI.
+
+    relief : (a,) m, the tip relief amount of both gears; torque : (t,) N m
+    te_pp : (a, t) m, loaded TE peak-to-peak (transverse); deflection : (t,) m, the mesh
+    deflection (:func:`mesh_deflection`) without tip relief at each torque
+    relief_length : m, the length of each tip relief ({"pinion_tip": ..., "gear_tip": ...})
+    """
+
+    relief: np.ndarray
+    torque: np.ndarray
+    te_pp: np.ndarray
+    deflection: np.ndarray
+    relief_length: dict[str, float]
+
+
+def harris_map(
+    plane: PlaneOfAction, mods: Modifications, torques: np.ndarray, reliefs: int, largest_relief: float | None,
+    ltca: Callable[[Modifications, float], LTCAResult],
+) -> HarrisMap:
+    """TE p-p over the tip relief amount of both gears x ``torques`` (N m), the rest of ``mods`` kept.
+
+    The relief lengths are those of ``mods`` (a zero length: the long relief, or half the
+    active profile when the pair has no single contact). ``reliefs`` amounts run from 0 to
+    ``largest_relief`` (m; None: 2.5 x the mesh deflection without tip relief at the largest
+    torque). ltca : the LTCA of the pair with given flank deviations at a torque (N m).
+    """
+    pe = plane.transverse_contact_ratio
+    default_length = long_relief_length(plane) if 1.0 < pe < 2.0 else 0.5 * active_length(plane)
+    lengths = {w: getattr(mods, w).length or default_length for w in TIPS}
+
+    def tipped(amount: float) -> Modifications:
+        return replace(mods, **{w: Relief(amount, lengths[w]) for w in lengths})
+
+    deflection = np.array([mesh_deflection(ltca(tipped(0.0), float(t))) for t in torques])
+    amounts = np.linspace(0.0, 2.5 * float(deflection.max()) if largest_relief is None else largest_relief, reliefs)
+    te = np.array([[float(np.ptp(ltca(tipped(float(a)), float(t)).te_loaded)) for t in torques] for a in amounts])
+    return HarrisMap(amounts, np.asarray(torques), te, deflection, lengths)

@@ -113,6 +113,13 @@ def normal_force(torque: float, base_radius: float, base_helix_angle: float) -> 
     return torque / (base_radius * math.cos(base_helix_angle))
 
 
+def torque_lever(plane: PlaneOfAction, driver: str) -> float:
+    """The base radius (m) the pinion torque acts on in a loaded view's ``plane`` (ltca.flanks):
+    the real pinion's, which is the view's gear when the gear drives (``driver`` "gear": the
+    exchanged view), else the view's pinion."""
+    return plane.gear_base_radius if driver == "gear" else plane.pinion_base_radius
+
+
 def plane_of_action(pair: PairGeometry) -> PlaneOfAction:
     """The drive-side plane of action of a built pair (geometry.build_pair)."""
     p = pair.pinion

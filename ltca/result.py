@@ -14,7 +14,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from asymgear.ltca.fourier import PeriodicFit
+from asymgear.ltca.fourier import PeriodicFit, fit_periodic
 
 ARCSEC = math.pi / (180.0 * 3600.0)
 #: point_pair of padding entries (pair -1 is a real pair: the one entering next).
@@ -185,3 +185,8 @@ class StiffnessFit:
             PeriodicFit.from_arrays(d, "tangent"),
             float(d["reference_angle"]),
         )
+
+
+def periodic_fits(res: LTCAResult, harmonics: int) -> tuple[PeriodicFit, PeriodicFit]:
+    """Periodic fits over the mesh phase of an LTCA's K_m (N/m) and loaded TE T_L (m), ``harmonics`` harmonics each."""
+    return fit_periodic(res.tau, res.mesh_stiffness, harmonics), fit_periodic(res.tau, res.te_loaded, harmonics)

@@ -18,6 +18,8 @@ import numpy as np
 
 from asymgear.geometry.errors import InputError
 from asymgear.ltca.analysis import LTCAModel
+from asymgear.ltca.fourier import fit_periodic
+from asymgear.ltca.result import LTCAResult, StiffnessFit, periodic_fits
 
 #: Relative load step of the central difference.
 STEP = 0.01
@@ -36,3 +38,14 @@ def tangent_stiffness(model: LTCAModel, tau: np.ndarray, step: float = STEP) -> 
     force = model.normal_force
     up, down = replace(model, normal_force=force * (1.0 + step)), replace(model, normal_force=force * (1.0 - step))
     return np.array([2.0 * step * force / (elastic_approach(up, float(t)) - elastic_approach(down, float(t))) for t in tau])
+
+
+def stiffness_fit(model: LTCAModel, res: LTCAResult, harmonics: int, reference_angle: float) -> StiffnessFit:
+    """The periodic functions the dynamics uses from an LTCA ``model`` and its result ``res``:
+    K_m (N/m) and loaded TE (m) fits (:func:`asymgear.ltca.result.periodic_fits`), the tangent
+    stiffness (N/m) at the LTCA's phases fitted alike, ``harmonics`` harmonics each, with the
+    LTCA's meshing-in phase and ``reference_angle`` (rad, :func:`asymgear.ltca.plane.reference_angle`
+    of the loaded view)."""
+    k_fit, te_fit = periodic_fits(res, harmonics)
+    k_t = tangent_stiffness(model, res.tau)
+    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, harmonics), reference_angle)

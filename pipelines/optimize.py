@@ -19,16 +19,15 @@ adds PENALTY x (value / limit - 1).
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, replace
 from typing import Any, Callable, Sequence
 
 import numpy as np
-from scipy.optimize import minimize
 
 from asymgear.geometry.errors import InputError
 from asymgear.ltca import microgeometry
+from asymgear.ltca.search import Exhausted, grid, nelder_mead, nondominated
 from asymgear.ltca.analysis import LTCAModel, analyse
 from asymgear.ltca.modifications import Modifications, Relief
 from asymgear.ltca.plane import plane_of_action
@@ -44,10 +43,6 @@ from asymgear.pipelines.sections.optimize import CONSTRAINTS, OBJECTIVES, Optimi
 
 #: Added per unit of relative constraint violation.
 PENALTY = 100.0
-#: Nelder-Mead stops when the simplex is this small in the unit cube ...
-XATOL = 2e-3
-#: ... and the scalar objective varies by less than this (it is O(1): values / before).
-FATOL = 1e-4
 #: Nelder-Mead calls allowed per new design (the rest are repeats the memo answers).
 CALLS_PER_DESIGN = 4
 #: Fallback normalisation (SI) of an objective that is 0 before: 1 um, 1 N, 1 MPa.
@@ -62,69 +57,6 @@ class Design:
 
     values: tuple[float, ...]
     shape: str
-
-
-# --- the search (pure numerics: a scalar function on the unit cube) -------------------------
-
-def grid(dim: int, levels: int) -> list[np.ndarray]:
-    """Every point of a grid with ``levels`` levels per axis on [0, 1]^dim."""
-    axis = np.linspace(0.0, 1.0, levels)
-    return [np.array(p) for p in itertools.product(axis, repeat=dim)]
-
-
-def _simplex(start: np.ndarray, step: float) -> np.ndarray:
-    """start and one point ``step`` along each axis (inwards where a bound is nearer)."""
-    simplex = [start.copy()]
-    for i in range(start.size):
-        p = start.copy()
-        p[i] = p[i] + step if p[i] + step <= 1.0 else p[i] - step
-        simplex.append(p)
-    return np.array(simplex)
-
-
-class Exhausted(Exception):
-    """Raised by an objective when its evaluation budget is spent (the search then stops)."""
-
-
-def nelder_mead(f: Callable[[np.ndarray], float], start: np.ndarray, step: float, budget: int) -> np.ndarray:
-    """Minimise ``f`` on [0, 1]^n by bounded Nelder-Mead from ``start``; at most ``budget`` calls.
-
-    step : edge of the initial simplex (the seeding grid's spacing)
-    A simplex squeezed against a bound loses a dimension, so the search restarts from its
-    best point with a fresh simplex of half the previous edge until a restart gains less
-    than FATOL or the budget is spent. ``f`` may raise :class:`Exhausted` to stop it.
-    returns : the best point found
-    """
-    n = start.size
-    seen: list[tuple[float, np.ndarray]] = []
-
-    def tracked(u: np.ndarray) -> float:
-        value = f(u)
-        seen.append((value, np.clip(u, 0.0, 1.0)))
-        return value
-
-    best, f_best, calls = start, None, 0
-    try:
-        while budget - calls > n + 1 and step > XATOL:
-            res = minimize(tracked, best, method="Nelder-Mead", bounds=[(0.0, 1.0)] * n,
-                           options={"initial_simplex": _simplex(best, step), "maxfev": budget - calls, "xatol": XATOL, "fatol": FATOL})
-            calls += res.nfev
-            gain = None if f_best is None else f_best - res.fun
-            if f_best is None or res.fun < f_best:
-                best, f_best = np.clip(res.x, 0.0, 1.0), float(res.fun)
-            if gain is not None and gain < FATOL:
-                break
-            step *= 0.5
-    except Exhausted:
-        if seen:
-            best = min(seen, key=lambda s: s[0])[1]
-    return best
-
-
-def nondominated(points: np.ndarray) -> np.ndarray:
-    """Indices of the rows of ``points`` (n, 2) that no other row dominates (both <=, one <), sorted by the first."""
-    keep = [i for i, p in enumerate(points) if not np.any(np.all(points <= p, axis=1) & np.any(points < p, axis=1))]
-    return np.array(sorted(keep, key=lambda i: (points[i, 0], points[i, 1])), dtype=int)
 
 
 # --- evaluating designs -------------------------------------------------------------------------
@@ -234,7 +166,7 @@ def _impact_force(ev: Evaluator, mods: Modifications) -> float:
 
 def _dynamic_load(ev: Evaluator, mods: Modifications) -> float:
     """Largest dynamic mesh load (N) over the speeds: the dynamics stage's model with this design's fit and impact."""
-    from asymgear.dynamics import analysis
+    from asymgear.dynamics import study
     from asymgear.dynamics.model import reduce
     from asymgear.dynamics.simulate import DIVERGED, sweep
     from asymgear.pipelines.stages import dynamics as dynamics_stage
@@ -248,8 +180,8 @@ def _dynamic_load(ev: Evaluator, mods: Modifications) -> float:
     sw = sweep(system, speeds, ev.spec.dynamic_periods, dynamics_stage.numerics(ev.case), impact=dyn.impact)
     if sw.diverged.any():  # as a single run: no finite dynamic load to rank
         raise InputError("dynamics", f"at {speeds[sw.diverged][0] * 30 / np.pi:.0f} rpm: {DIVERGED}")
-    return max(float(analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load,
-                                     dyn.settling_tolerance, dyn.periodicity_tolerance)["dynamic_load_max"]) for i in range(speeds.size))
+    rows = study.sweep_steady(system, sw, dyn.settling_tolerance, dyn.periodicity_tolerance, stability=False)
+    return max(float(m["dynamic_load_max"]) for m in rows if m is not None)
 
 
 def _tolerance_te_pp(ev: Evaluator, mods: Modifications) -> float:
@@ -411,32 +343,19 @@ def optimise(ev: Evaluator) -> Outcome:
 # --- maps and robustness --------------------------------------------------------------------------
 
 def harris_map(ev: Evaluator, design: Design) -> dict[str, Any]:
-    """TE p-p over the tip relief amount of both gears x torque, the rest of ``design`` kept.
-
-    The relief lengths are the design's (a zero length: the long relief of ltca.microgeometry,
-    or half the active profile when the pair has no single contact). The amounts run from
-    0 to the largest tip-relief bound (2.5 x the mesh deflection at the largest torque
-    when no tip relief is varied); the torques over torques_Nm (0.2 .. 1.5 x the design
-    torque when fewer than two are given). Also the mesh deflection of the design without
-    tip relief at each torque (Harris's relief).
-    """
+    """:func:`asymgear.ltca.microgeometry.harris_map` of ``design`` (file units): TE p-p over the
+    tip relief amount of both gears x torque. The amounts run from 0 to the largest
+    tip-relief bound (2.5 x the mesh deflection at the largest torque when no tip relief is
+    varied); the torques over torques_Nm (0.2 .. 1.5 x the design torque when fewer than two
+    are given)."""
     spec = ev.spec
     torques = np.linspace(min(spec.torques), max(spec.torques), spec.harris_torques) if len(spec.torques) >= 2 \
         else np.linspace(0.2, 1.5, spec.harris_torques) * ev.torque
-    mods = ev.modifications(design)
-    pe = ev.plane.transverse_contact_ratio
-    default_length = microgeometry.long_relief_length(ev.plane) if 1.0 < pe < 2.0 else 0.5 * microgeometry.active_length(ev.plane)
-    lengths = {w: getattr(mods, w).length or default_length for w in ("pinion_tip", "gear_tip")}
-
-    def tipped(amount: float) -> Modifications:
-        return replace(mods, **{w: Relief(amount, lengths[w]) for w in lengths})
-
-    deflection = np.array([microgeometry.mesh_deflection(ev.ltca(tipped(0.0), float(t))[1]) for t in torques])
     tips = [b.upper for b in spec.variables if b.name in ("pinion_tip_relief_um", "gear_tip_relief_um")]
-    amounts = np.linspace(0.0, max(tips) if tips else 2.5 * float(deflection.max()), spec.harris_reliefs)
-    te = np.array([[ev.te_pp(tipped(float(a)), float(t)) for t in torques] for a in amounts])
-    return {"relief_um": amounts / UNITS["um"], "torque_Nm": torques, "te_pp_um": te / UNITS["um"],
-            "deflection_um": deflection / UNITS["um"], "relief_length_mm": {k: v * 1e3 for k, v in lengths.items()}}
+    m = microgeometry.harris_map(ev.plane, ev.modifications(design), torques, spec.harris_reliefs, max(tips) if tips else None,
+                                 lambda mods, torque: ev.ltca(mods, torque)[1])
+    return {"relief_um": m.relief / UNITS["um"], "torque_Nm": m.torque, "te_pp_um": m.te_pp / UNITS["um"],
+            "deflection_um": m.deflection / UNITS["um"], "relief_length_mm": {k: v * 1e3 for k, v in m.relief_length.items()}}
 
 
 def objective_map(ev: Evaluator, outcome: Outcome) -> dict[str, Any] | None:

@@ -19,15 +19,13 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from asymgear.dynamics import analysis, plots
+from asymgear.dynamics import analysis, inputs, plots, study
 from asymgear.dynamics.discretize import Numerics
 from asymgear.dynamics.impact import from_result
 from asymgear.dynamics.model import DOF_NAMES, BackMesh, GearPair, System, TorqueHistory, model_parameters, modes, reduce
 from asymgear.dynamics.simulate import Response, simulate
-from asymgear.dynamics.stability import floquet_max
 from asymgear.geometry.errors import InputError
-from asymgear.ltca.flanks import back_phase
-from asymgear.ltca.impact import ImpactResult, on_loaded_phase
+from asymgear.ltca.impact import ImpactResult
 from asymgear.ltca.result import StiffnessFit
 from asymgear.pipelines.context import StageContext
 from asymgear.pipelines.io import to_jsonable
@@ -45,65 +43,33 @@ SPECTRUM_SAMPLES = 64
 
 
 def torque_history(case: Case) -> TorqueHistory:
-    """q(t) of ``[dynamics] torque_history``; keys of another history, or a reversal without
-    backlash, are an InputError."""
+    """q(t) of ``[dynamics] torque_history`` (:func:`asymgear.dynamics.inputs.torque_history`);
+    keys of another history, or a reversal without backlash, are an InputError."""
     d = case.dynamics
-    kind = d.torque_history
-    used = {"step": ("torque_step_time_s", "torque_after_step_ratio"), "sine": ("torque_amplitude_Nm", "torque_frequency_Hz")}
-    defaults = {"torque_step_time_s": 0.0, "torque_after_step_ratio": -1.0, "torque_amplitude_Nm": 0.0, "torque_frequency_Hz": 0.0}
-    for key, default in defaults.items():
-        if case.raw["dynamics"][key] != default and key not in used.get(kind, ()):
-            raise InputError(f"dynamics.{key}", f'is not used by dynamics.torque_history = "{kind}"')
-    if kind == "constant":
-        history = TorqueHistory()
-    elif kind == "step":
-        history = TorqueHistory(1.0, d.torque_after_step_ratio, at=d.torque_step_time)
-    else:
-        if not d.torque_frequency > 0.0:
-            raise InputError("dynamics.torque_frequency_Hz", 'must be > 0 for dynamics.torque_history = "sine"')
-        history = TorqueHistory(amplitude=d.torque_amplitude / case.operating.pinion_torque, frequency=d.torque_frequency)
-    reverses = min(history.before, history.after) - abs(history.amplitude) < 0.0
-    if reverses and d.backlash == 0.0:
-        raise InputError("dynamics.backlash_um", "a torque history that reverses the torque needs backlash > 0 (the back-flank contact)")
-    return history
+    return inputs.torque_history(d.torque_history, case.operating.pinion_torque, d.backlash, step_time=d.torque_step_time,
+                                 after_step_ratio=d.torque_after_step_ratio, amplitude=d.torque_amplitude, frequency=d.torque_frequency)
 
 
 def back_mesh(case: Case, ctx: StageContext, impact: bool) -> BackMesh:
-    """The mesh of the other flank pair (behind the loaded one): its own stiffness fit, its
-    phase offset from the loaded one (ltca.flanks.back_phase, from both fits' reference
-    angles: at unchanged rotation its contact runs the other way along its path, k_b(tau) =
-    K_b(tau_0 - tau)), its line of action and, with ``impact``, its own meshing-in: at
-    unchanged rotation the gear drives the back flanks (braking), so it is the impact of the
-    exchanged view, its phase carried onto the loaded flanks' (ltca.flanks.braking_phase)."""
+    """The mesh of the other flank pair (behind the loaded one, :func:`asymgear.dynamics.inputs.back_mesh`):
+    its own stiffness fit and view, the loaded fit's reference angle and, with ``impact``, its
+    own meshing-in: at unchanged rotation the gear drives the back flanks (braking), so it is
+    the impact of the exchanged view."""
     other = with_values(case, "operating", loaded_flank="coast" if case.operating.loaded_flank == "drive" else "drive")
     fit = stiffness_stage.result(other, ctx)
-    geo = ltca_stage.loaded_pair(other)
-    phase = back_phase(stiffness_stage.result(case, ctx).reference_angle, fit.reference_angle, geo.pinion.teeth)
-    hit = None
+    braking, contact_ratio = None, 0.0
     if impact:
-        braking = with_values(other, "operating", driver="gear")
-        r = impact_stage.result(braking, ctx)
-        view = ltca_stage.result(braking, ctx)
-        hit = from_result(on_loaded_phase(r, phase, view.transverse_contact_ratio + view.overlap_ratio))
-    return BackMesh(
-        stiffness=fit.stiffness,
-        phase=phase,
-        base_radius=(geo.pinion.base_radius_drive, geo.gear.base_radius_drive),
-        base_helix_angle=geo.pinion.base_helix_angle_drive,
-        line_of_action_angle=geo.working_pressure_angle("drive"),
-        impact=hit,
-    )
+        view = with_values(other, "operating", driver="gear")
+        braking = impact_stage.result(view, ctx)
+        res = ltca_stage.result(view, ctx)
+        contact_ratio = res.transverse_contact_ratio + res.overlap_ratio
+    return inputs.back_mesh(fit, stiffness_stage.result(case, ctx).reference_angle, ltca_stage.loaded_pair(other), braking, contact_ratio)
 
 
 def mesh_contact(case: Case) -> bool:
     """[impact] model = "contact": the meshing-in is the LTCA's tip-edge contact, part of the
-    mesh (its tangent stiffness and the TE excitation e = delta_static - W / k_t over the
-    period, [tau_D, tau_B] included); no pulse is added."""
-    if case.impact.model != "contact":
-        return False
-    if not case.ltca.extended_contact:
-        raise InputError("impact.model", "'contact' needs [ltca] extended_contact = true (the edge contact is the meshing-in)")
-    return True
+    mesh (:func:`asymgear.dynamics.inputs.mesh_contact`)."""
+    return inputs.mesh_contact(case.impact.model, case.ltca.extended_contact)
 
 
 def gear_pair(case: Case, ctx: StageContext, fit: StiffnessFit | None = None, impact: ImpactResult | None = None) -> GearPair:
@@ -211,9 +177,7 @@ class DynamicsResult:
 
 
 def _steady(case: Case, system: System, r: Response) -> dict[str, Any]:
-    d = case.dynamics
-    return analysis.steady(r.poincare, r.stats, r.period, system.static_load, d.settling_tolerance, d.periodicity_tolerance,
-                           floquet_max(r.discrete), system.pair.backlash == 0.0)
+    return study.run_steady(system, r, case.dynamics.settling_tolerance, case.dynamics.periodicity_tolerance)
 
 
 def result(case: Case, ctx: StageContext) -> DynamicsResult:
@@ -233,18 +197,14 @@ MESHING_IN_MODELS = ("paper", "bounded", "contact")
 
 def meshing_in_models(case: Case, ctx: StageContext) -> dict[str, dict[str, Any]]:
     """SI steady metrics at the case speed over ``[dynamics] periods`` for "no impact" and each
-    of :data:`MESHING_IN_MODELS` (``[dynamics] impact = true``). The cached LTCA, stiffness and
-    impact records are reused: one dynamics run per model plus the no-impact run (of the
-    bounded model's system without its pulse), no FE or LTCA."""
-    out: dict[str, dict[str, Any]] = {}
-    speed, periods = case.operating.pinion_speed, case.dynamics.periods
-    for model in MESHING_IN_MODELS:
-        variant = with_values(with_values(case, "impact", model=model), "dynamics", impact=True)
-        system, num = reduce(gear_pair(variant, ctx)), numerics(variant)
-        if model == "bounded":
-            out["no impact"] = _steady(variant, system, simulate(system, speed, periods, num, impact=False))
-        out[model] = _steady(variant, system, simulate(system, speed, periods, num, impact=True))
-    return {name: out[name] for name in ("no impact", *MESHING_IN_MODELS)}
+    of :data:`MESHING_IN_MODELS` (``[dynamics] impact = true``; :func:`asymgear.dynamics.study.meshing_in_models`).
+    The cached LTCA, stiffness and impact records are reused: one dynamics run per model plus
+    the no-impact run (of the bounded model's system without its pulse), no FE or LTCA."""
+    systems = {model: reduce(gear_pair(with_values(with_values(case, "impact", model=model), "dynamics", impact=True), ctx))
+               for model in MESHING_IN_MODELS}
+    d = case.dynamics
+    return study.meshing_in_models(systems, "bounded", case.operating.pinion_speed, d.periods, numerics(case),
+                                   d.settling_tolerance, d.periodicity_tolerance)
 
 
 def _window(r: Response, first: int, periods: int) -> slice:

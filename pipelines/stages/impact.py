@@ -53,11 +53,9 @@ def from_ltca(case: Case, ctx: StageContext, model: LTCAModel, res: LTCAResult) 
     flank through the mirrored view, the gear driving (braking) through the exchanged one
     (:mod:`asymgear.ltca.flanks`: its driver turns at the gear's speed; the record is returned in the
     pinion's terms)."""
-    pair = ltca_stage.loaded_pair(case)
     chosen = inertias(case, ctx)[case.impact.inertia]
-    ratio = pair.pinion.teeth / pair.gear.teeth if case.operating.driver == "gear" else 1.0  # z2 / z1 when exchanged
-    r = impact.impact_from_ltca(pair, model, res, case.operating.pinion_speed / ratio, chosen, pulse_model(case))
-    return impact.in_pinion_terms(r, ratio)
+    return impact.impact_of_view(ltca_stage.loaded_pair(case), model, res, case.operating.pinion_speed, case.operating.driver,
+                                 chosen, pulse_model(case))
 
 
 def pulse_model(case: Case) -> str:

@@ -16,10 +16,10 @@ import numpy as np
 
 from asymgear.geometry import PairGeometry, build_pair
 from asymgear.ltca.flanks import loaded_view, view_spec
-from asymgear.ltca.fourier import PeriodicFit, fit_periodic
+from asymgear.ltca.fourier import PeriodicFit
 from asymgear.ltca.modifications import Modifications, Relief
-from asymgear.ltca.plane import normal_force, plane_of_action
-from asymgear.ltca.result import ARCSEC, LTCAResult
+from asymgear.ltca.plane import normal_force, plane_of_action, torque_lever
+from asymgear.ltca.result import ARCSEC, LTCAResult, periodic_fits
 from asymgear.pipelines import cache
 from asymgear.pipelines.context import StageContext
 from asymgear.pipelines.io import to_jsonable
@@ -89,11 +89,10 @@ def model(case: Case, ctx: StageContext) -> LTCAModel:
     pinion, gear = compliances(case, ctx, flank)
     pair, pinion, gear, mods = loaded_view(flank, pair_spec(case), pinion, gear, mods, case.operating.driver)
     plane = plane_of_action(pair)
-    # the torque is the real pinion's: the view's gear when the gear drives (exchanged view)
-    pinion_radius = plane.gear_base_radius if case.operating.driver == "gear" else plane.pinion_base_radius
+    lever = torque_lever(plane, case.operating.driver)
     return LTCAModel(
         plane, pinion, gear, mods, case.material.youngs_modulus, case.material.poisson_ratio,
-        normal_force(case.operating.pinion_torque, pinion_radius, plane.base_helix_angle), case.ltca.axial_points,
+        normal_force(case.operating.pinion_torque, lever, plane.base_helix_angle), case.ltca.axial_points,
         extended_contact=case.ltca.extended_contact, edge_radius=case.ltca.tip_edge_radius,
     )
 
@@ -151,11 +150,6 @@ def fetch(case: Case, ctx: StageContext, positions: int | None = None) -> tuple[
 def result(case: Case, ctx: StageContext, positions: int | None = None) -> LTCAResult:
     """The LTCA of ``case`` (cached)."""
     return fetch(case, ctx, positions)[0]
-
-
-def stiffness_fit(res: LTCAResult, harmonics: int) -> tuple[PeriodicFit, PeriodicFit]:
-    """Periodic fits of K_m (N/m) and loaded TE (m) of an LTCA."""
-    return fit_periodic(res.tau, res.mesh_stiffness, harmonics), fit_periodic(res.tau, res.te_loaded, harmonics)
 
 
 def summary(res: LTCAResult, fit: PeriodicFit, source: str) -> dict[str, Any]:
@@ -283,7 +277,7 @@ def figures(folder: Path, res: LTCAResult, fit: PeriodicFit, title: str) -> list
 def run_ltca(case: Case, ctx: StageContext, positions: int | None = None) -> dict[str, Any]:
     """LTCA at ``positions``; writes the arrays, JSON and figures; returns the JSON."""
     res, source = fetch(case, ctx, positions)
-    fit, _ = stiffness_fit(res, case.ltca.harmonics)
+    fit, _ = periodic_fits(res, case.ltca.harmonics)
     folder = ctx.stage_dir(case, "ltca")
     out = summary(res, fit, source)
     out["figures"] = figures(folder, res, fit, case.name)

@@ -16,8 +16,7 @@ import numpy as np
 from asymgear.ltca import tangent
 from asymgear.ltca.fourier import fit_error as fourier_fit_error
 from asymgear.ltca.analysis import LTCAModel
-from asymgear.ltca.fourier import fit_periodic
-from asymgear.ltca.flanks import back_phase
+from asymgear.ltca.flanks import view_phase
 from asymgear.ltca.iso6336 import compare
 from asymgear.ltca.plane import reference_angle
 from asymgear.ltca.result import LTCAResult, StiffnessFit
@@ -46,10 +45,7 @@ def _validate(arrays: dict[str, np.ndarray]) -> None:
 
 def fit_of(case: Case, model: LTCAModel, res: LTCAResult) -> StiffnessFit:
     """The fits of an LTCA ``model`` and its result ``res`` (the stage's, or a modified design's)."""
-    k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
-    k_t = tangent.tangent_stiffness(model, res.tau)
-    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics),
-                        reference_angle(ltca_stage.loaded_pair(case)))
+    return tangent.stiffness_fit(model, res, case.ltca.harmonics, reference_angle(ltca_stage.loaded_pair(case)))
 
 
 def fetch(case: Case, ctx: StageContext) -> tuple[StiffnessFit, str]:
@@ -101,8 +97,7 @@ def coast_summary(case: Case, ctx: StageContext) -> dict[str, float]:
         "transverse_contact_ratio": res.transverse_contact_ratio,
         "ratio_K_m_transverse_to_c_gamma_alpha": iso_comparison(coast, res)["ratio_K_m_transverse_to_c_gamma_alpha"],
         # the coast pattern's own phase at drive phase 0 (it runs backwards at unchanged rotation)
-        "phase_offset_periods": back_phase(reference_angle(ltca_stage.loaded_pair(case)), reference_angle(ltca_stage.loaded_pair(coast)),
-                                           ltca_stage.loaded_pair(case).pinion.teeth),
+        "phase_offset_periods": view_phase(ltca_stage.loaded_pair(case), ltca_stage.loaded_pair(coast)),
     }
 
 

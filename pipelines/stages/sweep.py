@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from asymgear.dynamics import analysis, plots
+from asymgear.dynamics import plots, study
 from asymgear.dynamics.model import model_parameters, modes, reduce, resonance_speeds
 from asymgear.dynamics.simulate import sweep
 from asymgear.geometry.errors import InputError
@@ -59,13 +59,11 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
     sw = sweep(system, speeds, dyn.sweep_periods, num, impact=dyn.impact)
     rows: list[dict[str, Any]] = []
     settled_points: list[np.ndarray] = []
-    for i in range(speeds.size):
-        if sw.diverged[i]:
+    for i, m in enumerate(study.sweep_steady(system, sw, dyn.settling_tolerance, dyn.periodicity_tolerance)):
+        if m is None:  # diverged
             rows.append(diverged_row(float(sw.floquet[i])))
             settled_points.append(np.empty(0))
             continue
-        m = analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load, dyn.settling_tolerance,
-                            dyn.periodicity_tolerance, float(sw.floquet[i]), system.pair.backlash == 0.0)
         rows.append(in_units(m))
         settled_points.append(sw.poincare[i, m["settled_after_periods"] :, 0])
     freq, _ = modes(system)
