@@ -7,13 +7,16 @@ import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 import math
 
 import numpy as np
 
 from asymgear.geometry.errors import InputError
+
+if TYPE_CHECKING:  # matplotlib is imported only where a figure is drawn
+    from matplotlib.figure import Figure
 
 
 def _umask_mode() -> int:
@@ -85,6 +88,13 @@ def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
 def atomic_write_npz(path: str | Path, arrays: Mapping[str, np.ndarray]) -> Path:
     """An ``.npz`` of ``arrays``, atomically."""
     return atomic_write_bytes(path, npz_bytes(arrays))
+
+
+def save_figure(path: str | Path, fig: Figure, dpi: float = 110) -> str:
+    """Write ``fig`` as PNG at ``dpi`` atomically; its file name."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return atomic_write_bytes(path, buf.getvalue()).name
 
 
 def read_npz(path_or_bytes: str | Path | bytes) -> dict[str, np.ndarray]:

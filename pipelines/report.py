@@ -12,6 +12,7 @@ import base64
 import html
 import io
 import math
+import weakref
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
@@ -403,12 +404,13 @@ _FIT_NOTE = "Lines: the periodic (Fourier) fit the dynamics uses; dots: the LTCA
 
 def iso_note(cases: Cases, ctx: Any) -> str:
     """Independent check: transverse mean K_m cos^2(beta_b) against ISO 6336-1 method B
-    c_gamma_alpha b (both transverse), from the stiffness stage's JSON."""
-    import json
+    c_gamma_alpha b (both transverse), from the stiffness stage's ISO comparison on the cached LTCA."""
+    from asymgear.pipelines.stages import ltca as ltca_stage
+    from asymgear.pipelines.stages import stiffness as stiffness_stage
 
     parts = []
     for case in cases.values():
-        iso = json.loads((ctx.stage_dir(case, "stiffness") / "stiffness.json").read_text(encoding="utf-8"))["iso6336"]
+        iso = stiffness_stage.iso_comparison(case, ltca_stage.result(case, ctx))
         parts.append(f"{_label(case)}: {iso['mesh_N_per_m']:.3g} N/m, ours/ISO {iso['ratio_K_m_transverse_to_c_gamma_alpha']:.2f}")
     return ("ISO 6336-1 method B mesh stiffness c_gamma_alpha b (independent of the FE) beside our mean K_m cos^2(beta_b), "
             "both in the transverse plane: " + "; ".join(parts) + ".")
@@ -474,18 +476,20 @@ def loaded_root_stress(case: Any, ctx: Any) -> str:
 
 def flanks(cases: dict[float, Any], ctx: Any) -> str:
     """Both flanks: the drive and the coast flanks side by side (reverse torque of the same size)."""
-    import json
-
     import numpy as np
 
     from asymgear.pipelines.case import with_values
+    from asymgear.pipelines.stages import ltca as ltca_stage
+    from asymgear.pipelines.stages import stiffness as stiffness_stage
 
     rows = []
     for a, case in sorted(cases.items()):
-        st = json.loads((ctx.stage_dir(case, "stiffness") / "stiffness.json").read_text(encoding="utf-8"))
-        c = st.get("coast")
-        if c is None:
+        if case.operating.loaded_flank != "drive":  # the stiffness stage gives the coast flanks beside a drive run only
             continue
+        res = ltca_stage.result(case, ctx)
+        st = {**ltca_stage.summary(res, stiffness_stage.result(case, ctx).stiffness, "cache"),
+              "iso6336": stiffness_stage.iso_comparison(case, res)}
+        c = stiffness_stage.coast_summary(case, ctx)
         te_pp = float(np.ptp(st["te_loaded_um"]))
         rows.append([
             _label(case), f"{st['transverse_contact_ratio']:.3f}", f"{c['transverse_contact_ratio']:.3f}",
@@ -517,7 +521,7 @@ def flanks(cases: dict[float, Any], ctx: Any) -> str:
 
 @dataclass(frozen=True)
 class Motion:
-    """A steady response read back from the dynamics stage's files (SI).
+    """A steady response of the dynamics stage (SI).
 
     t, y, dy : shown window of the time history (s, m, m/s); force : (N) over it
     poincare : (k, 2) settled Poincare points (m, m/s); steady : the stage's summary
@@ -532,27 +536,35 @@ class Motion:
     steady: dict[str, Any]
 
 
+#: The dynamics stage's results the report has used, per stage context and case (one simulation per case and report).
+_DYNAMICS: "weakref.WeakKeyDictionary[Any, dict[tuple[str, str], Any]]" = weakref.WeakKeyDictionary()
+
+
+def dynamics_result(case: Any, ctx: Any) -> Any:
+    """:func:`asymgear.pipelines.stages.dynamics.result` of ``case``, simulated once per ``ctx``."""
+    from asymgear.pipelines.stages import dynamics as dynamics_stage
+
+    done = _DYNAMICS.setdefault(ctx, {})
+    key = (case.name, case.fingerprint())
+    if key not in done:
+        done[key] = dynamics_stage.result(case, ctx)
+    return done[key]
+
+
 def motion(case: Any, ctx: Any, impact: bool) -> Motion:
-    """The with- or without-impact run of ``case`` from ``<runs>/<case>/dynamics/``.
+    """The with- or without-impact run of ``case`` from the dynamics stage's result
+    (:func:`dynamics_result`), with the velocity and the Poincare points it computed; the
+    window shown: ``[dynamics] history_periods`` from the settled period."""
+    from asymgear.pipelines.stages import dynamics as dynamics_stage
 
-    Both runs come with the velocity and the Poincare points the dynamics stage computed.
-    """
-    import json
-
-    from asymgear.pipelines.io import read_npz
-
-    folder = ctx.stage_dir(case, "dynamics")
-    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
-    data = read_npz(folder / "response.npz")
-    period = 1.0 / summary["mesh_frequency_hz"]
-    steady = summary if impact else summary["without_impact"]
+    res = dynamics_result(case, ctx)
+    r = res.response if impact else res.without_impact
+    steady = dynamics_stage.in_units(res.steady if impact else res.steady_without)
+    period = 1.0 / r.discrete.mesh_frequency
     first = int(steady["settled_after_periods"])
-    run = "" if impact else "_without_impact"
-    t, y, dy, force = (data[f"{name}{run}_{unit}"] for name, unit in (("t", "s"), ("y", "m"), ("dy", "m_per_s"), ("force", "N")))
-    poincare = data[f"poincare{run}"][first:]
-    t0 = t[0] + first * period
-    keep = (t >= t0 - 1e-12 * period) & (t <= t0 + case.dynamics.history_periods * period)
-    return Motion(t[keep], y[keep], dy[keep], force[keep], poincare, steady)
+    t0 = r.t[0] + first * period
+    keep = (r.t >= t0 - 1e-12 * period) & (r.t <= t0 + case.dynamics.history_periods * period)
+    return Motion(r.t[keep], r.y[keep], r.dy[keep], r.force[keep], r.poincare[first:], steady)
 
 
 def _response_grid(title: str, motions: Sequence[tuple[str, Motion]]) -> Figure:

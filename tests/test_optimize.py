@@ -12,7 +12,7 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from asymgear import geometry
-from asymgear.ltca import microgeometry
+from asymgear.ltca import microgeometry, search
 from asymgear.ltca.analysis import LTCAModel, analyse
 from asymgear.ltca.modifications import Modifications, Relief
 from asymgear.ltca.plane import plane_of_action
@@ -90,18 +90,18 @@ def _bowl(u: np.ndarray) -> float:
 
 @pytest.mark.parametrize("start", [np.zeros(4), np.ones(4), np.full(4, 0.5), np.array([1.0, 0.0, 1.0, 0.0])])
 def test_nelder_mead_finds_a_known_optimum_from_any_start(start: np.ndarray) -> None:
-    found = opt.nelder_mead(_bowl, start, 0.5, 400)
-    assert np.allclose(found, [0.3, 0.7, 0.55, 0.2], atol=5 * opt.XATOL)
+    found = search.nelder_mead(_bowl, start, 0.5, 400)
+    assert np.allclose(found, [0.3, 0.7, 0.55, 0.2], atol=5 * search.XATOL)
 
 
 def test_nelder_mead_stays_inside_the_bounds() -> None:
-    found = opt.nelder_mead(lambda u: float(np.sum((u - 1.7) ** 2)), np.full(2, 0.5), 0.5, 200)
+    found = search.nelder_mead(lambda u: float(np.sum((u - 1.7) ** 2)), np.full(2, 0.5), 0.5, 200)
     assert np.allclose(found, 1.0, atol=1e-3) and np.all(found <= 1.0)
 
 
 def test_nondominated() -> None:
     pts = np.array([[1.0, 5.0], [2.0, 2.0], [3.0, 3.0], [5.0, 1.0], [2.0, 2.0], [1.0, 6.0]])
-    front = opt.nondominated(pts)
+    front = search.nondominated(pts)
     assert sorted(map(tuple, pts[front])) == [(1.0, 5.0), (2.0, 2.0), (2.0, 2.0), (5.0, 1.0)]
 
 
@@ -206,7 +206,7 @@ def test_optimize_command(synthetic_fe, tmp_path: Path, capsys: pytest.CaptureFi
     assert best.raw["ltca"]["gear_tip_relief_um"] == pytest.approx(out["best"]["gear_tip_relief_um"])
     record = json.loads((folder / "optimize.json").read_text())
     front = np.array([[f["objectives"]["te_pp"], f["objectives"]["impact_force"]] for f in record["pareto"]["front"]])
-    assert front.size and np.array_equal(opt.nondominated(front), np.arange(len(front)))
+    assert front.size and np.array_equal(search.nondominated(front), np.arange(len(front)))
     assert main(_cli(tmp_path, case, "--json")) == 0
     again = json.loads(capsys.readouterr().out)
     assert again == {**out, "source": "cache"}

@@ -1,4 +1,4 @@
-"""The paper report on synthetic stage files: read-back of the dynamics runs, Fig. 15, the tables."""
+"""The paper report on synthetic stage results: the dynamics runs shown, Fig. 15, the tables."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import math
 import re
 from dataclasses import replace
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -14,8 +15,8 @@ import pytest
 from asymgear.pipelines import paper, report
 from asymgear.pipelines.commands.common import StageContext
 from asymgear.pipelines.case import load_case
-from asymgear.pipelines.io import atomic_write_json, atomic_write_npz
 from asymgear.pipelines.orchestrate import CaseRun, StageRun
+from asymgear.pipelines.stages import dynamics as dynamics_stage
 from test_optimize import synthetic_fe  # noqa: F401 - the fixture: synthetic FE compliance under the real LTCA
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -30,31 +31,35 @@ def _harmonic(amplitude: float, mean: float, phase: float) -> tuple[np.ndarray, 
     return t, mean + amplitude * np.sin(w * t + phase), amplitude * w * np.cos(w * t + phase)
 
 
-def _write_dynamics(ctx: StageContext, case, pp_without: float, pp_with: float) -> None:
-    """A settled period-1 response: y = mean + A sin(w t + phase), as the dynamics stage stores it."""
-    folder = ctx.stage_dir(case, "dynamics")
-    t, y, dy = _harmonic(pp_with / 2, 40e-6, 0.3)
-    tw, yw, dyw = _harmonic(pp_without / 2, 40e-6, 0.7)
+def _steady(pp: float, first: int) -> dict:
+    """The SI steady metrics of a settled period-1 response (the names of ``analysis.steady``)."""
+    return {"displacement_pp": pp, "displacement_rms": pp / 2 ** 1.5, "displacement_mean": 40e-6, "poincare_spread": 0.0,
+            "dynamic_load_max": 4000.0, "dynamic_load_mean": 3900.0, "dynamic_factor": 4000.0 / 3900.0, "dynamic_load_min": 3800.0,
+            "displacement_min": 40e-6 - pp / 2, "contact_loss": False, "contact_loss_periods": 0, "periodicity": "period-1",
+            "settled_after_periods": first, "settled": True, "stability": {"floquet_max": 0.8, "class": "period-1"}}
+
+
+def _response(amplitude: float, phase: float) -> SimpleNamespace:
+    t, y, dy = _harmonic(amplitude, 40e-6, phase)
+    return SimpleNamespace(t=t, y=y, dy=dy, force=4000 + 0 * t, poincare=np.column_stack([y, dy])[:-1:STEPS],
+                           discrete=SimpleNamespace(mesh_frequency=F_MESH))
+
+
+def _dynamics(monkeypatch: pytest.MonkeyPatch, runs: dict[str, tuple[float, float]]) -> None:
+    """The dynamics stage's result of each case name: a settled period-1 response y = mean + A sin(w t + phase)
+    with and without impact (peak-to-peak pp_without, pp_with)."""
     first = 5
-    steady = {"displacement_pp_um": pp_with * 1e6, "poincare_spread_um": 0.0, "periodicity": "period-1",
-              "settled_after_periods": first, "dynamic_load_max_N": 4000.0, "dynamic_load_mean_N": 3900.0, "contact_loss": False, "contact_loss_periods": 0,
-              "stability": {"floquet_max": 0.8, "class": "period-1"}}
-    summary = {**steady, "mesh_frequency_hz": F_MESH,
-               "without_impact": {**steady, "displacement_pp_um": pp_without * 1e6, "settled_after_periods": first}}
-    atomic_write_json(folder / "summary.json", summary)
-    atomic_write_npz(folder / "response.npz", {
-        "t_s": t, "y_m": y, "dy_m_per_s": dy, "force_N": 4000 + 0 * t, "poincare": np.column_stack([y, dy])[:-1:STEPS],
-        "t_without_impact_s": tw, "y_without_impact_m": yw, "dy_without_impact_m_per_s": dyw, "force_without_impact_N": 4000 + 0 * tw,
-        "poincare_without_impact": np.column_stack([yw, dyw])[:-1:STEPS],
-    })
+    results = {name: dynamics_stage.DynamicsResult(None, None, 2 * math.pi * F_MESH / 26, _response(pp_with / 2, 0.3),
+                                                   _response(pp_without / 2, 0.7), _steady(pp_with, first), _steady(pp_without, first))
+               for name, (pp_without, pp_with) in runs.items()}
+    monkeypatch.setattr(dynamics_stage, "result", lambda case, ctx: results[case.name])
 
 
 @pytest.fixture
-def setup(tmp_path: Path):
+def setup(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
     ctx = StageContext(tmp_path, tmp_path / "c.sqlite")
     cases = {a: load_case(ROOT / "cases" / f"paper_asymmetric_{a}.toml") for a in (25, 30)}
-    _write_dynamics(ctx, cases[25], 0.5e-6, 1.0e-6)
-    _write_dynamics(ctx, cases[30], 0.4e-6, 0.9e-6)
+    _dynamics(monkeypatch, {cases[25].name: (0.5e-6, 1.0e-6), cases[30].name: (0.4e-6, 0.9e-6)})
     return ctx, report.by_label(cases.values())
 
 
@@ -103,7 +108,7 @@ def test_every_paper_value_has_a_source_and_a_known_quantity() -> None:
     assert json.dumps(paper.CLAIMS)
 
 
-def test_report_builds_from_any_set_of_cases(tmp_path: Path) -> None:
+def test_report_builds_from_any_set_of_cases(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A user's case list: angles the paper never shows, and two cases of the same angle
     (other torque): every case appears under its own label, none overwrites another."""
     ctx = StageContext(tmp_path, tmp_path / "c.sqlite")
@@ -116,8 +121,7 @@ def test_report_builds_from_any_set_of_cases(tmp_path: Path) -> None:
     cases = [replace(c, name=n) for c, n in zip(cases, ("a27", "b32", "b32"))]
     labelled = report.by_label(cases)
     assert list(labelled) == ["a27", "b32", "b32 (2)"]
-    for (key, case), pp in zip(labelled.items(), (0.5e-6, 0.6e-6, 0.7e-6)):
-        _write_dynamics(ctx, replace(case, name=key), pp, 2 * pp)
+    _dynamics(monkeypatch, {key: (pp, 2 * pp) for key, pp in zip(labelled, (0.5e-6, 0.6e-6, 0.7e-6))})
     labelled = {k: replace(c, name=k) for k, c in labelled.items()}
     runs = [CaseRun(k, c.path, tuple(StageRun(s, "ran", 0.1) for s in ("dynamics",))) for k, c in labelled.items()]
     text = report.paper_report(list(labelled.values()), runs, ctx)

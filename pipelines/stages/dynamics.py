@@ -10,16 +10,14 @@ everything else (the torque history too) from [dynamics].
 
 from __future__ import annotations
 
-import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.figure import Figure
 
-from asymgear.dynamics import analysis, inputs, plots, study
+from asymgear.dynamics import analysis, inputs, study
 from asymgear.dynamics.discretize import Numerics
 from asymgear.dynamics.impact import from_result
 from asymgear.dynamics.model import DOF_NAMES, BackMesh, GearPair, System, TorqueHistory, model_parameters, modes, reduce
@@ -34,7 +32,7 @@ from asymgear.pipelines.stages import impact as impact_stage
 from asymgear.pipelines.stages import stiffness as stiffness_stage
 from asymgear.pipelines.config import Case
 from asymgear.pipelines.case import with_values
-from asymgear.pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
+from asymgear.pipelines.io import atomic_write_json, atomic_write_npz, save_figure
 
 #: Mesh harmonics labelled in the spectrum and listed in the summary.
 HARMONICS = 6
@@ -133,14 +131,6 @@ def numerics_record(num: Numerics) -> dict[str, float]:
     }
 
 
-def save_figure(path: Path, fig: Figure) -> str:
-    """Write ``fig`` as PNG atomically; its file name."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    atomic_write_bytes(path, buf.getvalue())
-    return path.name
-
-
 def in_units(m: dict[str, Any]) -> dict[str, Any]:
     """Steady metrics (SI) with the issue's JSON names and units (um, N)."""
     return {
@@ -219,6 +209,8 @@ def _label(case: Case, res: DynamicsResult, impact: bool) -> str:
 
 def _figures(case: Case, res: DynamicsResult, out: Path, spectrum: tuple[np.ndarray, np.ndarray, list], freq: np.ndarray, shapes: np.ndarray) -> list[str]:
     """Write the stage's figures; their file names."""
+    from asymgear.dynamics import plots  # matplotlib only where a figure is drawn
+
     with_impact = res.system.pair.impact is not None
     runs = {"with": (res.response, res.steady)} if with_impact else {}
     runs["without"] = (res.without_impact, res.steady_without)

@@ -6,21 +6,18 @@ Stage module of the pipeline: ``result(case, ctx)`` -> :class:`asymgear.geometry
 
 from __future__ import annotations
 
-import io
 import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 
 from asymgear.geometry import LABELS, PairGeometry, build_pair
 from asymgear.geometry.errors import InputError
 from asymgear.geometry.gear import SIDES, GearGeometry
-from asymgear.geometry.pair import mesh_rotations, place
 from asymgear.pipelines.context import StageContext
 from asymgear.pipelines.io import to_jsonable
 from asymgear.pipelines.config import Case
-from asymgear.pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_text
+from asymgear.pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_text, save_figure
 from asymgear.pipelines.specs import pair_spec
 
 MM = 1e3
@@ -89,47 +86,6 @@ def profile_csv(g: GearGeometry, n_involute: int, n_fillet: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-def mesh_png(pair: PairGeometry, n_involute: int, n_fillet: int, teeth_each_side: int = 2) -> bytes:
-    """PNG of the teeth around the pitch point in the transverse plane, lines of action drawn."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from asymgear.geometry.solid import sector_chain
-
-    phi1, phi2 = mesh_rotations(pair)
-    a = pair.centre_distance
-    fig, ax = plt.subplots(figsize=(7, 6), dpi=150)
-    offs = range(-teeth_each_side, teeth_each_side + 1)
-    for g, phi, centre, colour in ((pair.pinion, phi1, (0.0, 0.0), "tab:blue"), (pair.gear, phi2, (0.0, a), "tab:red")):
-        chain = place(sector_chain(g, offs, n_involute, n_fillet), phi, centre) * MM
-        ax.plot(chain[:, 0], chain[:, 1], color=colour, lw=0.9, label=f"{g.name} (z = {g.teeth})")
-    rw1 = pair.working_pitch_radius("pinion")
-    for side, sign, style in (("drive", 1.0, "k-"), ("coast", -1.0, "k--")):
-        aw = pair.working_pressure_angle(side)
-        direction = np.array([sign * math.cos(aw), math.sin(aw)])
-        start = getattr(pair, f"line_of_action_start_{side}")
-        end = getattr(pair, f"line_of_action_end_{side}")
-        t1 = np.array([0.0, rw1]) - rw1 * math.sin(aw) * direction
-        seg = np.array([t1 + start * direction, t1 + end * direction]) * MM
-        ax.plot(seg[:, 0], seg[:, 1], style, lw=1.2, label=f"path of contact, {side}")
-    t = np.linspace(0.4 * math.pi, 0.6 * math.pi, 200)
-    for centre, radius, sign in ((0.0, rw1, 1.0), (a, pair.working_pitch_radius("gear"), -1.0)):
-        ax.plot(radius * np.cos(t) * MM, (centre + sign * radius * np.sin(t)) * MM, ":", color="grey", lw=0.8)
-    half = 1.8 * pair.pinion.transverse_module * MM * (teeth_each_side + 0.5)
-    ax.set_xlim(-half, half)
-    ax.set_ylim(rw1 * MM - 0.7 * half, rw1 * MM + 0.7 * half)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_title("transverse section at mid face, drive flanks in contact at the pitch point")
-    ax.legend(loc="lower right", fontsize=7)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    plt.close(fig)
-    return buf.getvalue()
-
-
 #: Most outline points of one STEP solid (teeth x points per tooth): the OCC export grows
 #: faster than linearly (about 4 min at 150 000 points).
 MAX_STEP_POINTS = 25_000
@@ -163,7 +119,10 @@ def write_outputs(case: Case, pair: PairGeometry, out: Path) -> dict[str, Any]:
         mesh = solid_mesh(g, cfg.solid_involute_points, cfg.solid_fillet_points, cfg.solid_axial_layers)
         files.append(atomic_write_bytes(out / f"{g.name}.stl", stl_bytes(mesh)))
         files.append(atomic_write_bytes(out / f"{g.name}.step", step_bytes(g, cfg.solid_involute_points, cfg.solid_fillet_points)))
-    files.append(atomic_write_bytes(out / "pair_transverse.png", mesh_png(pair, cfg.profile_points, cfg.fillet_points)))
+    from asymgear.geometry import plots  # matplotlib only where a figure is drawn
+
+    save_figure(out / "pair_transverse.png", plots.mesh_figure(pair, cfg.profile_points, cfg.fillet_points), dpi=150)
+    files.append(out / "pair_transverse.png")
     info = summary(pair)
     info["files"] = sorted(str(f) for f in files)
     atomic_write_json(out / "summary.json", to_jsonable(info))

@@ -8,7 +8,6 @@ the figures (K_m, load sharing, TE, contact pressure) into ``<runs>/<case>/ltca/
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -19,14 +18,14 @@ from asymgear.ltca.flanks import loaded_view, view_spec
 from asymgear.ltca.fourier import PeriodicFit
 from asymgear.ltca.modifications import Modifications, Relief
 from asymgear.ltca.plane import normal_force, plane_of_action, torque_lever
-from asymgear.ltca.result import ARCSEC, LTCAResult, periodic_fits
+from asymgear.ltca.result import LTCAResult, periodic_fits
 from asymgear.pipelines import cache
 from asymgear.pipelines.context import StageContext
 from asymgear.pipelines.io import to_jsonable
 from asymgear.pipelines.stages import geometry as geometry_stage
 from asymgear.pipelines.config import Case
 from asymgear.pipelines.sections.ltca import COAST_KEYS
-from asymgear.pipelines.io import atomic_write_bytes, atomic_write_json, atomic_write_npz
+from asymgear.pipelines.io import atomic_write_json, atomic_write_npz, save_figure
 from asymgear.pipelines.specs import pair_spec
 from asymgear.pipelines.stages import FE_SECTIONS
 
@@ -193,85 +192,16 @@ def extended_summary(res: LTCAResult) -> dict[str, Any]:
     }
 
 
-def _png(fig: Any, path: Path) -> None:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    atomic_write_bytes(path, buf.getvalue())
-
-
-def stiffness_figure(path: Path, res: LTCAResult, fit: PeriodicFit, title: str, dense: LTCAResult | None = None) -> None:
-    """K_m over one mesh period: LTCA samples, the periodic fit and (optionally) a dense LTCA."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    fine = np.linspace(0.0, 1.0, 400)
-    if dense is not None:
-        ax.plot(dense.tau, dense.mesh_stiffness, ".", ms=3, color="0.6", label=f"LTCA, {dense.tau.size} positions")
-    ax.plot(fine, fit(fine), "-", label=f"fit, {fit.harmonics} harmonics")
-    ax.plot(res.tau, res.mesh_stiffness, "o", label=f"LTCA, {res.tau.size} positions")
-    ax.set(xlabel="mesh phase tau (periods)", ylabel="K_m (N/m)", title=title)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    _png(fig, path)
-    plt.close(fig)
-
-
 def figures(folder: Path, res: LTCAResult, fit: PeriodicFit, title: str) -> list[str]:
-    """The four LTCA figures as PNG in ``folder``; returns the file names."""
-    import matplotlib
+    """The four LTCA figures (:mod:`asymgear.ltca.plots`) as PNG in ``folder``; returns the file names."""
+    from asymgear.ltca import plots  # matplotlib only where a figure is drawn
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    stiffness_figure(folder / "mesh_stiffness.png", res, fit, f"{title}: mesh stiffness")
-
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.6, 3.8))
-    for c, k in enumerate(res.pair_index):
-        if res.load_share[:, c].any():
-            a1.plot(res.tau, res.load_share[:, c], "o-", label=f"pair {k}" + (" (before its start)" if k < 0 else ""))
-    a1.set(xlabel="mesh phase tau (periods)", ylabel="load share L_k", title="load sharing (pair 0 enters at tau = 0)")
-    a1.legend(fontsize=8)
-    age, k_s = res.single_pair()
-    a2.plot(age, k_s, "o-")
-    a2.set(xlabel="age of one pair (mesh periods)", ylabel="K_s = K_m L_k (N/m)", title="single-pair stiffness (Eq. 2)")
-    fig.tight_layout()
-    _png(fig, folder / "load_sharing.png")
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    ax.plot(res.tau, res.te_unloaded * UM, "o-", label="T_G unloaded")
-    ax.plot(res.tau, res.te_loaded * UM, "s-", label="T_L loaded")
-    ax.set(xlabel="mesh phase tau (periods)", ylabel="TE along the line of action (um)", title=f"{title}: transmission error")
-    um_per_arcsec = res.base_radius * ARCSEC * UM
-    sec = ax.secondary_yaxis("right", functions=(lambda um: um / um_per_arcsec, lambda arcsec: arcsec * um_per_arcsec))
-    sec.set_ylabel("arcsec")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    _png(fig, folder / "transmission_error.png")
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    on = np.isfinite(res.point_s)
-    zone = on & (res.point_side == 0)
-    edge = on & (res.point_side != 0) & (res.point_force > 0.0)
-    scale = dict(cmap="viridis", vmin=0.0, vmax=float(np.nanmax(res.point_pressure[zone | edge])) / 1e6)
-    sc = ax.scatter(res.point_s[zone] * 1e3, res.point_z[zone] * 1e3, c=res.point_pressure[zone] / 1e6, s=6, **scale)
-    if edge.any():
-        ax.scatter(res.point_s[edge] * 1e3, res.point_z[edge] * 1e3, c=res.point_pressure[edge] / 1e6, s=14, marker="^",
-                   edgecolors="r", linewidths=0.4, label=f"tip edge (radius {res.edge_radius * 1e3:g} mm), loaded", **scale)
-        ax.legend(fontsize=8, loc="upper center")
-    for s in (res.zone_start, res.zone_end):
-        ax.axvline(s * 1e3, color="0.4", lw=0.8, ls="--")
-    fig.colorbar(sc, ax=ax, label="Hertz peak pressure (MPa)")
-    ax.set(xlabel="roll distance from T1 along the line of action (mm); dashed: theoretical zone", ylabel="axial position z (mm)",
-           title=f"{title}: contact pressure, all positions")
-    fig.tight_layout()
-    _png(fig, folder / "contact_pressure.png")
-    plt.close(fig)
-    return ["mesh_stiffness.png", "load_sharing.png", "transmission_error.png", "contact_pressure.png"]
+    return [
+        save_figure(folder / "mesh_stiffness.png", plots.stiffness_figure(res, fit, f"{title}: mesh stiffness")),
+        save_figure(folder / "load_sharing.png", plots.load_sharing_figure(res)),
+        save_figure(folder / "transmission_error.png", plots.transmission_error_figure(res, f"{title}: transmission error")),
+        save_figure(folder / "contact_pressure.png", plots.contact_pressure_figure(res, f"{title}: contact pressure, all positions")),
+    ]
 
 
 def run_ltca(case: Case, ctx: StageContext, positions: int | None = None) -> dict[str, Any]:

@@ -23,9 +23,8 @@ from asymgear.pipelines import optimize as opt
 from asymgear.pipelines.context import StageContext
 from asymgear.pipelines.io import to_jsonable
 from asymgear.pipelines.stages import ltca as ltca_stage
-from asymgear.pipelines.stages.dynamics import save_figure
 from asymgear.pipelines.config import Case, CaseError, case_toml
-from asymgear.pipelines.io import atomic_write_bytes, atomic_write_json
+from asymgear.pipelines.io import atomic_write_bytes, atomic_write_json, save_figure
 
 
 def cache_inputs(case: Case) -> dict[str, Any]:

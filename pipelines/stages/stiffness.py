@@ -26,7 +26,7 @@ from asymgear.pipelines.io import to_jsonable, unchanged
 from asymgear.pipelines.stages import ltca as ltca_stage
 from asymgear.pipelines.config import Case
 from asymgear.pipelines.case import with_values
-from asymgear.pipelines.io import atomic_write_json
+from asymgear.pipelines.io import atomic_write_json, save_figure
 
 
 #: The arrays of a stiffness entry (:func:`asymgear.pipelines.cache.check_record`): H harmonics.
@@ -124,6 +124,8 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
     out["figures"] = ["mesh_stiffness.png"]
     figure, summary_file = folder / "mesh_stiffness.png", folder / "stiffness.json"
     if not unchanged(summary_file, out, figure):
-        ltca_stage.stiffness_figure(figure, res, fit.stiffness, f"{case.name}: mesh stiffness", dense)
+        from asymgear.ltca import plots  # matplotlib only where a figure is drawn
+
+        save_figure(figure, plots.stiffness_figure(res, fit.stiffness, f"{case.name}: mesh stiffness", dense))
     atomic_write_json(summary_file, to_jsonable(out))
     return out

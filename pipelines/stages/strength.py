@@ -15,7 +15,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 
 from asymgear.ltca.flanks import loaded_view
 from asymgear.ltca.plane import plane_of_action
@@ -29,7 +28,7 @@ from asymgear.pipelines.stages import geometry as geometry_stage
 from asymgear.pipelines.stages import ltca as ltca_stage
 from asymgear.pipelines.config import Case
 from asymgear.pipelines.specs import pair_spec
-from asymgear.pipelines.io import atomic_write_json
+from asymgear.pipelines.io import atomic_write_json, save_figure
 
 MPA, MM = 1e-6, 1e3
 
@@ -103,50 +102,14 @@ def summary(s: Strength) -> dict[str, Any]:
 
 
 def figures(folder: Path, s: Strength, title: str) -> list[str]:
-    """root_stress.png, fillet_map.png, contact_stress.png; returns the file names."""
-    import matplotlib
+    """root_stress.png, fillet_map.png, contact_stress.png (:mod:`asymgear.ltca.plots`); returns the file names."""
+    from asymgear.ltca import plots  # matplotlib only where a figure is drawn
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(10.0, 3.8), sharey=True)
-    for ax, body in zip(axes, BODIES):
-        for h in s.root[body]:
-            label = f"{h.side} fillet, {'max principal' if h.tension else 'min principal'}"
-            ax.plot(h.age, h.value * MPA, "o-", ms=3, label=label)
-        ax.axhline(s.iso.sigma_F0[body] * MPA, ls="--", color="0.4", label="ISO 6336-3 sigma_F0")
-        ax.set(xlabel="age of the tooth (mesh periods since it entered the mesh)", title=f"{title}: {body}")
-        ax.legend(fontsize=7)
-    axes[0].set_ylabel("fillet stress (MPa)")
-    fig.tight_layout()
-    ltca_stage._png(fig, folder / "root_stress.png")
-    plt.close(fig)
-
-    fig, axes = plt.subplots(2, 2, figsize=(10.0, 6.4))
-    for row, body in zip(axes, BODIES):
-        for ax, h in zip(row, s.root[body]):
-            mesh = ax.pcolormesh(h.z * MM, h.radius * MM, h.envelope * MPA, shading="nearest",
-                                 cmap="inferno" if h.tension else "viridis")
-            fig.colorbar(mesh, ax=ax, label="MPa")
-            ax.plot([h.at_z * MM], [h.at_radius * MM], "c+", ms=12)
-            ax.set(xlabel="z (mm)" + (", mirrored frame (z -> -z)" if s.flank == "coast" else ""), ylabel="radius (mm)",
-                   title=f"{body} {h.side} fillet: {'max' if h.tension else 'min'} over the mesh cycle")
-    fig.tight_layout()
-    ltca_stage._png(fig, folder / "fillet_map.png")
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    c = s.contact
-    res_tau = np.arange(c.line.size) / c.line.size
-    ax.plot(res_tau, c.line * MPA, "o-", label="line pressure (max)")
-    ax.plot(res_tau, c.edge * MPA, "s--", label="edge pieces: face ends, tip corners (max)")
-    ax.axhline(s.iso.sigma_H0 * MPA, ls=":", color="0.4", label="ISO 6336-2 sigma_H0")
-    ax.set(xlabel="mesh phase tau (periods)", ylabel="Hertz pressure (MPa)", title=f"{title}: contact stress")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    ltca_stage._png(fig, folder / "contact_stress.png")
-    plt.close(fig)
-    return ["root_stress.png", "fillet_map.png", "contact_stress.png"]
+    return [
+        save_figure(folder / "root_stress.png", plots.root_stress_figure(s, title)),
+        save_figure(folder / "fillet_map.png", plots.fillet_map_figure(s)),
+        save_figure(folder / "contact_stress.png", plots.contact_stress_figure(s, f"{title}: contact stress")),
+    ]
 
 
 def run_strength(case: Case, ctx: StageContext) -> dict[str, Any]:

@@ -12,15 +12,15 @@ from typing import Any
 
 import numpy as np
 
-from asymgear.dynamics import plots, study
+from asymgear.dynamics import study
 from asymgear.dynamics.model import model_parameters, modes, reduce, resonance_speeds
 from asymgear.dynamics.simulate import sweep
 from asymgear.geometry.errors import InputError
 from asymgear.pipelines.context import StageContext
 from asymgear.pipelines.io import to_jsonable
-from asymgear.pipelines.stages.dynamics import gear_pair, in_units, numerics, numerics_record, save_figure
+from asymgear.pipelines.stages.dynamics import gear_pair, in_units, numerics, numerics_record
 from asymgear.pipelines.config import Case
-from asymgear.pipelines.io import atomic_write_json, atomic_write_npz
+from asymgear.pipelines.io import atomic_write_json, atomic_write_npz, save_figure
 
 RPM = math.pi / 30.0
 #: Most speeds one sweep runs (all are held in memory at once).
@@ -51,6 +51,8 @@ def diverged_row(floquet: float) -> dict[str, Any]:
 
 def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
     """Sweep ``[dynamics] sweep_speeds_rpm`` with ``sweep_periods`` periods per speed."""
+    from asymgear.dynamics import plots  # matplotlib only where a figure is drawn
+
     system = reduce(gear_pair(case, ctx))
     num = numerics(case)
     dyn = case.dynamics
