@@ -138,7 +138,7 @@ def test_cli_strength_of_the_coast_loaded_pair(small: tuple[Path, dict], capsys:
     coast fillets in tension, the drive fillets in compression, from the FE record of the same
     run (no FE run) and the coast LTCA, whose contact stress it reports."""
     from asymgear.ltca.contactstress import contact_stress
-    from asymgear.pipelines.commands import ltca as ltca_stage
+    from asymgear.pipelines.stages import ltca as ltca_stage
 
     folder, drive = small
     capsys.readouterr()
@@ -175,7 +175,7 @@ def test_edge_points_are_the_line_ends_and_the_tip_edges(small: tuple[Path, dict
     point outside the zone (the extended contact) is edge contact too, never line pressure."""
     from asymgear.ltca.contactstress import contact_stress
     from asymgear.ltca.plane import ZONE
-    from asymgear.pipelines.commands import ltca as ltca_stage
+    from asymgear.pipelines.stages import ltca as ltca_stage
 
     folder, _ = small
     case = load_case(ASYM, [*SMALL, "operating.pinion_torque_Nm=400"])  # enough load for tip-edge contact

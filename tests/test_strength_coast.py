@@ -163,7 +163,7 @@ MIRROR_TOL = 0.06
 
 
 def test_symmetric_pair_coast_loaded_equals_drive_loaded(tmp_path: Path) -> None:
-    from asymgear.pipelines.commands import strength as strength_stage
+    from asymgear.pipelines.stages import strength as strength_stage
 
     def strength_json(*extra: str) -> dict:
         argv = ["strength", str(SYM), "--runs", str(tmp_path / "runs"), "--cache", str(tmp_path / "c.sqlite"), "--json", *extra]
