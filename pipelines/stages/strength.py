@@ -102,8 +102,8 @@ def summary(s: Strength) -> dict[str, Any]:
 
 
 def figures(folder: Path, s: Strength, title: str) -> list[str]:
-    """root_stress.png, fillet_map.png, contact_stress.png (:mod:`asymgear.ltca.plots`); returns the file names."""
-    from asymgear.ltca import plots  # matplotlib only where a figure is drawn
+    """root_stress.png, fillet_map.png, contact_stress.png (:mod:`asymgear.ltca.strength_plots`); returns the file names."""
+    from asymgear.ltca import strength_plots as plots  # matplotlib only where a figure is drawn
 
     return [
         save_figure(folder / "root_stress.png", plots.root_stress_figure(s, title)),
