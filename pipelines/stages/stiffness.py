@@ -16,8 +16,7 @@ import numpy as np
 from asymgear.ltca import tangent
 from asymgear.ltca.fourier import fit_error as fourier_fit_error
 from asymgear.ltca.analysis import LTCAModel
-from asymgear.ltca.fourier import fit_periodic
-from asymgear.ltca.flanks import back_phase
+from asymgear.ltca.flanks import view_phase
 from asymgear.ltca.iso6336 import compare
 from asymgear.ltca.plane import reference_angle
 from asymgear.ltca.result import LTCAResult, StiffnessFit
@@ -27,7 +26,7 @@ from asymgear.pipelines.io import to_jsonable, unchanged
 from asymgear.pipelines.stages import ltca as ltca_stage
 from asymgear.pipelines.config import Case
 from asymgear.pipelines.case import with_values
-from asymgear.pipelines.io import atomic_write_json
+from asymgear.pipelines.io import atomic_write_json, save_figure
 
 
 #: The arrays of a stiffness entry (:func:`asymgear.pipelines.cache.check_record`): H harmonics.
@@ -46,10 +45,7 @@ def _validate(arrays: dict[str, np.ndarray]) -> None:
 
 def fit_of(case: Case, model: LTCAModel, res: LTCAResult) -> StiffnessFit:
     """The fits of an LTCA ``model`` and its result ``res`` (the stage's, or a modified design's)."""
-    k_fit, te_fit = ltca_stage.stiffness_fit(res, case.ltca.harmonics)
-    k_t = tangent.tangent_stiffness(model, res.tau)
-    return StiffnessFit(k_fit, te_fit, res.tau_mesh_in, fit_periodic(res.tau, k_t, case.ltca.harmonics),
-                        reference_angle(ltca_stage.loaded_pair(case)))
+    return tangent.stiffness_fit(model, res, case.ltca.harmonics, reference_angle(ltca_stage.loaded_pair(case)))
 
 
 def fetch(case: Case, ctx: StageContext) -> tuple[StiffnessFit, str]:
@@ -101,8 +97,7 @@ def coast_summary(case: Case, ctx: StageContext) -> dict[str, float]:
         "transverse_contact_ratio": res.transverse_contact_ratio,
         "ratio_K_m_transverse_to_c_gamma_alpha": iso_comparison(coast, res)["ratio_K_m_transverse_to_c_gamma_alpha"],
         # the coast pattern's own phase at drive phase 0 (it runs backwards at unchanged rotation)
-        "phase_offset_periods": back_phase(reference_angle(ltca_stage.loaded_pair(case)), reference_angle(ltca_stage.loaded_pair(coast)),
-                                           ltca_stage.loaded_pair(case).pinion.teeth),
+        "phase_offset_periods": view_phase(ltca_stage.loaded_pair(case), ltca_stage.loaded_pair(coast)),
     }
 
 
@@ -132,6 +127,8 @@ def run_stage(case: Case, ctx: StageContext, fetched: tuple[StiffnessFit, str] |
         return out
     figure, summary_file = folder / "mesh_stiffness.png", folder / "stiffness.json"
     if not unchanged(summary_file, out, figure):
-        ltca_stage.stiffness_figure(figure, res, fit.stiffness, f"{case.name}: mesh stiffness", dense)
+        from asymgear.ltca import plots  # matplotlib only where a figure is drawn
+
+        save_figure(figure, plots.stiffness_figure(res, fit.stiffness, f"{case.name}: mesh stiffness", dense))
     atomic_write_json(summary_file, to_jsonable(out))
     return out

@@ -12,15 +12,15 @@ from typing import Any
 
 import numpy as np
 
-from asymgear.dynamics import analysis, plots
+from asymgear.dynamics import study
 from asymgear.dynamics.model import model_parameters, modes, reduce, resonance_speeds
 from asymgear.dynamics.simulate import sweep
 from asymgear.geometry.errors import InputError
 from asymgear.pipelines.context import StageContext
 from asymgear.pipelines.io import to_jsonable
-from asymgear.pipelines.stages.dynamics import gear_pair, in_units, numerics, numerics_record, save_figure
+from asymgear.pipelines.stages.dynamics import gear_pair, in_units, numerics, numerics_record
 from asymgear.pipelines.config import Case
-from asymgear.pipelines.io import atomic_write_json, atomic_write_npz
+from asymgear.pipelines.io import atomic_write_json, atomic_write_npz, save_figure
 
 RPM = math.pi / 30.0
 #: Most speeds one sweep runs (all are held in memory at once).
@@ -52,6 +52,8 @@ def diverged_row(floquet: float) -> dict[str, Any]:
 def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
     """Sweep ``[dynamics] sweep_speeds_rpm`` with ``sweep_periods`` periods per speed; writes
     sweep.png, sweep.npz and summary.json (nothing when ``ctx`` writes no files)."""
+    from asymgear.dynamics import plots  # matplotlib only where a figure is drawn
+
     system = reduce(gear_pair(case, ctx))
     num = numerics(case)
     dyn = case.dynamics
@@ -60,13 +62,11 @@ def run_stage(case: Case, ctx: StageContext) -> dict[str, Any]:
     sw = sweep(system, speeds, dyn.sweep_periods, num, impact=dyn.impact)
     rows: list[dict[str, Any]] = []
     settled_points: list[np.ndarray] = []
-    for i in range(speeds.size):
-        if sw.diverged[i]:
+    for i, m in enumerate(study.sweep_steady(system, sw, dyn.settling_tolerance, dyn.periodicity_tolerance)):
+        if m is None:  # diverged
             rows.append(diverged_row(float(sw.floquet[i])))
             settled_points.append(np.empty(0))
             continue
-        m = analysis.steady(sw.poincare[i], sw.stats[i], float(sw.periods_s[i]), system.static_load, dyn.settling_tolerance,
-                            dyn.periodicity_tolerance, float(sw.floquet[i]), system.pair.backlash == 0.0)
         rows.append(in_units(m))
         settled_points.append(sw.poincare[i, m["settled_after_periods"] :, 0])
     freq, _ = modes(system)
