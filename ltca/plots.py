@@ -1,8 +1,9 @@
 """Figures of the ltca and stiffness stages (matplotlib Figure objects; the pipeline saves them).
 
 Axes in engineering units: stiffness N/m, TE um (and arcsec), lengths mm, pressure MPa. The
-strength stage's are in :mod:`asymgear.ltca.strength_plots` (so that the LTCA's cache key, which
-follows this module, does not follow the strength code).
+strength stage's are in :mod:`asymgear.ltca.strength_plots`. No cache key follows a figure
+module (:data:`asymgear.pipelines.sources.PLUMBING`): a changed figure redraws, it recomputes
+no record.
 """
 
 from __future__ import annotations

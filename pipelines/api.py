@@ -179,8 +179,7 @@ def strength(case: Case, flank: str | None = None, *, runs: Runs = DEFAULT_RUNS,
     cycle, ISO 6336 beside them. flank : ``operating.loaded_flank`` (None: the case's)."""
     case = with_overrides(case, options.flank(flank))
     ctx = context(runs, cache)
-    _, source = ltca_stage.fetch(case, ctx)  # as the stage: FE and LTCA first, their source reported
-    s = strength_stage.result(case, ctx)
+    s, source = strength_stage.fetch(case, ctx)
     out = strength_stage.run_strength(case, ctx, (s, source))
     return results.StrengthResult(
         results.StageResult.text_of(out), s, s.flank, results.mapping({b: t.extreme for b, (t, _) in s.root.items()}),

@@ -17,11 +17,9 @@ from asymgear.pipelines.schema import SCHEMA, cross_check
 
 
 def with_values(case: Case, section: str, **values: Any) -> Case:
-    """``case`` with keys of ``section`` set to ``values`` (file units), validated like the file."""
-    data = {**case.raw, section: {**case.raw[section], **values}}
-    out = validate(data, SCHEMA, case.path)
-    cross_check(out)
-    return dataclasses.replace(out, _loader=replaced)
+    """``case`` with keys of ``section`` set to ``values`` (file units), validated like the
+    file; the run-folder name is kept."""
+    return _rebuilt(case, [(section, key, value) for key, value in values.items()], "with_values")
 
 
 def build_case(data: dict[str, Any], file: str, assignments: Iterable[tuple[str, str, Any]] = (),

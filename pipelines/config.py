@@ -211,7 +211,7 @@ class Case:
     _loader: Callable[[Case, Mapping[str, Any]], Case] | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "raw", frozen(thawed(self.raw)))
+        object.__setattr__(self, "raw", frozen(self.raw))  # a read-only deep copy
         object.__setattr__(self, "sections", FrozenDict(self.sections))
 
     def replace(self, key: str, value: Any, /, **more: Any) -> Case:

@@ -14,8 +14,8 @@ digest of the ltca, stiffness, impact and dynamics stages and not that of fem; a
 command module) gets this by being imported, with nothing to declare.
 
 ``skip`` leaves out plumbing whose change cannot change a computed array: the cache key
-passes :data:`PLUMBING` (case reading and validation, file writing, the cache itself; the
-case values they produce are in the key already). The stage stamps skip nothing, since the
+passes :data:`PLUMBING` (case reading and validation, file writing, the cache itself, the
+figures; the case values they produce are in the key already). The stage stamps skip nothing, since the
 files a stage writes also depend on that plumbing.
 """
 
@@ -35,10 +35,12 @@ MAPPED = frozenset({"geometry", "fem", "ltca", "dynamics", "pipelines"})
 #: The namespace package's own folder (``asymgear/`` in the repository, ROOT when installed).
 _TOP = ROOT / "asymgear" if (ROOT / "asymgear" / "__init__.py").is_file() else ROOT
 
-#: Modules a cache key does not follow: they read, validate and write, they compute nothing.
+#: Modules a cache key does not follow: they read, validate and write, or draw figures; they
+#: compute no cached array.
 PLUMBING: frozenset[str] = frozenset({
     "asymgear.pipelines.cache", "asymgear.pipelines.config", "asymgear.pipelines.schema", "asymgear.pipelines.io",
     "asymgear.pipelines.case", "asymgear.pipelines.context",
+    "asymgear.geometry.plots", "asymgear.ltca.plots", "asymgear.ltca.strength_plots", "asymgear.dynamics.plots",
 })
 
 

@@ -35,7 +35,14 @@ MPA, MM = 1e-6, 1e3
 
 def result(case: Case, ctx: StageContext) -> Strength:
     """Root stress, contact stress and ISO values of ``case`` loaded on its ``operating.loaded_flank``; raises InputError."""
-    return from_ltca(case, ctx, ltca_stage.result(case, ctx))
+    return fetch(case, ctx)[0]
+
+
+def fetch(case: Case, ctx: StageContext) -> tuple[Strength, str]:
+    """(:func:`result`, the source of its LTCA: "cache" | "computed"); the strength itself has no
+    cache entry (it is cheap on the cached FE and LTCA records)."""
+    res, source = ltca_stage.fetch(case, ctx)
+    return from_ltca(case, ctx, res), source
 
 
 def from_ltca(case: Case, ctx: StageContext, res: LTCAResult) -> Strength:
@@ -116,10 +123,7 @@ def run_strength(case: Case, ctx: StageContext, fetched: tuple[Strength, str] | 
     """Strength of ``case`` on its loaded flank; writes strength.json and the figures (redrawn
     only when changed; nothing when ``ctx`` writes no files). ``fetched``: (:func:`result`, the
     LTCA's source) when done already."""
-    if fetched is None:
-        _, source = ltca_stage.fetch(case, ctx)  # FE and LTCA from the cache, or computed now
-        fetched = result(case, ctx), source
-    s, source = fetched
+    s, source = fetched or fetch(case, ctx)
     out = summary(s)
     folder = ctx.stage_dir(case, "strength")
     out["figures"] = [] if folder is None else ["root_stress.png", "fillet_map.png", "contact_stress.png"]
